@@ -1,0 +1,40 @@
+cmake_minimum_required(VERSION 3.25)
+project(decotune VERSION 0.1.0 LANGUAGES C CXX
+        DESCRIPTION "Design and tuning of decoupled signal correctors and uncertainty observers")
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+
+option(DECOTUNE_BUILD_TESTS "Build the test suite" ON)
+option(DECOTUNE_BUILD_BENCH "Build the benchmarks" ON)
+
+# Warnings on everywhere, as errors for our own targets only through this helper.
+function(decotune_warnings target)
+  target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic -Wshadow -Wconversion
+                                           -Wno-sign-conversion)
+endfunction()
+
+find_package(yaml-cpp CONFIG REQUIRED)
+find_package(nlohmann_json CONFIG REQUIRED)
+find_package(CLI11 CONFIG REQUIRED)
+
+add_subdirectory(engine)
+add_subdirectory(analysis)
+add_subdirectory(tuning)
+add_subdirectory(presets)
+add_subdirectory(app)
+
+if(DECOTUNE_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(DECOTUNE_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()

@@ -1,0 +1,63 @@
+#pragma once
+// The multi-rate, deterministic simulator: the plant is integrated by RK4 at its fixed step,
+// each sensor samples at its own rate (zero-order hold between samples), and the estimators run
+// as the discrete-time algorithm at the flight code's period Ts. A run owns its random streams,
+// so its result depends on the seed alone.
+
+#include <cstdint>
+#include <functional>
+#include <optional>
+#include <string>
+
+#include "decotune/engine/metrics.hpp"
+#include "decotune/engine/scenario.hpp"
+
+namespace decotune {
+
+/// One row of a trace, taken at an estimator sample time before the estimators step.
+struct TraceSample {
+  double t;      ///< (s)
+  double x1;     ///< true position (m)
+  double x2;     ///< true velocity (m/s)
+  double sigma;  ///< true uncertainty (m/s^2)
+  double h;      ///< known input (m/s^2)
+  double d;      ///< large measurement error at the last position sample (m)
+  double y1;     ///< held position reading (m)
+  double y2;     ///< held velocity reading (m/s)
+  double xh1, xh2;  ///< corrector estimates (m, m/s)
+  double xh3, xh4;  ///< observer estimates (m/s, m/s^2)
+};
+
+using TraceCallback = std::function<void(const TraceSample&)>;
+
+struct SimulationOptions {
+  std::uint64_t seed{1};
+  std::optional<double> duration_s;  ///< overrides the scenario's duration when set
+  int trace_decimation{1};           ///< pass every n-th estimator sample to `trace` (n >= 1)
+  TraceCallback trace;               ///< optional; the trace is streamed, never stored
+};
+
+enum class SimulationStatus {
+  kCompleted,
+  kDiverged,  ///< a state became non-finite or exceeded 1e12; `message` says when and where
+};
+
+struct SimulationResult {
+  SimulationStatus status{SimulationStatus::kCompleted};
+  std::string message;
+  double end_time_s{0.0};
+  std::int64_t estimator_steps{0};
+  Metrics metrics;
+};
+
+/// Runs `estimators` (the scenario's channel of the set, discretised as the set says) on the
+/// open-loop double integrator of `scenario`.
+/// Throws std::invalid_argument when the scenario or the parameters cannot be simulated
+/// (non-positive periods or durations, invalid estimator parameters); the message names the field.
+SimulationResult simulate(const DoubleIntegratorScenario& scenario, const EstimatorSet& estimators,
+                          const SimulationOptions& options = {});
+
+/// Checks that the scenario can be simulated; on failure writes the reason to *why.
+bool is_valid(const DoubleIntegratorScenario& scenario, std::string* why);
+
+}  // namespace decotune

@@ -1,0 +1,67 @@
+// Names of the engine's enumerations as presets and the command line spell them.
+#include <array>
+#include <utility>
+
+#include "decotune/engine/noise.hpp"
+#include "decotune/engine/parameters.hpp"
+#include "decotune/engine/scenario.hpp"
+#include "decotune/engine/signals.hpp"
+
+namespace decotune {
+namespace {
+
+template <class E, std::size_t N>
+std::string_view name_of(const std::array<std::pair<E, std::string_view>, N>& table, E e) noexcept {
+  for (const auto& [value, name] : table) {
+    if (value == e) return name;
+  }
+  return table[0].second;
+}
+
+template <class E, std::size_t N>
+std::optional<E> value_of(const std::array<std::pair<E, std::string_view>, N>& table,
+                          std::string_view name) noexcept {
+  for (const auto& [value, n] : table) {
+    if (n == name) return value;
+  }
+  return std::nullopt;
+}
+
+constexpr std::array<std::pair<Channel, std::string_view>, 6> kChannelNames{{
+    {Channel::kX, "x"}, {Channel::kY, "y"}, {Channel::kZ, "z"},
+    {Channel::kPsi, "psi"}, {Channel::kTheta, "theta"}, {Channel::kPhi, "phi"}}};
+
+constexpr std::array<std::pair<NoiseKind, std::string_view>, 6> kNoiseNames{{
+    {NoiseKind::kNone, "none"}, {NoiseKind::kGaussian, "gaussian"},
+    {NoiseKind::kLaplace, "laplace"}, {NoiseKind::kStudentT, "student-t"},
+    {NoiseKind::kUniform, "uniform"}, {NoiseKind::kOutlierMixture, "outlier-mixture"}}};
+
+using SK = SignalComponent::Kind;
+constexpr std::array<std::pair<SK, std::string_view>, 5> kSignalNames{{
+    {SK::kConstant, "constant"}, {SK::kSine, "sine"}, {SK::kStep, "step"},
+    {SK::kRamp, "ramp"}, {SK::kRandom, "random"}}};
+
+using EK = ErrorComponent::Kind;
+constexpr std::array<std::pair<EK, std::string_view>, 6> kErrorNames{{
+    {EK::kConstant, "constant"}, {EK::kStep, "step"}, {EK::kSine, "sine"},
+    {EK::kDrift, "drift"}, {EK::kJumps, "jumps"}, {EK::kGaussMarkov, "gauss-markov"}}};
+
+constexpr std::array<std::pair<EstimatorStart, std::string_view>, 2> kStartNames{{
+    {EstimatorStart::kZero, "zero"}, {EstimatorStart::kMeasurement, "measurement"}}};
+
+}  // namespace
+
+std::string_view to_string(Channel c) noexcept { return name_of(kChannelNames, c); }
+std::optional<Channel> parse_channel(std::string_view n) noexcept { return value_of(kChannelNames, n); }
+std::string_view to_string(NoiseKind k) noexcept { return name_of(kNoiseNames, k); }
+std::optional<NoiseKind> parse_noise_kind(std::string_view n) noexcept { return value_of(kNoiseNames, n); }
+std::string_view to_string(SK k) noexcept { return name_of(kSignalNames, k); }
+std::optional<SK> parse_signal_kind(std::string_view n) noexcept { return value_of(kSignalNames, n); }
+std::string_view to_string(EK k) noexcept { return name_of(kErrorNames, k); }
+std::optional<EK> parse_error_kind(std::string_view n) noexcept { return value_of(kErrorNames, n); }
+std::string_view to_string(EstimatorStart s) noexcept { return name_of(kStartNames, s); }
+std::optional<EstimatorStart> parse_estimator_start(std::string_view n) noexcept {
+  return value_of(kStartNames, n);
+}
+
+}  // namespace decotune

@@ -1,0 +1,223 @@
+#include "decotune/engine/simulator.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+
+namespace decotune {
+
+namespace {
+
+bool fail(std::string* why, std::string text) {
+  if (why) *why = std::move(text);
+  return false;
+}
+
+bool positive_finite(double v) { return std::isfinite(v) && v > 0.0; }
+
+bool valid_sensor(const SensorSpec& s, const char* name, std::string* why) {
+  const std::string n(name);
+  if (!positive_finite(s.rate_hz)) return fail(why, n + ".rate_hz must be a finite number > 0");
+  if (!std::isfinite(s.bias)) return fail(why, n + ".bias must be a finite number");
+  const auto& z = s.noise;
+  for (double v : {z.std, z.scale, z.outlier_std}) {
+    if (!std::isfinite(v) || v < 0.0) {
+      return fail(why, n + ".noise: std, scale and outlier_std must be finite and >= 0");
+    }
+  }
+  if (z.kind == NoiseKind::kStudentT && !positive_finite(z.dof)) {
+    return fail(why, n + ".noise.dof must be a finite number > 0");
+  }
+  if (!(z.outlier_probability >= 0.0 && z.outlier_probability <= 1.0)) {
+    return fail(why, n + ".noise.outlier_probability must lie in [0, 1]");
+  }
+  if (!(s.dropout.probability >= 0.0 && s.dropout.probability <= 1.0)) {
+    return fail(why, n + ".dropout.probability must lie in [0, 1]");
+  }
+  if (!positive_finite(s.dropout.mean_duration_s)) {
+    return fail(why, n + ".dropout.mean_duration_s must be a finite number > 0");
+  }
+  return true;
+}
+
+// The double integrator's right-hand side depends on x2 and u(t) = h(t) + sigma(t) only, so an
+// RK4 step needs u at t, t + hs/2 and t + hs.
+struct PlantState {
+  double x1, x2;
+};
+
+inline void rk4_plant_step(PlantState& x, double u0, double u_mid, double u1, double hs) {
+  const double v1 = x.x2;
+  const double v2 = x.x2 + 0.5 * hs * u0;
+  const double v3 = x.x2 + 0.5 * hs * u_mid;
+  const double v4 = x.x2 + hs * u_mid;
+  x.x1 += hs / 6.0 * (v1 + 2.0 * v2 + 2.0 * v3 + v4);
+  x.x2 += hs / 6.0 * (u0 + 4.0 * u_mid + u1);
+}
+
+}  // namespace
+
+bool is_valid(const DoubleIntegratorScenario& s, std::string* why) {
+  if (!positive_finite(s.duration_s)) return fail(why, "duration_s must be a finite number > 0");
+  if (!positive_finite(s.plant_step_s)) return fail(why, "plant_step_s must be a finite number > 0");
+  if (!std::isfinite(s.settle_after_s) || s.settle_after_s < 0.0) {
+    return fail(why, "settle_after_s must be a finite number >= 0");
+  }
+  if (!std::isfinite(s.position_tolerance_m) || s.position_tolerance_m < 0.0 ||
+      !std::isfinite(s.uncertainty_tolerance) || s.uncertainty_tolerance < 0.0) {
+    return fail(why, "the settling tolerances must be finite numbers >= 0");
+  }
+  if (!std::isfinite(s.x1_initial_m) || !std::isfinite(s.x2_initial_m_per_s)) {
+    return fail(why, "the initial state must be finite");
+  }
+  if (!std::isfinite(s.measurement_error.bound_m) || s.measurement_error.bound_m < 0.0) {
+    return fail(why, "measurement_error.bound_m must be a finite number >= 0");
+  }
+  for (const auto& c : s.measurement_error.components) {
+    if (c.kind == ErrorComponent::Kind::kGaussMarkov && !positive_finite(c.tau_s)) {
+      return fail(why, "measurement_error: gauss-markov tau_s must be a finite number > 0");
+    }
+    if (c.kind == ErrorComponent::Kind::kJumps && (!std::isfinite(c.rate_hz) || c.rate_hz < 0.0)) {
+      return fail(why, "measurement_error: jumps rate_hz must be a finite number >= 0");
+    }
+  }
+  for (const SignalSpec* sig : {&s.known_input, &s.uncertainty}) {
+    for (const auto& c : sig->components) {
+      if (c.kind == SignalComponent::Kind::kRandom && (c.count < 1 || c.count > 4096)) {
+        return fail(why, "random signal count must lie in [1, 4096]");
+      }
+    }
+  }
+  return valid_sensor(s.position_sensor, "position_sensor", why) &&
+         valid_sensor(s.velocity_sensor, "velocity_sensor", why);
+}
+
+SimulationResult simulate(const DoubleIntegratorScenario& scenario, const EstimatorSet& set,
+                          const SimulationOptions& options) {
+  std::string why;
+  if (!is_valid(scenario, &why)) throw std::invalid_argument("scenario: " + why);
+  if (!positive_finite(set.sample_period_s)) {
+    throw std::invalid_argument("estimators: sample_period_s must be a finite number > 0");
+  }
+  const double duration = options.duration_s.value_or(scenario.duration_s);
+  if (!positive_finite(duration)) throw std::invalid_argument("duration_s must be a finite number > 0");
+  if (options.trace_decimation < 1) throw std::invalid_argument("trace decimation must be >= 1");
+
+  const ChannelEstimators& params = set[scenario.channel];
+  const SignalCorrector corrector(params.corrector);
+  const UncertaintyObserver observer(params.observer);
+  const Discretisation method = set.discretisation;
+  const double ts = set.sample_period_s;
+
+  const std::uint64_t seed = options.seed;
+  const Signal known_input(scenario.known_input, Rng(seed, Stream::kKnownInput));
+  const Signal uncertainty(scenario.uncertainty, Rng(seed, Stream::kUncertainty));
+  MeasurementError large_error(scenario.measurement_error, Rng(seed, Stream::kMeasurementError));
+  SampledSensor position_sensor(scenario.position_sensor, Rng(seed, Stream::kPositionNoise),
+                                Rng(seed, Stream::kPositionDropout));
+  SampledSensor velocity_sensor(scenario.velocity_sensor, Rng(seed, Stream::kVelocityNoise),
+                                Rng(seed, Stream::kVelocityDropout));
+
+  auto input = [&](double t) { return known_input(t) + uncertainty(t); };
+
+  SimulationResult result;
+  Metrics& m = result.metrics;
+  SettlingTracker position_settling(scenario.position_tolerance_m);
+  SettlingTracker uncertainty_settling(scenario.uncertainty_tolerance);
+
+  PlantState x{scenario.x1_initial_m, scenario.x2_initial_m_per_s};
+  CorrectorState c;
+  ObserverState o;
+  double y1 = 0.0, y2 = 0.0, d = 0.0;
+
+  // Event times are integer multiples of each period, so no rounding error accumulates; events
+  // closer than `tol` are simultaneous.
+  const double p_pos = position_sensor.period_s();
+  const double p_vel = velocity_sensor.period_s();
+  const double tol = 1e-9 * std::min({p_pos, p_vel, ts, scenario.plant_step_s});
+  const double h_max = scenario.plant_step_s;
+  std::int64_t i_pos = 0, i_vel = 0, k = 0;
+  double t_pos = 0.0, t_vel = 0.0, t_est = 0.0;
+  double t = 0.0;
+  double u_now = input(0.0);
+
+  while (true) {
+    const double t_next = std::min({t_pos, t_vel, t_est});
+    if (t_next > duration + tol) break;
+
+    // Plant: RK4 from t to t_next in equal sub-steps no longer than the plant step.
+    if (t_next > t + tol) {
+      const double span = t_next - t;
+      const auto n = static_cast<std::int64_t>(std::ceil(span / h_max - 1e-9));
+      const double hs = span / static_cast<double>(n);
+      for (std::int64_t i = 0; i < n; ++i) {
+        const double t0 = t + static_cast<double>(i) * hs;
+        const double u_mid = input(t0 + 0.5 * hs);
+        const double u1 = input(t0 + hs);
+        rk4_plant_step(x, u_now, u_mid, u1, hs);
+        u_now = u1;
+      }
+      t = t_next;
+    }
+
+    if (t_pos <= t + tol) {
+      d = large_error(t);
+      y1 = position_sensor.sample(t, x.x1 + d);
+      t_pos = static_cast<double>(++i_pos) * p_pos;
+    }
+    if (t_vel <= t + tol) {
+      y2 = velocity_sensor.sample(t, x.x2);
+      t_vel = static_cast<double>(++i_vel) * p_vel;
+    }
+    if (t_est <= t + tol) {
+      if (k == 0 && scenario.estimator_start == EstimatorStart::kMeasurement) {
+        c = {y1, y2};
+        o = {y2, 0.0};
+      }
+      const double sigma = uncertainty(t);
+      const double e_pos = c.x1 - x.x1;
+      const double e_unc = o.x4 - sigma;
+      position_settling.add(t, e_pos);
+      uncertainty_settling.add(t, e_unc);
+      if (t >= scenario.settle_after_s - tol) {
+        m.position_error.add(e_pos);
+        m.velocity_error.add(c.x2 - x.x2);
+        m.observer_velocity_error.add(o.x3 - x.x2);
+        m.uncertainty_error.add(e_unc);
+        m.measurement_error.add(y1 - x.x1);
+        m.velocity_measurement_error.add(y2 - x.x2);
+      }
+      const double h = known_input(t);
+      if (options.trace && k % options.trace_decimation == 0) {
+        options.trace({t, x.x1, x.x2, sigma, h, d, y1, y2, c.x1, c.x2, o.x3, o.x4});
+      }
+      corrector.step(c, y1, y2, ts, method);
+      observer.step(o, y2, h, ts, method);
+      ++k;
+      // NaN fails every comparison, so this also catches non-finite states.
+      constexpr double kLimit = 1e12;
+      if (!(std::fabs(c.x1) < kLimit && std::fabs(c.x2) < kLimit && std::fabs(o.x3) < kLimit &&
+            std::fabs(o.x4) < kLimit && std::fabs(x.x1) < kLimit && std::fabs(x.x2) < kLimit)) {
+        std::ostringstream msg;
+        msg.precision(6);
+        msg << "diverged at t = " << t << " s (estimator step " << k << "): xh1 = " << c.x1
+            << ", xh2 = " << c.x2 << ", xh3 = " << o.x3 << ", xh4 = " << o.x4
+            << ", x1 = " << x.x1 << ", x2 = " << x.x2;
+        result.status = SimulationStatus::kDiverged;
+        result.message = msg.str();
+        result.end_time_s = t;
+        result.estimator_steps = k;
+        return result;
+      }
+      t_est = static_cast<double>(k) * ts;
+    }
+  }
+  m.position_settling_time_s = position_settling.settling_time();
+  m.uncertainty_settling_time_s = uncertainty_settling.settling_time();
+  result.end_time_s = t;
+  result.estimator_steps = k;
+  return result;
+}
+
+}  // namespace decotune

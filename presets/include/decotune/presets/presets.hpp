@@ -1,0 +1,78 @@
+#pragma once
+// Presets: the YAML files that hold a parameter set (estimators per channel, discretisation,
+// sample period, control gains) and a scenario, and the code that reads, validates and writes
+// them. Built-in presets and scenarios are compiled into the library and found by name; anything
+// else is read from a path.
+//
+// The loader refuses what cannot be simulated (malformed YAML, wrong types, NaN/Inf,
+// non-positive periods and durations, eps <= 0, unknown keys) with a PresetError naming the
+// file, line, field and what was expected. The paper's design rules (k > 0, alpha and eps in
+// (0, 1), no oscillation, ...) are left to `decotune check`.
+
+#include <filesystem>
+#include <stdexcept>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "decotune/engine/parameters.hpp"
+#include "decotune/engine/scenario.hpp"
+
+namespace decotune::presets {
+
+/// A preset as the tools use it.
+struct Preset {
+  std::string name;
+  std::string description;
+  EstimatorSet estimators;
+  ControlGains control;
+  /// The preset's default scenario, resolved: a built-in (or file) scenario with the preset's
+  /// overrides applied. `decotune simulate --scenario S` replaces it.
+  DoubleIntegratorScenario scenario;
+  friend bool operator==(const Preset&, const Preset&) = default;
+};
+
+/// A file that cannot be used. what() is the whole message:
+///   "<file>:<line>:<column>: <field>: expected <expectation>[, got <value>][ (did you mean 'x'?)]"
+/// (line and column are 1-based and omitted when unknown).
+class PresetError : public std::runtime_error {
+ public:
+  PresetError(std::string file, int line, int column, std::string field, std::string message);
+  [[nodiscard]] const std::string& file() const noexcept { return file_; }
+  [[nodiscard]] int line() const noexcept { return line_; }
+  [[nodiscard]] int column() const noexcept { return column_; }
+  [[nodiscard]] const std::string& field() const noexcept { return field_; }
+
+ private:
+  std::string file_;
+  int line_;
+  int column_;
+  std::string field_;
+};
+
+/// Loads a built-in preset by name ("paper") or a preset file by path. Throws PresetError.
+Preset load_preset(std::string_view name_or_path);
+/// Parses preset YAML text; `source` names it in messages. Throws PresetError.
+Preset parse_preset(std::string_view yaml, std::string_view source);
+
+/// Loads a built-in scenario by name ("step", "gps-large-error") or a scenario file by path.
+DoubleIntegratorScenario load_scenario(std::string_view name_or_path);
+DoubleIntegratorScenario parse_scenario(std::string_view yaml, std::string_view source);
+
+/// YAML text that parse_preset() turns back into the same Preset (doubles written to round-trip).
+std::string to_yaml(const Preset& preset);
+/// YAML text that parse_scenario() turns back into the same scenario.
+std::string to_yaml(const DoubleIntegratorScenario& scenario);
+
+/// Writes `text` to `path` atomically: a temporary file in the same folder, then a rename, so a
+/// failure leaves no partial file. Throws std::runtime_error naming the path.
+void write_file_atomic(const std::filesystem::path& path, std::string_view text);
+
+std::vector<std::string> builtin_preset_names();
+std::vector<std::string> builtin_scenario_names();
+
+/// The candidate closest to `word` by edit distance, or "" when none is close enough to be a
+/// plausible typo (distance <= max(1, |word| / 3)).
+std::string did_you_mean(std::string_view word, const std::vector<std::string>& candidates);
+
+}  // namespace decotune::presets

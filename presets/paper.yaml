@@ -1,0 +1,48 @@
+# decotune preset: the parameters of section 6 of X. Wang, "Signal corrector and decoupling
+# estimations for UAV control" (the UAV flight experiment), for every channel.
+#
+# Units: a channel's position is in m (x, y, z) or rad (psi, theta, phi), time in s.
+# Every value below that the paper prints is quoted with its place in the paper.
+name: paper
+description: Section 6 of the paper - corrector, observer and control gains of the UAV experiment
+
+estimators:
+  # Ts, the period at which flight code runs the discrete-time estimators (s). The paper does
+  # not print it; 100 Hz is what its 16 MHz Arduino Mega 2560 can run for six channels.
+  sample_period_s: 0.01
+  # How the continuous estimators are discretised: forward-euler | rk4 | semi-implicit.
+  # Not in the paper (it gives the continuous-time eqs. 13 and 14 only).
+  discretisation: semi-implicit
+
+  # Signal corrector, eq. (13). Section 6: "k_{1,i} = 1, k_{2,i} = 30, 1/eps_{c,i} = 1.2,
+  # alpha_{c,i} = 0.1, i = 1, 2, 3". The same values serve every channel here.
+  corrector:
+    k1: 1            # position-error gain
+    k2: 30           # velocity-error gain
+    alpha_c: 0.1     # fractional exponent (dimensionless)
+    inv_eps_c: 1.2   # 1/eps_c; eps_c itself may be given instead (dimensionless)
+
+  # Uncertainty observer, eq. (14). Section 6: "k_{3,i} = 20, k_{4,i} = 4, 1/eps = 1.1,
+  # alpha_{o,i} = 0.6" (the paper prints "1/eps_{c,i} = 1.1", a misprint for eps_o).
+  observer:
+    k3: 20           # uncertainty-estimate gain
+    k4: 4            # velocity-error gain
+    alpha_o: 0.6     # fractional exponent (dimensionless)
+    inv_eps_o: 1.1   # 1/eps_o (dimensionless)
+
+  # Per-channel overrides of the values above: channels: {psi: {corrector: {k1: 0.5}}}.
+  # The paper uses one set for all channels, so there are none.
+  channels: {}
+
+# Gains of the position law (27) and attitude law (29). Section 6: "k_p1 = 2.5, k_p2 = 4,
+# k_a1 = 2.5, k_a2 = 4".
+control:
+  kp1: 2.5   # position error gain (1/s^2)
+  kp2: 4     # velocity error gain (1/s)
+  ka1: 2.5   # attitude error gain (1/s^2)
+  ka2: 4     # attitude rate error gain (1/s)
+
+# The scenario this preset runs by default: a built-in name (or a scenario file's path) in
+# `base`, then any scenario field to override, e.g. duration_s: 120.
+scenario:
+  base: gps-large-error
