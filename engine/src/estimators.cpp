@@ -127,23 +127,65 @@ void SignalCorrector::step_rk4(CorrectorState& s, double y1, double y2,
 // Backward Euler in (xh1, xh2) with y held:
 //   xh1+ = xh1 + ts v,   v = xh2+,
 //   v = xh2 - ts [c1 sig(xh1 + ts v - y1, rho) + c2 sig(v - y2, alpha_c)].
-// F(v) = v - xh2 + ts [...] is strictly increasing, so the root is unique; it lies between the
-// smallest and largest of xh2, y2 and (y1 - xh1)/ts, where every term of F changes sign.
+// In z = v - y2, F(z) = z + (y2 - xh2) + ts c1 sig(e1(z), rho) + ts c2 sig(z, alpha_c) with
+// e1(z) = xh1 + ts (y2 + z) - y1 is strictly increasing, so the root is unique; it lies between
+// the smallest and largest of xh2 - y2, 0 and the z where e1 = 0, where every term changes sign.
+// Newton's method diverges on |z|^a for a < 1/2, so where the fractional term dominates the
+// linear one (|z| < z* = (ts c2)^(1/(1 - alpha_c))) the solve runs in w = sig(z, alpha_c),
+// in which that term is linear and z = sig(w, 1/alpha_c) smooth; outside, it runs in z.
 void SignalCorrector::step_semi_implicit(CorrectorState& s, double y1, double y2,
                                          double ts) const noexcept {
-  const double e1_0 = s.x1 - y1;
-  const double v_p = -e1_0 / ts;
-  const double lo = std::min({s.x2, y2, v_p});
-  const double hi = std::max({s.x2, y2, v_p});
   const double alpha = params_.alpha_c;
-  const double v = solve_monotone(lo, hi, s.x2, [&](double x, double* slope) {
-    const double e1 = e1_0 + ts * x;
-    const double e2 = x - y2;
-    const double a1 = std::fabs(e1), a2 = std::fabs(e2);
-    const double p1 = abs_pow(a1, rho_), p2 = abs_pow(a2, alpha);
-    *slope = 1.0 + ts * (ts * sig_slope(c1_, rho_, a1, p1) + sig_slope(c2_, alpha, a2, p2));
-    return x - s.x2 + ts * (c1_ * std::copysign(p1, e1) + c2_ * std::copysign(p2, e2));
-  });
+  const double e1_at_y2 = s.x1 - y1 + ts * y2;  // e1(0)
+  const double z_kink = -e1_at_y2 / ts;         // e1(z_kink) = 0
+  const double z_start = s.x2 - y2;
+  double lo = std::min({z_start, 0.0, z_kink});
+  double hi = std::max({z_start, 0.0, z_kink});
+
+  auto position_term = [&](double z, double* slope) {  // ts c1 sig(e1(z), rho), d/dz
+    const double e1 = e1_at_y2 + ts * z;
+    const double a1 = std::fabs(e1);
+    const double p1 = abs_pow(a1, rho_);
+    *slope = ts * ts * sig_slope(c1_, rho_, a1, p1);
+    return ts * c1_ * std::copysign(p1, e1);
+  };
+  auto f_z = [&](double z, double* slope) {
+    double dp;
+    const double p = position_term(z, &dp);
+    const double az = std::fabs(z);
+    const double q = abs_pow(az, alpha);
+    *slope = 1.0 + dp + ts * sig_slope(c2_, alpha, az, q);
+    return z + (y2 - s.x2) + p + ts * c2_ * std::copysign(q, z);
+  };
+
+  double z;
+  const double z_star = alpha < 1.0 ? std::pow(ts * c2_, 1.0 / (1.0 - alpha)) : 0.0;
+  double unused;
+  if (alpha == 0.0 || alpha >= 1.0 || !(z_star > 0.0)) {
+    z = solve_monotone(lo, hi, z_start, f_z);
+  } else if (hi > z_star && f_z(z_star, &unused) < 0.0) {
+    z = solve_monotone(z_star, hi, z_start, f_z);
+  } else if (lo < -z_star && f_z(-z_star, &unused) > 0.0) {
+    z = solve_monotone(lo, -z_star, z_start, f_z);
+  } else {
+    const double inv_alpha = 1.0 / alpha;
+    lo = std::max(lo, -z_star);
+    hi = std::min(hi, z_star);
+    const double w = solve_monotone(
+        sig(lo, alpha), sig(hi, alpha), sig(z_start, alpha), [&](double x, double* slope) {
+          const double ax = std::fabs(x);
+          const double az = abs_pow(ax, inv_alpha);  // |z|
+          const double zz = std::copysign(az, x);
+          double dp;
+          const double p = position_term(zz, &dp);
+          const double dz_dw = ax == 0.0 ? 0.0 : inv_alpha * az / ax;
+          *slope = dz_dw == 0.0 ? ts * c2_ : dz_dw * (1.0 + dp) + ts * c2_;
+          if (std::isnan(*slope)) *slope = std::numeric_limits<double>::infinity();
+          return zz + (y2 - s.x2) + p + ts * c2_ * x;
+        });
+    z = sig(w, inv_alpha);
+  }
+  const double v = y2 + z;
   s.x1 += ts * v;
   s.x2 = v;
 }

@@ -1,0 +1,6 @@
+# Google Benchmark programs. Results and the commands that made them: docs/performance.md.
+find_package(benchmark CONFIG REQUIRED)
+
+add_executable(decotune_bench_engine engine_bench.cpp)
+target_link_libraries(decotune_bench_engine PRIVATE decotune::engine benchmark::benchmark)
+decotune_warnings(decotune_bench_engine)
