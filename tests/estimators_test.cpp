@@ -280,6 +280,41 @@ TEST(Chatter, SemiImplicitChattersFarLessThanForwardEulerInTheObserver) {
   EXPECT_LT(semi_implicit, 1e-6 * euler);
 }
 
+// Forward Euler's chatter band (docs/theory.md): the scalar map e -> e - Ts c2 sig(e, alpha_c)
+// has the period-2 orbit +-e* with e* = (Ts c2 / 2)^(1/(1 - alpha_c)); the corrector's velocity
+// error settles on it, so its peak-to-peak is 2 e*. Measured within 1% for the paper's corrector
+// at Ts = 5, 10 and 20 ms (the position term shifts the orbit's centre, not its width).
+TEST(Chatter, ForwardEulerBandIsThePeriodTwoOrbitOfTheVelocityTerm) {
+  const SignalCorrector c({1.0, 30.0, 0.1, 1.0 / 1.2});
+  for (double ts : {0.005, 0.01, 0.02}) {
+    CorrectorState s{0.0, 0.0};
+    const double band = residual_band([&] { c.step_forward_euler(s, 0.5, 0.2, ts); },
+                                      [&] { return s.x2 - 0.2; }, 2000, 200);
+    const double e_star = std::pow(ts * c.c2() / 2.0, 1.0 / (1.0 - 0.1));
+    EXPECT_NEAR(band, 2.0 * e_star, 0.03 * 2.0 * e_star) << "Ts = " << ts;
+  }
+}
+
+// The corrector's slow manifold (docs/theory.md): once the velocity error has settled,
+// c2 sig(e2, alpha_c) balances -c1 sig(e1, rho), so the position error decays as
+//   e1' = -(c1/c2)^(1/alpha_c) sig(e1, rho/alpha_c),   rho/alpha_c = 1/(2 - alpha_c).
+// With noise-free, constant measurements the measured rate agrees within 2% (time-scale
+// separation is only approximate at alpha_c = 0.7).
+TEST(Corrector, PositionErrorFollowsTheSlowManifold) {
+  for (double alpha : {0.3, 0.5, 0.7}) {
+    const SignalCorrector c({1.0, 3.0, alpha, 0.8});
+    CorrectorState s{0.0, 0.0};
+    const double ts = 1e-4, y1 = 1.0;
+    for (int k = 0; k < 20000; ++k) c.step_rk4(s, y1, 0.0, ts);  // 2 s: past the fast transient
+    const double e1 = s.x1 - y1;
+    const double x1_before = s.x1;
+    for (int k = 0; k < 1000; ++k) c.step_rk4(s, y1, 0.0, ts);
+    const double rate = (s.x1 - x1_before) / (1000 * ts);
+    const double predicted = std::pow(c.c1() / c.c2() * std::pow(std::fabs(e1), c.rho()), 1.0 / alpha);
+    EXPECT_NEAR(rate, predicted, 0.02 * predicted) << "alpha_c = " << alpha;
+  }
+}
+
 // The semi-implicit step is well posed for any Ts: a huge step lands on the measurement
 // without overshoot.
 TEST(SemiImplicit, IsStableForLargeSteps) {
