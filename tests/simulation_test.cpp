@@ -168,8 +168,8 @@ TEST(Simulation, GpsDropoutsHoldTheLastValidReading) {
   EXPECT_LT(held, static_cast<int>(rows.size()));
 }
 
-// The plant integrator is RK4: with h and sigma polynomial in t of degree <= 3, x1 is exact.
-TEST(Simulation, PlantIntegratorIsExactOnACubicAcceleration) {
+// The plant integrator is RK4: with h + sigma linear in t, x1 is a cubic that RK4 reproduces.
+TEST(Simulation, PlantIntegratorIsExactWhenPositionIsCubic) {
   DoubleIntegratorScenario s;
   s.duration_s = 2.0;
   s.plant_step_s = 0.1;
