@@ -18,7 +18,8 @@ option(DECOTUNE_BUILD_BENCH "Build the benchmarks" ON)
 # Warnings on everywhere, as errors for our own targets only through this helper.
 function(decotune_warnings target)
   target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic -Wshadow -Wconversion
-                                           -Wno-sign-conversion)
+                                           -Wno-sign-conversion
+                                           -Wno-missing-field-initializers)
 endfunction()
 
 find_package(yaml-cpp CONFIG REQUIRED)

@@ -4,3 +4,7 @@ find_package(benchmark CONFIG REQUIRED)
 add_executable(decotune_bench_engine engine_bench.cpp)
 target_link_libraries(decotune_bench_engine PRIVATE decotune::engine benchmark::benchmark)
 decotune_warnings(decotune_bench_engine)
+
+add_executable(decotune_step_profile step_profile.cpp)
+target_link_libraries(decotune_step_profile PRIVATE decotune::engine)
+decotune_warnings(decotune_step_profile)

@@ -136,8 +136,8 @@ void BM_Simulate(benchmark::State& state) {
       {.kind = K::kSine, .amplitude = 0.15, .frequency_hz = 1 / (2 * std::numbers::pi)},
       {.kind = K::kSine, .amplitude = 0.1, .frequency_hz = 0.5 / (2 * std::numbers::pi),
        .phase_rad = 0.5 * std::numbers::pi}};
-  s.position_sensor = {.rate_hz = 1 / kStep, .noise = {NoiseKind::kGaussian, kNoisePosition}};
-  s.velocity_sensor = {.rate_hz = 1 / kStep, .noise = {NoiseKind::kGaussian, kNoiseVelocity}};
+  s.position_sensor = {.rate_hz = 1 / kStep, .noise = {NoiseKind::kGaussian, kNoisePosition}, .dropout = {}};
+  s.velocity_sensor = {.rate_hz = 1 / kStep, .noise = {NoiseKind::kGaussian, kNoiseVelocity}, .dropout = {}};
   EstimatorSet set;
   for (auto& ch : set.channels) ch = {kCorrector, kObserver};
   set.discretisation = static_cast<Discretisation>(state.range(0));

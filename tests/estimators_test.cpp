@@ -165,6 +165,12 @@ struct OrderCase {
   double order;
 };
 
+std::string order_case_name(const ::testing::TestParamInfo<OrderCase>& info) {
+  std::string name(to_string(info.param.method));
+  std::erase(name, '-');
+  return name;
+}
+
 class CorrectorOrder : public ::testing::TestWithParam<OrderCase> {};
 
 TEST_P(CorrectorOrder, ErrorShrinksAtTheSchemesOrder) {
@@ -198,7 +204,8 @@ TEST_P(CorrectorOrder, ErrorShrinksAtTheSchemesOrder) {
 INSTANTIATE_TEST_SUITE_P(AllDiscretisations, CorrectorOrder,
                          ::testing::Values(OrderCase{Discretisation::kForwardEuler, 1.0},
                                            OrderCase{Discretisation::kRk4, 4.0},
-                                           OrderCase{Discretisation::kSemiImplicit, 1.0}));
+                                           OrderCase{Discretisation::kSemiImplicit, 1.0}),
+                         order_case_name);
 
 class ObserverOrder : public ::testing::TestWithParam<OrderCase> {};
 
@@ -232,7 +239,8 @@ TEST_P(ObserverOrder, ErrorShrinksAtTheSchemesOrder) {
 INSTANTIATE_TEST_SUITE_P(AllDiscretisations, ObserverOrder,
                          ::testing::Values(OrderCase{Discretisation::kForwardEuler, 1.0},
                                            OrderCase{Discretisation::kRk4, 4.0},
-                                           OrderCase{Discretisation::kSemiImplicit, 1.0}));
+                                           OrderCase{Discretisation::kSemiImplicit, 1.0}),
+                         order_case_name);
 
 // Peak-to-peak of f over the last `tail` steps of `steps` steps.
 template <class Step, class F>

@@ -64,7 +64,12 @@ INSTANTIATE_TEST_SUITE_P(
                       // 3 (0.95 + 0.05 * 10^4) / (0.95 + 0.05 * 10^2)^2
                       NoiseCase{{.kind = NoiseKind::kOutlierMixture, .std = 0.1,
                                  .outlier_probability = 0.05, .outlier_std = 1.0},
-                                3 * (0.95 + 0.05 * 1e4) / ((0.95 + 5) * (0.95 + 5))}));
+                                3 * (0.95 + 0.05 * 1e4) / ((0.95 + 5) * (0.95 + 5))}),
+    [](const ::testing::TestParamInfo<NoiseCase>& param_info) {
+      std::string name(to_string(param_info.param.model.kind));
+      std::erase(name, '-');
+      return name;
+    });
 
 TEST(Noise, StudentTHasHeavyTailsAtLowDof) {
   // P(|T_3| > 10) = 2.14e-3 (t distribution CDF); 200000 draws give 428 +- 21.

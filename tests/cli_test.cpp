@@ -1,0 +1,218 @@
+// The `decotune` command line: pinned JSON fields, exit codes 0/1/2, messages that name the
+// file and field, and outputs that are complete or absent.
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "cli.hpp"
+
+namespace decotune::cli {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct CliRun {
+  int code;
+  std::string out, err;
+};
+
+CliRun run_cli(std::vector<std::string> args) {
+  args.insert(args.begin(), "decotune");
+  std::vector<const char*> argv;
+  for (const auto& a : args) argv.push_back(a.c_str());
+  std::ostringstream out, err;
+  const int code = run(static_cast<int>(argv.size()), argv.data(), out, err);
+  return {code, out.str(), err.str()};
+}
+
+class TempDir {
+ public:
+  TempDir() {
+    path_ = fs::temp_directory_path() /
+            ("decotune-cli-test-" + std::to_string(::testing::UnitTest::GetInstance()->random_seed()) +
+             "-" + ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::remove_all(path_);
+    fs::create_directories(path_);
+  }
+  ~TempDir() { fs::remove_all(path_); }
+  [[nodiscard]] const fs::path& path() const { return path_; }
+  fs::path write(const std::string& name, const std::string& text) const {
+    std::ofstream(path_ / name) << text;
+    return path_ / name;
+  }
+
+ private:
+  fs::path path_;
+};
+
+std::vector<std::string> files_in(const fs::path& dir) {
+  std::vector<std::string> names;
+  for (const auto& e : fs::directory_iterator(dir)) names.push_back(e.path().filename().string());
+  std::sort(names.begin(), names.end());
+  return names;
+}
+
+TEST(Cli, HelpAndVersionExitZero) {
+  const CliRun help = run_cli({"--help"});
+  EXPECT_EQ(help.code, kExitOk);
+  EXPECT_NE(help.out.find("simulate"), std::string::npos);
+  const CliRun version = run_cli({"--version"});
+  EXPECT_EQ(version.code, kExitOk);
+  EXPECT_NE(version.out.find("decotune "), std::string::npos);
+  EXPECT_EQ(run_cli({"simulate", "--help"}).code, kExitOk);
+}
+
+TEST(Cli, NoCommandOrUnknownFlagIsUsageError) {
+  EXPECT_EQ(run_cli({}).code, kExitBadInput);
+  const CliRun r = run_cli({"simulate", "--presett", "paper"});
+  EXPECT_EQ(r.code, kExitBadInput);
+  EXPECT_NE(r.err.find("--presett"), std::string::npos) << r.err;
+}
+
+TEST(Cli, SimulateJsonIsOneDocumentWithThePinnedFields) {
+  const CliRun r = run_cli({"simulate", "--preset", "paper", "--scenario", "step", "--json"});
+  ASSERT_EQ(r.code, kExitOk) << r.err;
+  const auto doc = nlohmann::json::parse(r.out);  // throws if stdout holds anything else
+  for (const char* key : {"position_error_rms", "position_error_max", "uncertainty_error_rms",
+                          "velocity_error_rms", "measurement_error_rms"}) {
+    ASSERT_TRUE(doc["metrics"].contains(key)) << key;
+    EXPECT_TRUE(doc["metrics"][key].is_number()) << key;
+  }
+  EXPECT_EQ(doc["scenario"], "step");
+  EXPECT_EQ(doc["status"], "completed");
+  EXPECT_EQ(doc["seed"], 1);
+}
+
+TEST(Cli, SimulateIsDeterministicForASeed) {
+  const auto a = run_cli({"simulate", "--scenario", "gps-large-error", "--seed", "7",
+                          "--duration", "20", "--json"});
+  const auto b = run_cli({"simulate", "--scenario", "gps-large-error", "--seed", "7",
+                          "--duration", "20", "--json"});
+  const auto c = run_cli({"simulate", "--scenario", "gps-large-error", "--seed", "8",
+                          "--duration", "20", "--json"});
+  ASSERT_EQ(a.code, kExitOk) << a.err;
+  EXPECT_EQ(a.out, b.out);
+  EXPECT_NE(a.out, c.out);
+}
+
+TEST(Cli, SimulateOutWritesTraceWithUnitsAndMetrics) {
+  TempDir dir;
+  const fs::path out = dir.path() / "run";
+  const CliRun r = run_cli({"simulate", "--scenario", "step", "--duration", "2", "--decimation", "10",
+                         "--out", out.string()});
+  ASSERT_EQ(r.code, kExitOk) << r.err;
+  EXPECT_EQ(files_in(out), (std::vector<std::string>{"metrics.json", "trace.csv"}));
+  std::ifstream csv(out / "trace.csv");
+  std::string header;
+  std::getline(csv, header);
+  EXPECT_EQ(header,
+            "t_s,x1_m,x2_m_per_s,sigma_m_per_s2,h_m_per_s2,d_m,y1_m,y2_m_per_s,xh1_m,"
+            "xh2_m_per_s,xh3_m_per_s,xh4_m_per_s2");
+  int rows = 0;
+  for (std::string line; std::getline(csv, line);) ++rows;
+  EXPECT_EQ(rows, 21);  // 2 s at Ts = 10 ms is 201 samples; every 10th
+  const auto metrics = nlohmann::json::parse(std::ifstream(out / "metrics.json"));
+  EXPECT_TRUE(metrics["metrics"]["position_error_rms"].is_number());
+}
+
+TEST(Cli, AttitudeChannelTraceIsInRadians) {
+  TempDir dir;
+  const CliRun r = run_cli({"simulate", "--scenario", "step", "--duration", "0.1", "--channel",
+                         "theta", "--out", dir.path().string()});
+  ASSERT_EQ(r.code, kExitOk) << r.err;
+  std::ifstream csv(dir.path() / "trace.csv");
+  std::string header;
+  std::getline(csv, header);
+  EXPECT_EQ(header.rfind("t_s,x1_rad,x2_rad_per_s", 0), 0u) << header;
+}
+
+TEST(Cli, MissingPresetFileIsBadInputNamingTheFile) {
+  const CliRun r = run_cli({"simulate", "--preset", "/nonexistent/p.yaml"});
+  EXPECT_EQ(r.code, kExitBadInput);
+  EXPECT_NE(r.err.find("/nonexistent/p.yaml"), std::string::npos) << r.err;
+  EXPECT_TRUE(r.out.empty());
+}
+
+TEST(Cli, BadPresetFieldIsBadInputWithFileLineFieldAndSuggestion) {
+  TempDir dir;
+  const fs::path p = dir.write("bad.yaml",
+                               "name: bad\n"
+                               "estimators:\n"
+                               "  corrector: {k11: 1, k2: 30, alpha_c: 0.1, eps_c: 0.8}\n"
+                               "  observer: {k3: 20, k4: 4, alpha_o: 0.6, eps_o: 0.9}\n");
+  const CliRun r = run_cli({"simulate", "--preset", p.string(), "--out", (dir.path() / "o").string()});
+  EXPECT_EQ(r.code, kExitBadInput);
+  EXPECT_NE(r.err.find(p.string() + ":3:"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("k11"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("did you mean 'k1'"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(dir.path() / "o")) << "nothing may be written for bad input";
+}
+
+TEST(Cli, UnknownScenarioIsBadInput) {
+  const CliRun r = run_cli({"simulate", "--scenario", "gps-large-eror"});
+  EXPECT_EQ(r.code, kExitBadInput);
+  EXPECT_NE(r.err.find("gps-large-eror"), std::string::npos) << r.err;
+}
+
+TEST(Cli, BadNumbersAreBadInputNamingTheFlag) {
+  for (const char* v : {"nan", "-1", "0", "inf"}) {
+    const CliRun r = run_cli({"simulate", "--duration", v});
+    EXPECT_EQ(r.code, kExitBadInput) << v;
+    EXPECT_NE(r.err.find("--duration"), std::string::npos) << r.err;
+  }
+  EXPECT_EQ(run_cli({"simulate", "--seed", "abc"}).code, kExitBadInput);
+  EXPECT_EQ(run_cli({"simulate", "--sample-period", "-0.01"}).code, kExitBadInput);
+  EXPECT_EQ(run_cli({"simulate", "--discretisation", "euler"}).code, kExitBadInput);
+  EXPECT_EQ(run_cli({"simulate", "--channel", "w"}).code, kExitBadInput);
+}
+
+TEST(Cli, OutThatIsAFileIsBadInputAndLeavesItUntouched) {
+  TempDir dir;
+  const fs::path file = dir.write("taken", "keep me\n");
+  const CliRun r = run_cli({"simulate", "--scenario", "step", "--out", file.string()});
+  EXPECT_EQ(r.code, kExitBadInput);
+  EXPECT_NE(r.err.find(file.string()), std::string::npos) << r.err;
+  std::ifstream in(file);
+  std::string content((std::istreambuf_iterator<char>(in)), {});
+  EXPECT_EQ(content, "keep me\n");
+  EXPECT_EQ(files_in(dir.path()), (std::vector<std::string>{"taken"}));
+}
+
+// A set the engine can simulate but that is unstable at its Ts: the command ran, its verdict
+// is negative (exit 1), and the message says when and where the run diverged.
+TEST(Cli, DivergingRunExitsOneWithTheStateInTheMessage) {
+  TempDir dir;
+  const fs::path p = dir.write("unstable.yaml",
+                               "name: unstable\n"
+                               "estimators:\n"
+                               "  sample_period_s: 0.5\n"
+                               "  discretisation: forward-euler\n"
+                               "  corrector: {k1: 1, k2: 30, alpha_c: 0.1, eps_c: 0.8}\n"
+                               "  observer: {k3: 2000, k4: 400, alpha_o: 1, eps_o: 0.01}\n"
+                               "scenario: {base: step}\n");
+  const CliRun r = run_cli({"simulate", "--preset", p.string(), "--json"});
+  EXPECT_EQ(r.code, kExitNegative) << r.err;
+  EXPECT_NE(r.err.find("diverged at t = "), std::string::npos) << r.err;
+  EXPECT_EQ(nlohmann::json::parse(r.out)["status"], "diverged");
+}
+
+// The real binary returns the same codes to the shell.
+TEST(Cli, BinaryExitCodesReachTheShell) {
+  const std::string cli = DECOTUNE_CLI;
+  auto status = [](const std::string& cmd) {
+    const int s = std::system((cmd + " >/dev/null 2>&1").c_str());
+    return WIFEXITED(s) ? WEXITSTATUS(s) : -1;
+  };
+  EXPECT_EQ(status(cli + " --version"), 0);
+  EXPECT_EQ(status(cli + " simulate --scenario step --duration 1"), 0);
+  EXPECT_EQ(status(cli + " simulate --preset /nonexistent.yaml"), 2);
+}
+
+}  // namespace
+}  // namespace decotune::cli
