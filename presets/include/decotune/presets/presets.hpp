@@ -52,7 +52,8 @@ class PresetError : public std::runtime_error {
 
 /// Loads a built-in preset by name ("paper") or a preset file by path. Throws PresetError.
 Preset load_preset(std::string_view name_or_path);
-/// Parses preset YAML text; `source` names it in messages. Throws PresetError.
+/// Parses preset YAML text; `source` names it in messages and, unless it is "builtin:<name>",
+/// is the path a relative `scenario.base` is resolved against (its folder). Throws PresetError.
 Preset parse_preset(std::string_view yaml, std::string_view source);
 
 /// Loads a built-in scenario by name ("step", "gps-large-error") or a scenario file by path.
@@ -60,6 +61,8 @@ DoubleIntegratorScenario load_scenario(std::string_view name_or_path);
 DoubleIntegratorScenario parse_scenario(std::string_view yaml, std::string_view source);
 
 /// YAML text that parse_preset() turns back into the same Preset (doubles written to round-trip).
+/// A component or noise model is written with the fields its type uses only: fields it does
+/// not use read back as their defaults, as they are in every parsed preset.
 std::string to_yaml(const Preset& preset);
 /// YAML text that parse_scenario() turns back into the same scenario.
 std::string to_yaml(const DoubleIntegratorScenario& scenario);

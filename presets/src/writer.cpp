@@ -1,0 +1,244 @@
+// Writing presets and scenarios as YAML that reads back to the same structs.
+#include <yaml-cpp/yaml.h>
+
+#include <charconv>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+#include "builtins.hpp"
+#include "decotune/presets/presets.hpp"
+#include "schema.hpp"
+
+namespace decotune::presets {
+using namespace detail;
+
+namespace {
+
+/// The shortest text that reads back to exactly `v` (std::to_chars), or the YAML spellings of
+/// infinity and NaN (which the reader refuses, as it should: such a preset cannot run).
+std::string number_text(double v) {
+  if (std::isnan(v)) return ".nan";
+  if (std::isinf(v)) return v > 0.0 ? ".inf" : "-.inf";
+  char buffer[32];
+  const auto result = std::to_chars(buffer, buffer + sizeof buffer, v);
+  return std::string(buffer, result.ptr);
+}
+
+class Writer {
+ public:
+  Writer() { out_.SetIndent(2); }
+
+  void comment(std::string_view text) { out_ << YAML::Comment(std::string(text)); }
+  void key(std::string_view k) { out_ << YAML::Key << std::string(k) << YAML::Value; }
+  /// `key: value  # note`
+  void number(std::string_view k, double v, std::string_view note = {}) {
+    key(k);
+    out_ << number_text(v);
+    if (!note.empty()) comment(note);
+  }
+  void integer(std::string_view k, int v) {
+    key(k);
+    out_ << v;
+  }
+  void string(std::string_view k, const std::string& v, std::string_view note = {}) {
+    key(k);
+    out_ << v;  // the emitter quotes what would not read back as the same string
+    if (!note.empty()) comment(note);
+  }
+  /// `key:  # note` followed by the map the caller writes.
+  void begin_map(std::string_view k, std::string_view note = {}, bool flow = false) {
+    out_ << YAML::Key << std::string(k);
+    if (!note.empty()) comment(note);
+    out_ << YAML::Value;
+    if (flow) out_ << YAML::Flow;
+    out_ << YAML::BeginMap;
+  }
+  void begin_list(std::string_view k, std::string_view note, bool empty) {
+    out_ << YAML::Key << std::string(k);
+    if (!note.empty()) comment(note);
+    out_ << YAML::Value;
+    if (empty) out_ << YAML::Flow;
+    out_ << YAML::BeginSeq;
+  }
+  void begin_flow_map() { out_ << YAML::Flow << YAML::BeginMap; }
+  void begin_document_map() { out_ << YAML::BeginMap; }
+  void end_map() { out_ << YAML::EndMap; }
+  void end_list() { out_ << YAML::EndSeq; }
+
+  std::string finish() {
+    if (!out_.good()) throw std::logic_error("presets::to_yaml: " + out_.GetLastError());
+    std::string text = out_.c_str();
+    text += '\n';
+    return text;
+  }
+
+ private:
+  YAML::Emitter out_;
+};
+
+template <class Params>
+void write_estimator(Writer& w, std::string_view key, std::string_view note, const Params& p,
+                     const EstimatorSchema<Params>& schema) {
+  w.begin_map(key, note);
+  w.number(schema.keys[0], p.*schema.k_a);
+  w.number(schema.keys[1], p.*schema.k_b);
+  w.number(schema.keys[2], p.*schema.alpha, "fractional exponent (dimensionless)");
+  w.number(schema.keys[3], p.*schema.eps, "time-scale parameter (dimensionless)");
+  w.end_map();
+}
+
+/// The fields of `p` that differ from `base`, as a flow map under `key`; nothing when none do.
+template <class Params>
+void write_override(Writer& w, std::string_view key, const Params& base, const Params& p,
+                    const EstimatorSchema<Params>& schema) {
+  if (p == base) return;
+  const std::pair<std::string_view, double Params::*> fields[] = {{schema.keys[0], schema.k_a},
+                                                                  {schema.keys[1], schema.k_b},
+                                                                  {schema.keys[2], schema.alpha},
+                                                                  {schema.keys[3], schema.eps}};
+  w.begin_map(key, {}, true);
+  for (const auto& [name, member] : fields) {
+    if (!(p.*member == base.*member)) w.number(name, p.*member);
+  }
+  w.end_map();
+}
+
+void write_estimators(Writer& w, const EstimatorSet& set) {
+  w.begin_map("estimators");
+  w.number("sample_period_s", set.sample_period_s, "Ts, the estimators' sample period (s)");
+  w.string("discretisation", std::string(to_string(set.discretisation)),
+           "forward-euler | rk4 | semi-implicit");
+  const ChannelEstimators& defaults = set[Channel::kX];
+  write_estimator(w, "corrector", "signal corrector, eq. (13), on every channel but those below",
+                  defaults.corrector, kCorrectorSchema);
+  write_estimator(w, "observer", "uncertainty observer, eq. (14), likewise", defaults.observer,
+                  kObserverSchema);
+  bool any = false;
+  for (Channel c : kAllChannels) any = any || !(set[c] == defaults);
+  constexpr std::string_view note = "per-channel values that differ from the ones above";
+  w.begin_map("channels", any ? note : std::string_view{}, !any);
+  for (Channel c : kAllChannels) {
+    if (set[c] == defaults) continue;
+    w.begin_map(to_string(c));
+    write_override(w, "corrector", defaults.corrector, set[c].corrector, kCorrectorSchema);
+    write_override(w, "observer", defaults.observer, set[c].observer, kObserverSchema);
+    w.end_map();
+  }
+  w.end_map();
+  if (!any) w.comment(note);
+  w.end_map();
+}
+
+void write_control(Writer& w, const ControlGains& g) {
+  w.begin_map("control", "gains of the position law (27) and the attitude law (29)");
+  w.number("kp1", g.kp1, "position error gain (1/s^2)");
+  w.number("kp2", g.kp2, "velocity error gain (1/s)");
+  w.number("ka1", g.ka1, "attitude error gain (1/s^2)");
+  w.number("ka2", g.ka2, "attitude rate error gain (1/s)");
+  w.end_map();
+}
+
+template <class Field, class T>
+void write_fields(Writer& w, std::span<const Field> fields, const T& value) {
+  for (const Field& f : fields) w.number(f.key, value.*f.member);
+}
+
+void write_signal(Writer& w, std::string_view key, std::string_view note, const SignalSpec& s) {
+  w.begin_list(key, note, s.components.empty());
+  for (const SignalComponent& c : s.components) {
+    w.begin_flow_map();
+    w.string("type", std::string(to_string(c.kind)));
+    write_fields(w, signal_fields(c.kind), c);
+    if (c.kind == SignalComponent::Kind::kRandom) w.integer(kCountKey, c.count);
+    w.end_map();
+  }
+  w.end_list();
+}
+
+void write_sensor(Writer& w, std::string_view key, std::string_view note, std::string_view unit,
+                  const SensorSpec& s) {
+  w.begin_map(key, note);
+  w.number("rate_hz", s.rate_hz, "(Hz)");
+  w.number("bias", s.bias, unit);
+  w.begin_map("noise", {}, true);
+  w.string("type", std::string(to_string(s.noise.kind)));
+  write_fields(w, noise_fields(s.noise.kind), s.noise);
+  w.end_map();
+  w.begin_map("dropout", {}, true);
+  w.number("probability", s.dropout.probability);
+  w.number("mean_duration_s", s.dropout.mean_duration_s);
+  w.end_map();
+  w.end_map();
+}
+
+/// Every field of a scenario, in the order of the shipped files.
+void write_scenario_fields(Writer& w, const DoubleIntegratorScenario& s) {
+  w.string("name", s.name);
+  w.string("description", s.description);
+  w.string("plant", std::string(kPlantDoubleIntegrator));
+  w.string("channel", std::string(to_string(s.channel)), "whose estimator parameters run here");
+  w.number("duration_s", s.duration_s, "(s)");
+  w.number("plant_step_s", s.plant_step_s, "RK4 step of the plant (s)");
+  w.number("settle_after_s", s.settle_after_s, "metrics cover t >= this (s)");
+  w.number("position_tolerance_m", s.position_tolerance_m,
+           "band of |xh1 - x1| for the settling time (m)");
+  w.number("uncertainty_tolerance", s.uncertainty_tolerance,
+           "band of |xh4 - sigma| for the settling time (m/s^2)");
+  w.begin_map("initial_state");
+  w.number("x1_m", s.x1_initial_m, "(m)");
+  w.number("x2_m_per_s", s.x2_initial_m_per_s, "(m/s)");
+  w.end_map();
+  w.string("estimator_start", std::string(to_string(s.estimator_start)), "zero | measurement");
+  write_signal(w, "known_input", "h(t) (m/s^2)", s.known_input);
+  write_signal(w, "uncertainty", "sigma(t) (m/s^2)", s.uncertainty);
+  w.begin_map("measurement_error", "d(t) (m), clamped to +-bound_m (L_d)");
+  w.number("bound_m", s.measurement_error.bound_m, "(m)");
+  w.begin_list("components", {}, s.measurement_error.components.empty());
+  for (const ErrorComponent& c : s.measurement_error.components) {
+    w.begin_flow_map();
+    w.string("type", std::string(to_string(c.kind)));
+    write_fields(w, error_fields(c.kind), c);
+    w.end_map();
+  }
+  w.end_list();
+  w.end_map();
+  write_sensor(w, "position_sensor", "y1 = x1 + bias + d + n1 (m)", "(m)", s.position_sensor);
+  write_sensor(w, "velocity_sensor", "y2 = x2 + bias + n2 (m/s)", "(m/s)", s.velocity_sensor);
+}
+
+}  // namespace
+
+std::string to_yaml(const Preset& preset) {
+  Writer w;
+  w.comment(
+      "decotune preset, written by decotune.\n"
+      "Units: a channel's position is in m (x, y, z) or rad (psi, theta, phi), time in s.");
+  w.begin_document_map();
+  w.string("name", preset.name);
+  w.string("description", preset.description);
+  write_estimators(w, preset.estimators);
+  write_control(w, preset.control);
+  // Every scenario field is written, so the preset means the same even if the base changes.
+  const bool builtin = builtin_text(kScenarioKind, preset.scenario.name).has_value();
+  w.begin_map("scenario", "the default scenario, in full");
+  w.string("base", builtin ? preset.scenario.name : std::string(kDefaultScenario),
+           "the built-in scenario the fields below replace");
+  write_scenario_fields(w, preset.scenario);
+  w.end_map();
+  w.end_map();
+  return w.finish();
+}
+
+std::string to_yaml(const DoubleIntegratorScenario& scenario) {
+  Writer w;
+  w.comment(
+      "decotune scenario, written by decotune: the uncertain double integrator of eq. (11).\n"
+      "Units: positions in m, velocities in m/s, accelerations in m/s^2, time in s.");
+  w.begin_document_map();
+  write_scenario_fields(w, scenario);
+  w.end_map();
+  return w.finish();
+}
+
+}  // namespace decotune::presets
