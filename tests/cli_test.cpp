@@ -154,6 +154,55 @@ TEST(Cli, BadPresetFieldIsBadInputWithFileLineFieldAndSuggestion) {
   EXPECT_FALSE(fs::exists(dir.path() / "o")) << "nothing may be written for bad input";
 }
 
+// Every kind of bad preset reaches the user as exit code 2 with the loader's message (file,
+// line, field, expectation) on stderr and nothing on stdout. The loader's own tests
+// (presets_test.cpp) check the wording of each message in detail.
+TEST(Cli, EveryKindOfBadPresetExitsTwoWithItsMessage) {
+  const std::string good =
+      "name: t\n"
+      "estimators:\n"
+      "  sample_period_s: 0.01\n"
+      "  corrector: {k1: 1, k2: 30, alpha_c: 0.1, eps_c: 0.8}\n"
+      "  observer: {k3: 20, k4: 4, alpha_o: 0.6, eps_o: 0.9}\n";
+  auto with = [&](const std::string& from, const std::string& to) {
+    std::string text = good;
+    text.replace(text.find(from), from.size(), to);
+    return text;
+  };
+  struct Case {
+    const char* kind;
+    std::string text;
+    std::string in_message;
+  };
+  const Case cases[] = {
+      {"malformed YAML", "name: [1, 2\n", "expected well-formed YAML"},
+      {"empty file", "", "got an empty document"},
+      {"binary", std::string("\x00\xff\xfe\x01junk", 8), "expected well-formed YAML"},
+      {"wrong root type", "- 1\n- 2\n", "expected a map of preset fields"},
+      {"wrong type", with("k1: 1", "k1: abc"), "estimators.corrector.k1: expected a finite number"},
+      {"NaN", with("k2: 30", "k2: .nan"), "estimators.corrector.k2"},
+      {"Inf", with("0.01", ".inf"), "estimators.sample_period_s"},
+      {"out of range", with("k1: 1", "k1: 1e400"), "within the range of a double"},
+      {"negative period", with("0.01", "-0.01"), "expected a finite number > 0, got '-0.01'"},
+      {"zero duration", good + "scenario: {base: step, duration_s: 0}\n", "scenario.duration_s"},
+      {"eps <= 0", with("eps_c: 0.8", "eps_c: 0"), "estimators.corrector.eps_c"},
+      {"unknown key", with("k1: 1", "k11: 1"), "(did you mean 'k1'?)"},
+      {"unknown name", good + "  discretisation: rk5\n", "(did you mean 'rk4'?)"},
+      {"deep nesting", "name: " + std::string(3000, '[') + std::string(3000, ']') + "\n",
+       "nested at most 64 levels deep"},
+  };
+  TempDir dir;
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.kind);
+    const fs::path p = dir.write("bad.yaml", c.text);
+    const CliRun r = run_cli({"simulate", "--preset", p.string(), "--json"});
+    EXPECT_EQ(r.code, kExitBadInput);
+    EXPECT_TRUE(r.out.empty()) << r.out;
+    EXPECT_EQ(r.err.rfind("decotune: " + p.string() + ":", 0), 0u) << r.err;
+    EXPECT_NE(r.err.find(c.in_message), std::string::npos) << r.err;
+  }
+}
+
 TEST(Cli, UnknownScenarioIsBadInput) {
   const CliRun r = run_cli({"simulate", "--scenario", "gps-large-eror"});
   EXPECT_EQ(r.code, kExitBadInput);

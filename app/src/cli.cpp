@@ -86,10 +86,20 @@ int run_simulate(const SimulateArgs& args, std::ostream& out, std::ostream& err)
   options.duration_s = args.duration_s;
   options.trace_decimation = args.decimation;
 
+  // A folder this run creates is removed again if the run fails before writing into it.
+  struct CreatedFolder {
+    fs::path path;
+    bool keep = false;
+    ~CreatedFolder() {
+      std::error_code ignored;
+      if (!keep && !path.empty()) fs::remove(path, ignored);
+    }
+  } created;
   std::unique_ptr<presets::AtomicFile> trace_file;
   if (!args.out_dir.empty()) {
     const fs::path dir(args.out_dir);
     std::error_code ec;
+    if (!fs::exists(dir, ec)) created.path = dir;
     fs::create_directories(dir, ec);
     if (ec || !fs::is_directory(dir)) {
       throw UsageError(args.out_dir + ": --out: expected a folder that can be created or written" +
@@ -126,6 +136,7 @@ int run_simulate(const SimulateArgs& args, std::ostream& out, std::ostream& err)
     presets::AtomicFile metrics_file(fs::path(args.out_dir) / "metrics.json");
     metrics_file.stream() << doc.dump(2) << '\n';
     metrics_file.commit();
+    created.keep = true;
   }
 
   if (args.json) {

@@ -1,8 +1,8 @@
 #include "decotune/presets/atomic_file.hpp"
 
-#include <atomic>
 #include <cerrno>
-#include <cstring>
+#include <cstdint>
+#include <random>
 #include <stdexcept>
 #include <string>
 #include <system_error>
@@ -11,49 +11,91 @@
 
 namespace decotune::presets {
 
+namespace fs = std::filesystem;
+
 namespace {
-std::filesystem::path temporary_name(const std::filesystem::path& path) {
-  static std::atomic<unsigned> counter{0};
-  std::filesystem::path temp = path;
-  temp += ".tmp-" + std::to_string(::getpid()) + "-" + std::to_string(counter++);
-  return temp;
+
+[[noreturn]] void throw_write_error(const fs::path& path, const std::error_code& why) {
+  throw std::runtime_error("cannot write '" + path.string() + "': " + why.message());
 }
+
+std::error_code errno_code(int err, int fallback = EIO) {
+  return {err != 0 ? err : fallback, std::generic_category()};
+}
+
+// A name for the temporary file beside `path` that no concurrent writer picks: the target's
+// name, hidden, with 64 random bits.
+fs::path temporary_name(const fs::path& path) {
+  static thread_local std::mt19937_64 rng{[] {
+    std::random_device device;
+    return (std::uint64_t{device()} << 32) ^ device();
+  }()};
+  char suffix[24];
+  std::snprintf(suffix, sizeof suffix, ".tmp-%016llx", static_cast<unsigned long long>(rng()));
+  std::string name(1, '.');
+  name.append(path.filename().string()).append(suffix);
+  return path.parent_path() / name;
+}
+
 }  // namespace
 
-AtomicFile::AtomicFile(std::filesystem::path path)
-    : path_(std::move(path)), temp_(temporary_name(path_)) {
-  out_.open(temp_, std::ios::binary | std::ios::trunc);
-  if (!out_) {
-    const int err = errno;
-    throw std::runtime_error(path_.string() + ": cannot write: " + std::strerror(err));
-  }
+AtomicFile::FileBuf::int_type AtomicFile::FileBuf::overflow(int_type c) {
+  if (traits_type::eq_int_type(c, traits_type::eof())) return traits_type::not_eof(c);
+  return std::fputc(traits_type::to_char_type(c), file_) == EOF ? traits_type::eof() : c;
 }
 
-AtomicFile::~AtomicFile() {
-  if (!committed_) {
-    out_.close();
+std::streamsize AtomicFile::FileBuf::xsputn(const char* s, std::streamsize n) {
+  return static_cast<std::streamsize>(std::fwrite(s, 1, static_cast<std::size_t>(n), file_));
+}
+
+AtomicFile::AtomicFile(fs::path path) : path_(std::move(path)) {
+  if (path_.filename().empty()) {
+    throw_write_error(path_, std::make_error_code(std::errc::is_a_directory));
+  }
+  for (int attempt = 0; attempt < 16 && file_ == nullptr; ++attempt) {
+    temp_ = temporary_name(path_);
+    errno = 0;
+    file_ = std::fopen(temp_.string().c_str(), "wbx");  // "x": fail if it exists, never clobber
+    if (file_ == nullptr && errno != EEXIST) throw_write_error(path_, errno_code(errno));
+  }
+  if (file_ == nullptr) throw_write_error(path_, std::make_error_code(std::errc::file_exists));
+  buf_ = std::make_unique<FileBuf>(file_);
+  stream_.rdbuf(buf_.get());
+}
+
+AtomicFile::~AtomicFile() { discard(); }
+
+void AtomicFile::discard() noexcept {
+  if (file_ != nullptr) {
+    std::fclose(file_);
+    file_ = nullptr;
+  }
+  if (!temp_.empty()) {
     std::error_code ignored;
-    std::filesystem::remove(temp_, ignored);
+    fs::remove(temp_, ignored);
+    temp_.clear();
   }
 }
 
 void AtomicFile::commit() {
-  out_.flush();
-  const bool ok = static_cast<bool>(out_);
-  const int write_err = errno;
-  out_.close();
+  if (file_ == nullptr) throw_write_error(path_, std::make_error_code(std::errc::bad_file_descriptor));
+  auto fail = [&](const std::error_code& why) {
+    discard();
+    throw_write_error(path_, why);
+  };
+  errno = 0;
+  stream_.flush();
+  if (!stream_ || std::ferror(file_)) fail(errno_code(errno));
+  if (std::fflush(file_) != 0) fail(errno_code(errno));
+  // The data must be on disk before the rename makes it visible under the real name.
+  if (::fsync(::fileno(file_)) != 0) fail(errno_code(errno));
+  const int closed = std::fclose(file_);
+  file_ = nullptr;
+  if (closed != 0) fail(errno_code(errno));
   std::error_code ec;
-  if (!ok || out_.fail()) {
-    std::filesystem::remove(temp_, ec);
-    throw std::runtime_error(path_.string() + ": write failed: " + std::strerror(write_err));
-  }
-  std::filesystem::rename(temp_, path_, ec);
-  if (ec) {
-    std::error_code ignored;
-    std::filesystem::remove(temp_, ignored);
-    throw std::runtime_error(path_.string() + ": cannot rename into place: " + ec.message());
-  }
-  committed_ = true;
+  fs::rename(temp_, path_, ec);
+  if (ec) fail(ec);
+  temp_.clear();
 }
 
 }  // namespace decotune::presets

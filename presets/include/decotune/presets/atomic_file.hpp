@@ -1,31 +1,53 @@
 #pragma once
-// An output file that appears complete or not at all: written to a temporary file in the same
-// folder and renamed over the target by commit(). Without commit() (an error, an exception)
-// the temporary file is removed.
+// An output file that appears complete or not at all: written to a temporary file created
+// exclusively in the same folder, flushed to disk and renamed over the target by commit().
+// Without commit() (an error, an exception) the temporary file is removed.
 
+#include <cstdio>
 #include <filesystem>
-#include <fstream>
+#include <memory>
+#include <ostream>
+#include <streambuf>
 
 namespace decotune::presets {
 
 class AtomicFile {
  public:
-  /// Opens the temporary file; throws std::runtime_error naming `path` when it cannot.
+  /// Creates the temporary file; throws std::runtime_error "cannot write '<path>': <why>"
+  /// when it cannot.
   explicit AtomicFile(std::filesystem::path path);
   ~AtomicFile();
   AtomicFile(const AtomicFile&) = delete;
   AtomicFile& operator=(const AtomicFile&) = delete;
 
-  std::ostream& stream() noexcept { return out_; }
-  /// Flushes, checks that every write succeeded and renames onto the target; throws
-  /// std::runtime_error naming the path otherwise (and removes the temporary file).
+  /// Where the contents go. Write errors are detected by commit().
+  std::ostream& stream() noexcept { return stream_; }
+
+  /// Flushes, syncs to disk and renames onto the target; throws std::runtime_error naming the
+  /// path (and removes the temporary file) when any of it fails. Call at most once.
   void commit();
 
  private:
+  // Unbuffered adaptor from std::ostream to the C stream, which does the buffering.
+  class FileBuf : public std::streambuf {
+   public:
+    explicit FileBuf(std::FILE* f) noexcept : file_(f) {}
+
+   protected:
+    int_type overflow(int_type c) override;
+    std::streamsize xsputn(const char* s, std::streamsize n) override;
+
+   private:
+    std::FILE* file_;
+  };
+
+  void discard() noexcept;
+
   std::filesystem::path path_;
   std::filesystem::path temp_;
-  std::ofstream out_;
-  bool committed_{false};
+  std::FILE* file_{nullptr};
+  std::unique_ptr<FileBuf> buf_;
+  std::ostream stream_{nullptr};
 };
 
 }  // namespace decotune::presets
