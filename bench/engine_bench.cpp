@@ -110,8 +110,8 @@ void BM_HandWrittenLoop(benchmark::State& state) {
       // plant, RK4
       const double um = known_input(t + 0.5 * kStep) + uncertainty(t + 0.5 * kStep);
       const double u1 = known_input(t + kStep) + uncertainty(t + kStep);
-      x1 += kStep / 6 * (x2 + 2 * (x2 + 0.5 * kStep * u0) + 2 * (x2 + 0.5 * kStep * um) +
-                         (x2 + kStep * um));
+      x1 += kStep / 6 *
+            (x2 + 2 * (x2 + 0.5 * kStep * u0) + 2 * (x2 + 0.5 * kStep * um) + (x2 + kStep * um));
       x2 += kStep / 6 * (u0 + 4 * um + u1);
       u0 = u1;
     }
@@ -129,15 +129,20 @@ void BM_Simulate(benchmark::State& state) {
   s.settle_after_s = 0.0;
   s.x2_initial_m_per_s = 1.0;
   using K = SignalComponent::Kind;
-  s.known_input.components = {{.kind = K::kSine, .amplitude = 0.2,
+  s.known_input.components = {{.kind = K::kSine,
+                               .amplitude = 0.2,
                                .frequency_hz = 0.2 / (2 * std::numbers::pi),
                                .phase_rad = std::numbers::pi}};
   s.uncertainty.components = {
       {.kind = K::kSine, .amplitude = 0.15, .frequency_hz = 1 / (2 * std::numbers::pi)},
-      {.kind = K::kSine, .amplitude = 0.1, .frequency_hz = 0.5 / (2 * std::numbers::pi),
+      {.kind = K::kSine,
+       .amplitude = 0.1,
+       .frequency_hz = 0.5 / (2 * std::numbers::pi),
        .phase_rad = 0.5 * std::numbers::pi}};
-  s.position_sensor = {.rate_hz = 1 / kStep, .noise = {NoiseKind::kGaussian, kNoisePosition}, .dropout = {}};
-  s.velocity_sensor = {.rate_hz = 1 / kStep, .noise = {NoiseKind::kGaussian, kNoiseVelocity}, .dropout = {}};
+  s.position_sensor = {
+      .rate_hz = 1 / kStep, .noise = {NoiseKind::kGaussian, kNoisePosition}, .dropout = {}};
+  s.velocity_sensor = {
+      .rate_hz = 1 / kStep, .noise = {NoiseKind::kGaussian, kNoiseVelocity}, .dropout = {}};
   EstimatorSet set;
   for (auto& ch : set.channels) ch = {kCorrector, kObserver};
   set.discretisation = static_cast<Discretisation>(state.range(0));

@@ -1,5 +1,7 @@
 // The `decotune` command line: pinned JSON fields, exit codes 0/1/2, messages that name the
 // file and field, and outputs that are complete or absent.
+#include "cli.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cstdlib>
@@ -9,8 +11,6 @@
 #include <sstream>
 #include <string>
 #include <vector>
-
-#include "cli.hpp"
 
 namespace decotune::cli {
 namespace {
@@ -34,9 +34,10 @@ CliRun run_cli(std::vector<std::string> args) {
 class TempDir {
  public:
   TempDir() {
-    path_ = fs::temp_directory_path() /
-            ("decotune-cli-test-" + std::to_string(::testing::UnitTest::GetInstance()->random_seed()) +
-             "-" + ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    path_ =
+        fs::temp_directory_path() /
+        ("decotune-cli-test-" + std::to_string(::testing::UnitTest::GetInstance()->random_seed()) +
+         "-" + ::testing::UnitTest::GetInstance()->current_test_info()->name());
     fs::remove_all(path_);
     fs::create_directories(path_);
   }
@@ -90,12 +91,12 @@ TEST(Cli, SimulateJsonIsOneDocumentWithThePinnedFields) {
 }
 
 TEST(Cli, SimulateIsDeterministicForASeed) {
-  const auto a = run_cli({"simulate", "--scenario", "gps-large-error", "--seed", "7",
-                          "--duration", "20", "--json"});
-  const auto b = run_cli({"simulate", "--scenario", "gps-large-error", "--seed", "7",
-                          "--duration", "20", "--json"});
-  const auto c = run_cli({"simulate", "--scenario", "gps-large-error", "--seed", "8",
-                          "--duration", "20", "--json"});
+  const auto a = run_cli(
+      {"simulate", "--scenario", "gps-large-error", "--seed", "7", "--duration", "20", "--json"});
+  const auto b = run_cli(
+      {"simulate", "--scenario", "gps-large-error", "--seed", "7", "--duration", "20", "--json"});
+  const auto c = run_cli(
+      {"simulate", "--scenario", "gps-large-error", "--seed", "8", "--duration", "20", "--json"});
   ASSERT_EQ(a.code, kExitOk) << a.err;
   EXPECT_EQ(a.out, b.out);
   EXPECT_NE(a.out, c.out);
@@ -104,8 +105,8 @@ TEST(Cli, SimulateIsDeterministicForASeed) {
 TEST(Cli, SimulateOutWritesTraceWithUnitsAndMetrics) {
   TempDir dir;
   const fs::path out = dir.path() / "run";
-  const CliRun r = run_cli({"simulate", "--scenario", "step", "--duration", "2", "--decimation", "10",
-                         "--out", out.string()});
+  const CliRun r = run_cli({"simulate", "--scenario", "step", "--duration", "2", "--decimation",
+                            "10", "--out", out.string()});
   ASSERT_EQ(r.code, kExitOk) << r.err;
   EXPECT_EQ(files_in(out), (std::vector<std::string>{"metrics.json", "trace.csv"}));
   std::ifstream csv(out / "trace.csv");
@@ -124,7 +125,7 @@ TEST(Cli, SimulateOutWritesTraceWithUnitsAndMetrics) {
 TEST(Cli, AttitudeChannelTraceIsInRadians) {
   TempDir dir;
   const CliRun r = run_cli({"simulate", "--scenario", "step", "--duration", "0.1", "--channel",
-                         "theta", "--out", dir.path().string()});
+                            "theta", "--out", dir.path().string()});
   ASSERT_EQ(r.code, kExitOk) << r.err;
   std::ifstream csv(dir.path() / "trace.csv");
   std::string header;
@@ -146,7 +147,8 @@ TEST(Cli, BadPresetFieldIsBadInputWithFileLineFieldAndSuggestion) {
                                "estimators:\n"
                                "  corrector: {k11: 1, k2: 30, alpha_c: 0.1, eps_c: 0.8}\n"
                                "  observer: {k3: 20, k4: 4, alpha_o: 0.6, eps_o: 0.9}\n");
-  const CliRun r = run_cli({"simulate", "--preset", p.string(), "--out", (dir.path() / "o").string()});
+  const CliRun r =
+      run_cli({"simulate", "--preset", p.string(), "--out", (dir.path() / "o").string()});
   EXPECT_EQ(r.code, kExitBadInput);
   EXPECT_NE(r.err.find(p.string() + ":3:"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("k11"), std::string::npos) << r.err;

@@ -1,5 +1,7 @@
 // Properties of the discrete estimators of eqs. (13) and (14): the signed power, finite-time
 // convergence, the convergence order of each discretisation, and chatter near zero error.
+#include "decotune/engine/estimators.hpp"
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -7,7 +9,6 @@
 #include <limits>
 #include <vector>
 
-#include "decotune/engine/estimators.hpp"
 #include "decotune/engine/sig.hpp"
 
 namespace decotune {
@@ -80,7 +81,8 @@ TEST(Observer, DerivativeIsEquation14) {
   const ObserverState s{0.7, -0.2};
   const double y2 = 0.1, h = 0.35;
   const double e = s.x3 - y2;
-  const double x3dot = (p.eps_o * s.x4 - p.k4 * sig(e, (p.alpha_o + 1) / 2) + p.eps_o * h) / p.eps_o;
+  const double x3dot =
+      (p.eps_o * s.x4 - p.k4 * sig(e, (p.alpha_o + 1) / 2) + p.eps_o * h) / p.eps_o;
   const double x4dot = -p.k3 * sig(e, p.alpha_o) / (p.eps_o * p.eps_o);
   const ObserverState d = o.derivative(s, y2, h);
   EXPECT_NEAR(d.x3, x3dot, 1e-13 * std::fabs(x3dot));
@@ -117,8 +119,8 @@ TEST(Corrector, ConvergesInFiniteTimeWithoutNoise) {
     CorrectorState s{0.0, 0.0};
     const double y1 = 1.0, y2 = 0.0, ts = 1e-3;
     return crossing_times([&] { c.step_semi_implicit(s, y1, y2, ts); },
-                          [&] { return std::max(std::fabs(s.x1 - y1), std::fabs(s.x2 - y2)); },
-                          ts, 200.0, 1e-4, 1e-12);
+                          [&] { return std::max(std::fabs(s.x1 - y1), std::fabs(s.x2 - y2)); }, ts,
+                          200.0, 1e-4, 1e-12);
   };
   const CrossingTimes fractional = run(0.5);
   const CrossingTimes linear = run(1.0);
@@ -318,7 +320,8 @@ TEST(Corrector, PositionErrorFollowsTheSlowManifold) {
     const double x1_before = s.x1;
     for (int k = 0; k < 1000; ++k) c.step_rk4(s, y1, 0.0, ts);
     const double rate = (s.x1 - x1_before) / (1000 * ts);
-    const double predicted = std::pow(c.c1() / c.c2() * std::pow(std::fabs(e1), c.rho()), 1.0 / alpha);
+    const double predicted =
+        std::pow(c.c1() / c.c2() * std::pow(std::fabs(e1), c.rho()), 1.0 / alpha);
     EXPECT_NEAR(rate, predicted, 0.02 * predicted) << "alpha_c = " << alpha;
   }
 }

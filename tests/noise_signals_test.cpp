@@ -62,8 +62,10 @@ INSTANTIATE_TEST_SUITE_P(
                       NoiseCase{{.kind = NoiseKind::kStudentT, .scale = 0.5, .dof = 10.0}, 4.0},
                       // mixture: 5% outliers of 10x the std; kurtosis
                       // 3 (0.95 + 0.05 * 10^4) / (0.95 + 0.05 * 10^2)^2
-                      NoiseCase{{.kind = NoiseKind::kOutlierMixture, .std = 0.1,
-                                 .outlier_probability = 0.05, .outlier_std = 1.0},
+                      NoiseCase{{.kind = NoiseKind::kOutlierMixture,
+                                 .std = 0.1,
+                                 .outlier_probability = 0.05,
+                                 .outlier_std = 1.0},
                                 3 * (0.95 + 0.05 * 1e4) / ((0.95 + 5) * (0.95 + 5))}),
     [](const ::testing::TestParamInfo<NoiseCase>& param_info) {
       std::string name(to_string(param_info.param.model.kind));
@@ -93,10 +95,11 @@ TEST(Random, StreamsAreIndependentOfEachOtherAndReproducible) {
 
 TEST(Signals, DeterministicComponentsEvaluateExactly) {
   using K = SignalComponent::Kind;
-  const SignalSpec spec{{{.kind = K::kConstant, .value = 0.5},
-                         {.kind = K::kSine, .amplitude = 2.0, .frequency_hz = 0.25, .phase_rad = 0.1},
-                         {.kind = K::kStep, .value = -1.0, .time_s = 3.0},
-                         {.kind = K::kRamp, .start_s = 1.0, .end_s = 2.0, .slope = 4.0}}};
+  const SignalSpec spec{
+      {{.kind = K::kConstant, .value = 0.5},
+       {.kind = K::kSine, .amplitude = 2.0, .frequency_hz = 0.25, .phase_rad = 0.1},
+       {.kind = K::kStep, .value = -1.0, .time_s = 3.0},
+       {.kind = K::kRamp, .start_s = 1.0, .end_s = 2.0, .slope = 4.0}}};
   const Signal s(spec, Rng(0));
   for (double t : {0.0, 0.5, 1.5, 2.5, 3.0, 10.0}) {
     const double ramp = t <= 1.0 ? 0.0 : 4.0 * (std::min(t, 2.0) - 1.0);
@@ -109,8 +112,8 @@ TEST(Signals, DeterministicComponentsEvaluateExactly) {
 // Band-limited random: its RMS over a long window is the spec's, and its derivative never
 // exceeds derivative_bound() (Assumption 3.1's L_sigma).
 TEST(Signals, RandomComponentHasItsRmsAndABoundedDerivative) {
-  const SignalSpec spec{{{.kind = SignalComponent::Kind::kRandom, .rms = 0.3,
-                          .bandwidth_hz = 0.5, .count = 32}}};
+  const SignalSpec spec{
+      {{.kind = SignalComponent::Kind::kRandom, .rms = 0.3, .bandwidth_hz = 0.5, .count = 32}}};
   const Signal s(spec, Rng(21));
   double sum_sq = 0, max_slope = 0;
   const double dt = 0.04;
@@ -129,8 +132,9 @@ TEST(Signals, RandomComponentHasItsRmsAndABoundedDerivative) {
 
 TEST(MeasurementError, IsClampedToItsBound) {
   using K = ErrorComponent::Kind;
-  const MeasurementErrorSpec spec{5.0, {{.kind = K::kDrift, .rate_per_s = 1.0},
-                                        {.kind = K::kGaussMarkov, .std = 3.0, .tau_s = 10.0}}};
+  const MeasurementErrorSpec spec{5.0,
+                                  {{.kind = K::kDrift, .rate_per_s = 1.0},
+                                   {.kind = K::kGaussMarkov, .std = 3.0, .tau_s = 10.0}}};
   MeasurementError d(spec, Rng(3));
   for (double t = 0; t < 100; t += 0.2) {
     const double v = d(t);
@@ -170,8 +174,8 @@ TEST(MeasurementError, JumpsAreBoundedPiecewiseConstantLevels) {
 }
 
 TEST(Sensor, AddsBiasAndHoldsReadingsInOutages) {
-  const SensorSpec spec{.rate_hz = 10.0, .bias = 0.25,
-                        .dropout = {.probability = 0.3, .mean_duration_s = 0.5}};
+  const SensorSpec spec{
+      .rate_hz = 10.0, .bias = 0.25, .dropout = {.probability = 0.3, .mean_duration_s = 0.5}};
   SampledSensor s(spec, Rng(1), Rng(2));
   EXPECT_EQ(s.sample(0.0, 1.0), 1.25) << "the first sample is always valid";
   int dropped = 0;

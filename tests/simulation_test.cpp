@@ -107,7 +107,8 @@ TEST(Simulation, SameSeedIsBitIdenticalAndSeedsDiffer) {
     o.trace = [&](const TraceSample& t) {
       for (double v : {t.y1, t.y2, t.xh1, t.xh2, t.xh3, t.xh4, t.sigma, t.d}) trace.push_back(v);
     };
-    const SimulationResult r = simulate(s, paper_estimators(Discretisation::kSemiImplicit, 0.01), o);
+    const SimulationResult r =
+        simulate(s, paper_estimators(Discretisation::kSemiImplicit, 0.01), o);
     trace.push_back(r.metrics.position_error.rms());
     return trace;
   };
@@ -175,7 +176,8 @@ TEST(Simulation, PlantIntegratorIsExactWhenPositionIsCubic) {
   s.plant_step_s = 0.1;
   s.x1_initial_m = 1.0;
   s.x2_initial_m_per_s = -0.5;
-  s.uncertainty.components = {{.kind = SK::kRamp, .slope = 0.6}, {.kind = SK::kConstant, .value = 0.2}};
+  s.uncertainty.components = {{.kind = SK::kRamp, .slope = 0.6},
+                              {.kind = SK::kConstant, .value = 0.2}};
   s.position_sensor = {.rate_hz = 10.0};
   s.velocity_sensor = {.rate_hz = 10.0};
   std::vector<TraceSample> rows;

@@ -176,13 +176,12 @@ int run_simulate(const SimulateArgs& args, std::ostream& out, std::ostream& err)
         std::snprintf(buffer, sizeof buffer, "  %-34s %12.6g s (band %g %s)\n", name, *t, tol,
                       unit.c_str());
       } else {
-        std::snprintf(buffer, sizeof buffer, "  %-34s %12s   (band %g %s)\n", name,
-                      "not settled", tol, unit.c_str());
+        std::snprintf(buffer, sizeof buffer, "  %-34s %12s   (band %g %s)\n", name, "not settled",
+                      tol, unit.c_str());
       }
       out << buffer;
     };
-    settle("position settling time", m.position_settling_time_s, scenario.position_tolerance_m,
-           p);
+    settle("position settling time", m.position_settling_time_s, scenario.position_tolerance_m, p);
     settle("uncertainty settling time", m.uncertainty_settling_time_s,
            scenario.uncertainty_tolerance, p + "/s^2");
     if (!args.out_dir.empty()) {
@@ -215,12 +214,13 @@ int run(int argc, const char* const* argv, std::ostream& out, std::ostream& err)
                            "default: the preset's scenario");
   simulate_cmd->add_option("--seed", sim.seed, "Seed of every random process of the run")
       ->capture_default_str();
-  simulate_cmd->add_option("--duration", sim.duration_s, "Simulated time (s); default: the scenario's");
+  simulate_cmd->add_option("--duration", sim.duration_s,
+                           "Simulated time (s); default: the scenario's");
   simulate_cmd->add_option("--out", sim.out_dir,
                            "Folder for trace.csv (one row per estimator sample, units in the "
                            "header) and metrics.json");
-  simulate_cmd->add_option("--decimation", sim.decimation,
-                           "Write every n-th estimator sample to the trace")
+  simulate_cmd
+      ->add_option("--decimation", sim.decimation, "Write every n-th estimator sample to the trace")
       ->capture_default_str();
   simulate_cmd->add_option("--discretisation", sim.discretisation,
                            "Override: forward-euler, rk4 or semi-implicit");

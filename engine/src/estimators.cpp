@@ -11,16 +11,19 @@ namespace decotune {
 
 std::string_view to_string(Discretisation d) noexcept {
   switch (d) {
-    case Discretisation::kForwardEuler: return "forward-euler";
-    case Discretisation::kRk4: return "rk4";
-    case Discretisation::kSemiImplicit: return "semi-implicit";
+    case Discretisation::kForwardEuler:
+      return "forward-euler";
+    case Discretisation::kRk4:
+      return "rk4";
+    case Discretisation::kSemiImplicit:
+      return "semi-implicit";
   }
   return "forward-euler";
 }
 
 std::optional<Discretisation> parse_discretisation(std::string_view name) noexcept {
-  for (auto d : {Discretisation::kForwardEuler, Discretisation::kRk4,
-                 Discretisation::kSemiImplicit}) {
+  for (auto d :
+       {Discretisation::kForwardEuler, Discretisation::kRk4, Discretisation::kSemiImplicit}) {
     if (name == to_string(d)) return d;
   }
   return std::nullopt;
@@ -35,8 +38,8 @@ bool fail(std::string* why, std::string text) {
 
 // Shared range checks of both parameter structs.
 bool check_estimator_params(std::string* why, const char* k_a_name, double k_a,
-                            const char* k_b_name, double k_b, const char* alpha_name,
-                            double alpha, const char* eps_name, double eps) {
+                            const char* k_b_name, double k_b, const char* alpha_name, double alpha,
+                            const char* eps_name, double eps) {
   const std::pair<const char*, double> all[] = {
       {k_a_name, k_a}, {k_b_name, k_b}, {alpha_name, alpha}, {eps_name, eps}};
   for (const auto& [name, value] : all) {
@@ -64,11 +67,17 @@ double solve_monotone(double lo, double hi, double x, F&& f) noexcept {
     double slope = 0.0;
     const double fx = f(x, &slope);
     if (fx == 0.0) return x;
-    if (fx < 0.0) lo = x; else hi = x;
+    if (fx < 0.0)
+      lo = x;
+    else
+      hi = x;
     if (hi - lo <= tol) break;
     double next = x - fx / slope;
     if (!(next > lo && next < hi) || next == x) next = 0.5 * (lo + hi);
-    if (std::fabs(next - x) <= tol) { x = next; break; }
+    if (std::fabs(next - x) <= tol) {
+      x = next;
+      break;
+    }
     x = next;
   }
   return x;
@@ -114,8 +123,7 @@ void SignalCorrector::step_forward_euler(CorrectorState& s, double y1, double y2
   s.x2 += ts * d.x2;
 }
 
-void SignalCorrector::step_rk4(CorrectorState& s, double y1, double y2,
-                               double ts) const noexcept {
+void SignalCorrector::step_rk4(CorrectorState& s, double y1, double y2, double ts) const noexcept {
   const CorrectorState k1 = derivative(s, y1, y2);
   const CorrectorState k2 = derivative({s.x1 + 0.5 * ts * k1.x1, s.x2 + 0.5 * ts * k1.x2}, y1, y2);
   const CorrectorState k3 = derivative({s.x1 + 0.5 * ts * k2.x1, s.x2 + 0.5 * ts * k2.x2}, y1, y2);
@@ -193,9 +201,15 @@ void SignalCorrector::step_semi_implicit(CorrectorState& s, double y1, double y2
 void SignalCorrector::step(CorrectorState& s, double y1, double y2, double ts,
                            Discretisation d) const noexcept {
   switch (d) {
-    case Discretisation::kForwardEuler: step_forward_euler(s, y1, y2, ts); return;
-    case Discretisation::kRk4: step_rk4(s, y1, y2, ts); return;
-    case Discretisation::kSemiImplicit: step_semi_implicit(s, y1, y2, ts); return;
+    case Discretisation::kForwardEuler:
+      step_forward_euler(s, y1, y2, ts);
+      return;
+    case Discretisation::kRk4:
+      step_rk4(s, y1, y2, ts);
+      return;
+    case Discretisation::kSemiImplicit:
+      step_semi_implicit(s, y1, y2, ts);
+      return;
   }
 }
 
@@ -214,7 +228,7 @@ ObserverState UncertaintyObserver::derivative(const ObserverState& s, double y2,
   const double e = s.x3 - y2;
   const double abs_e = std::fabs(e);
   const double pa = abs_pow(abs_e, params_.alpha_o);  // |e|^alpha_o
-  const double pp = std::sqrt(abs_e * pa);             // |e|^((alpha_o + 1)/2)
+  const double pp = std::sqrt(abs_e * pa);            // |e|^((alpha_o + 1)/2)
   return {s.x4 - d4_ * std::copysign(pp, e) + h, -d3_ * (e == 0.0 ? 0.0 : std::copysign(pa, e))};
 }
 
@@ -263,9 +277,15 @@ void UncertaintyObserver::step_semi_implicit(ObserverState& s, double y2, double
 void UncertaintyObserver::step(ObserverState& s, double y2, double h, double ts,
                                Discretisation d) const noexcept {
   switch (d) {
-    case Discretisation::kForwardEuler: step_forward_euler(s, y2, h, ts); return;
-    case Discretisation::kRk4: step_rk4(s, y2, h, ts); return;
-    case Discretisation::kSemiImplicit: step_semi_implicit(s, y2, h, ts); return;
+    case Discretisation::kForwardEuler:
+      step_forward_euler(s, y2, h, ts);
+      return;
+    case Discretisation::kRk4:
+      step_rk4(s, y2, h, ts);
+      return;
+    case Discretisation::kSemiImplicit:
+      step_semi_implicit(s, y2, h, ts);
+      return;
   }
 }
 

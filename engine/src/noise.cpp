@@ -7,10 +7,12 @@ namespace decotune {
 
 double NoiseModel::standard_deviation() const noexcept {
   switch (kind) {
-    case NoiseKind::kNone: return 0.0;
+    case NoiseKind::kNone:
+      return 0.0;
     case NoiseKind::kGaussian:
     case NoiseKind::kLaplace:
-    case NoiseKind::kUniform: return std;
+    case NoiseKind::kUniform:
+      return std;
     case NoiseKind::kStudentT:
       return dof > 2.0 ? scale * std::sqrt(dof / (dof - 2.0))
                        : std::numeric_limits<double>::infinity();
@@ -23,8 +25,10 @@ double NoiseModel::standard_deviation() const noexcept {
 
 double sample(const NoiseModel& m, Rng& rng) noexcept {
   switch (m.kind) {
-    case NoiseKind::kNone: return 0.0;
-    case NoiseKind::kGaussian: return m.std * rng.normal();
+    case NoiseKind::kNone:
+      return 0.0;
+    case NoiseKind::kGaussian:
+      return m.std * rng.normal();
     case NoiseKind::kLaplace: {
       // An exponential magnitude with scale b = std / sqrt(2) and a random sign.
       const double magnitude = -(m.std / std::numbers::sqrt2) * std::log(rng.uniform_open0());

@@ -14,10 +14,18 @@ Signal::Signal(const SignalSpec& spec, Rng rng) {
   using K = SignalComponent::Kind;
   for (const auto& c : spec.components) {
     switch (c.kind) {
-      case K::kConstant: constant_ += c.value; break;
-      case K::kSine: sines_.push_back({c.amplitude, kTwoPi * c.frequency_hz, c.phase_rad}); break;
-      case K::kStep: steps_.push_back(c); break;
-      case K::kRamp: ramps_.push_back(c); break;
+      case K::kConstant:
+        constant_ += c.value;
+        break;
+      case K::kSine:
+        sines_.push_back({c.amplitude, kTwoPi * c.frequency_hz, c.phase_rad});
+        break;
+      case K::kStep:
+        steps_.push_back(c);
+        break;
+      case K::kRamp:
+        ramps_.push_back(c);
+        break;
       case K::kRandom: {
         // Each sine carries rms^2 / count of the power: amplitude rms sqrt(2 / count).
         const int n = std::max(c.count, 1);
@@ -88,12 +96,21 @@ double MeasurementError::operator()(double t) noexcept {
   }
   for (const auto& c : spec_.components) {
     switch (c.kind) {
-      case K::kConstant: v += c.value; break;
-      case K::kStep: if (t >= c.time_s) v += c.value; break;
-      case K::kSine: v += c.amplitude * std::sin(kTwoPi * c.frequency_hz * t + c.phase_rad); break;
-      case K::kDrift: v += c.rate_per_s * t; break;
+      case K::kConstant:
+        v += c.value;
+        break;
+      case K::kStep:
+        if (t >= c.time_s) v += c.value;
+        break;
+      case K::kSine:
+        v += c.amplitude * std::sin(kTwoPi * c.frequency_hz * t + c.phase_rad);
+        break;
+      case K::kDrift:
+        v += c.rate_per_s * t;
+        break;
       case K::kJumps:
-      case K::kGaussMarkov: break;
+      case K::kGaussMarkov:
+        break;
     }
   }
   return std::clamp(v, -spec_.bound_m, spec_.bound_m);

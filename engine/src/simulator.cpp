@@ -60,7 +60,8 @@ inline void rk4_plant_step(PlantState& x, double u0, double u_mid, double u1, do
 
 bool is_valid(const DoubleIntegratorScenario& s, std::string* why) {
   if (!positive_finite(s.duration_s)) return fail(why, "duration_s must be a finite number > 0");
-  if (!positive_finite(s.plant_step_s)) return fail(why, "plant_step_s must be a finite number > 0");
+  if (!positive_finite(s.plant_step_s))
+    return fail(why, "plant_step_s must be a finite number > 0");
   if (!std::isfinite(s.settle_after_s) || s.settle_after_s < 0.0) {
     return fail(why, "settle_after_s must be a finite number >= 0");
   }
@@ -101,7 +102,8 @@ SimulationResult simulate(const DoubleIntegratorScenario& scenario, const Estima
     throw std::invalid_argument("estimators: sample_period_s must be a finite number > 0");
   }
   const double duration = options.duration_s.value_or(scenario.duration_s);
-  if (!positive_finite(duration)) throw std::invalid_argument("duration_s must be a finite number > 0");
+  if (!positive_finite(duration))
+    throw std::invalid_argument("duration_s must be a finite number > 0");
   if (options.trace_decimation < 1) throw std::invalid_argument("trace decimation must be >= 1");
 
   const ChannelEstimators& params = set[scenario.channel];
@@ -202,8 +204,8 @@ SimulationResult simulate(const DoubleIntegratorScenario& scenario, const Estima
         std::ostringstream msg;
         msg.precision(6);
         msg << "diverged at t = " << t << " s (estimator step " << k << "): xh1 = " << c.x1
-            << ", xh2 = " << c.x2 << ", xh3 = " << o.x3 << ", xh4 = " << o.x4
-            << ", x1 = " << x.x1 << ", x2 = " << x.x2;
+            << ", xh2 = " << c.x2 << ", xh3 = " << o.x3 << ", xh4 = " << o.x4 << ", x1 = " << x.x1
+            << ", x2 = " << x.x2;
         result.status = SimulationStatus::kDiverged;
         result.message = msg.str();
         result.end_time_s = t;

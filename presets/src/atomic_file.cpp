@@ -1,13 +1,13 @@
 #include "decotune/presets/atomic_file.hpp"
 
+#include <unistd.h>
+
 #include <cerrno>
 #include <cstdint>
 #include <random>
 #include <stdexcept>
 #include <string>
 #include <system_error>
-
-#include <unistd.h>
 
 namespace decotune::presets {
 
@@ -78,7 +78,8 @@ void AtomicFile::discard() noexcept {
 }
 
 void AtomicFile::commit() {
-  if (file_ == nullptr) throw_write_error(path_, std::make_error_code(std::errc::bad_file_descriptor));
+  if (file_ == nullptr)
+    throw_write_error(path_, std::make_error_code(std::errc::bad_file_descriptor));
   auto fail = [&](const std::error_code& why) {
     discard();
     throw_write_error(path_, why);

@@ -3,8 +3,8 @@
 
 namespace decotune::analysis {
 
-/// Omega(a) = (2/pi) * integral_0^pi |sin t|^(a+1) dt = (2/sqrt(pi)) Gamma(a/2 + 1) / Gamma(a/2 + 3/2),
-/// for a >= 0. Omega(0) = 4/pi, Omega(1) = 1.
+/// Omega(a) = (2/pi) * integral_0^pi |sin t|^(a+1) dt = (2/sqrt(pi)) Gamma(a/2 + 1) / Gamma(a/2 +
+/// 3/2), for a >= 0. Omega(0) = 4/pi, Omega(1) = 1.
 double omega(double a);
 
 /// Describing function of sig(x, a) for the input A sin(wt), A > 0: N_a(A) = Omega(a) A^(a-1).

@@ -5,9 +5,9 @@
 // A model (SignalCorrector, UncertaintyObserver) is an immutable description built from its
 // parameters; the estimates live apart in a state struct, so one model can run in many threads.
 
+#include <optional>
 #include <string>
 #include <string_view>
-#include <optional>
 
 namespace decotune {
 
@@ -36,9 +36,9 @@ std::optional<Discretisation> parse_discretisation(std::string_view name) noexce
 /// consistent for a channel whose position is in m (or rad) and time in s; eps_c is the
 /// dimensionless time-scale parameter.
 struct CorrectorParams {
-  double k1{1.0};       ///< position-error gain (> 0 for the paper's stability rule)
-  double k2{30.0};      ///< velocity-error gain (> 0)
-  double alpha_c{0.1};  ///< fractional exponent, paper range (0, 1)
+  double k1{1.0};           ///< position-error gain (> 0 for the paper's stability rule)
+  double k2{30.0};          ///< velocity-error gain (> 0)
+  double alpha_c{0.1};      ///< fractional exponent, paper range (0, 1)
   double eps_c{1.0 / 1.2};  ///< time-scale parameter, paper range (0, 1)
 
   /// rho = alpha_c / (2 - alpha_c), the exponent of the position term.
@@ -55,9 +55,9 @@ struct CorrectorParams {
 
 /// Parameters of the uncertainty observer, eq. (14).
 struct ObserverParams {
-  double k3{20.0};      ///< uncertainty-estimate gain (> 0)
-  double k4{4.0};       ///< velocity-error gain (> 0)
-  double alpha_o{0.6};  ///< fractional exponent, paper range (0, 1)
+  double k3{20.0};          ///< uncertainty-estimate gain (> 0)
+  double k4{4.0};           ///< velocity-error gain (> 0)
+  double alpha_o{0.6};      ///< fractional exponent, paper range (0, 1)
   double eps_o{1.0 / 1.1};  ///< time-scale parameter, paper range (0, 1)
 
   /// Same contract as CorrectorParams::is_valid().

@@ -1,10 +1,10 @@
 #pragma once
 // Streaming error statistics: a long run needs no memory for them.
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <optional>
-#include <algorithm>
 
 namespace decotune {
 
@@ -50,11 +50,11 @@ class SettlingTracker {
 /// The figures of a run, over the estimator samples with t >= the scenario's settle_after_s
 /// (settling times over the whole run).
 struct Metrics {
-  ErrorStats position_error;          ///< xh1 - x1 (m)
-  ErrorStats velocity_error;          ///< xh2 - x2 (m/s)
-  ErrorStats observer_velocity_error; ///< xh3 - x2 (m/s)
-  ErrorStats uncertainty_error;       ///< xh4 - sigma (m/s^2)
-  ErrorStats measurement_error;       ///< y1 - x1, the raw position measurement error (m)
+  ErrorStats position_error;              ///< xh1 - x1 (m)
+  ErrorStats velocity_error;              ///< xh2 - x2 (m/s)
+  ErrorStats observer_velocity_error;     ///< xh3 - x2 (m/s)
+  ErrorStats uncertainty_error;           ///< xh4 - sigma (m/s^2)
+  ErrorStats measurement_error;           ///< y1 - x1, the raw position measurement error (m)
   ErrorStats velocity_measurement_error;  ///< y2 - x2 (m/s)
   std::optional<double> position_settling_time_s;
   std::optional<double> uncertainty_settling_time_s;

@@ -3,20 +3,21 @@
 // noise; each model is zero-mean and parameterised by the quantity an engineer reads off a
 // datasheet or a log.
 
-#include <string_view>
 #include <optional>
+#include <string_view>
 
 #include "decotune/engine/random.hpp"
 
 namespace decotune {
 
 enum class NoiseKind {
-  kNone,           ///< no noise
-  kGaussian,       ///< N(0, std^2)
-  kLaplace,        ///< Laplace with standard deviation std (scale b = std / sqrt(2))
-  kStudentT,       ///< scale * T_dof; standard deviation scale sqrt(dof / (dof - 2)) for dof > 2
-  kUniform,        ///< uniform on [-sqrt(3) std, sqrt(3) std]
-  kOutlierMixture, ///< N(0, std^2) with probability 1 - outlier_probability, else N(0, outlier_std^2)
+  kNone,            ///< no noise
+  kGaussian,        ///< N(0, std^2)
+  kLaplace,         ///< Laplace with standard deviation std (scale b = std / sqrt(2))
+  kStudentT,        ///< scale * T_dof; standard deviation scale sqrt(dof / (dof - 2)) for dof > 2
+  kUniform,         ///< uniform on [-sqrt(3) std, sqrt(3) std]
+  kOutlierMixture,  ///< N(0, std^2) with probability 1 - outlier_probability, else N(0,
+                    ///< outlier_std^2)
 };
 
 /// Names used in presets: "none", "gaussian", "laplace", "student-t", "uniform", "outlier-mixture".

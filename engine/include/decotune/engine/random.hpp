@@ -36,7 +36,8 @@ class Rng {
  public:
   /// The generator of stream `stream` of the run seeded with `seed`.
   Rng(std::uint64_t seed, Stream stream) noexcept
-      : Rng(splitmix64(seed) ^ splitmix64(static_cast<std::uint64_t>(stream) * 0x2545f4914f6cdd1dULL)) {}
+      : Rng(splitmix64(seed) ^
+            splitmix64(static_cast<std::uint64_t>(stream) * 0x2545f4914f6cdd1dULL)) {}
 
   explicit Rng(std::uint64_t seed) noexcept {
     std::uint64_t x = seed;

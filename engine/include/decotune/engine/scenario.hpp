@@ -23,20 +23,20 @@ std::optional<EstimatorStart> parse_estimator_start(std::string_view name) noexc
 struct DoubleIntegratorScenario {
   std::string name;
   std::string description;
-  Channel channel{Channel::kX};  ///< whose estimator parameters run on this plant
-  double duration_s{60.0};       ///< (s), > 0
-  double plant_step_s{1e-3};     ///< RK4 step of the plant (s), > 0
-  double settle_after_s{10.0};   ///< metrics cover t >= settle_after_s (s)
-  double position_tolerance_m{0.1};  ///< band of |xh1 - x1| for the settling time (m)
+  Channel channel{Channel::kX};       ///< whose estimator parameters run on this plant
+  double duration_s{60.0};            ///< (s), > 0
+  double plant_step_s{1e-3};          ///< RK4 step of the plant (s), > 0
+  double settle_after_s{10.0};        ///< metrics cover t >= settle_after_s (s)
+  double position_tolerance_m{0.1};   ///< band of |xh1 - x1| for the settling time (m)
   double uncertainty_tolerance{0.1};  ///< band of |xh4 - sigma| for its settling time (m/s^2)
   double x1_initial_m{0.0};
   double x2_initial_m_per_s{0.0};
   EstimatorStart estimator_start{EstimatorStart::kZero};
-  SignalSpec known_input;     ///< h(t) (m/s^2)
-  SignalSpec uncertainty;     ///< sigma(t) (m/s^2)
+  SignalSpec known_input;                  ///< h(t) (m/s^2)
+  SignalSpec uncertainty;                  ///< sigma(t) (m/s^2)
   MeasurementErrorSpec measurement_error;  ///< d(t) (m)
-  SensorSpec position_sensor;  ///< gives y1 (m)
-  SensorSpec velocity_sensor;  ///< gives y2 (m/s)
+  SensorSpec position_sensor;              ///< gives y1 (m)
+  SensorSpec velocity_sensor;              ///< gives y2 (m/s)
 
   friend bool operator==(const DoubleIntegratorScenario&,
                          const DoubleIntegratorScenario&) = default;

@@ -61,7 +61,9 @@ class Signal {
   [[nodiscard]] double derivative_bound() const noexcept;
 
  private:
-  struct Sine { double amplitude, omega, phase; };
+  struct Sine {
+    double amplitude, omega, phase;
+  };
   std::vector<Sine> sines_;
   std::vector<SignalComponent> steps_;
   std::vector<SignalComponent> ramps_;
@@ -115,8 +117,12 @@ class MeasurementError {
   double operator()(double t) noexcept;
 
  private:
-  struct Jumps { double amplitude, rate_hz, level, next_jump_s; };
-  struct GaussMarkov { double std, tau_s, value; };
+  struct Jumps {
+    double amplitude, rate_hz, level, next_jump_s;
+  };
+  struct GaussMarkov {
+    double std, tau_s, value;
+  };
   MeasurementErrorSpec spec_;
   Rng rng_{0};
   std::vector<Jumps> jumps_;

@@ -16,14 +16,14 @@ namespace decotune {
 
 /// One row of a trace, taken at an estimator sample time before the estimators step.
 struct TraceSample {
-  double t;      ///< (s)
-  double x1;     ///< true position (m)
-  double x2;     ///< true velocity (m/s)
-  double sigma;  ///< true uncertainty (m/s^2)
-  double h;      ///< known input (m/s^2)
-  double d;      ///< large measurement error at the last position sample (m)
-  double y1;     ///< held position reading (m)
-  double y2;     ///< held velocity reading (m/s)
+  double t;         ///< (s)
+  double x1;        ///< true position (m)
+  double x2;        ///< true velocity (m/s)
+  double sigma;     ///< true uncertainty (m/s^2)
+  double h;         ///< known input (m/s^2)
+  double d;         ///< large measurement error at the last position sample (m)
+  double y1;        ///< held position reading (m)
+  double y2;        ///< held velocity reading (m/s)
   double xh1, xh2;  ///< corrector estimates (m, m/s)
   double xh3, xh4;  ///< observer estimates (m/s, m/s^2)
 };

@@ -20,7 +20,8 @@ inline std::vector<std::uint64_t> make_seeds(std::uint64_t base_seed, SeedRole r
   seeds.reserve(count > 0 ? static_cast<std::size_t>(count) : 0);
   for (int i = 0; i < count; ++i) {
     // (role, i) -> index is injective for i < 2^63, and splitmix64 is a bijection.
-    const std::uint64_t index = (static_cast<std::uint64_t>(i) << 1) | static_cast<std::uint64_t>(role);
+    const std::uint64_t index =
+        (static_cast<std::uint64_t>(i) << 1) | static_cast<std::uint64_t>(role);
     seeds.push_back(splitmix64(base_seed ^ splitmix64(index)));
   }
   return seeds;
