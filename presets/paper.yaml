@@ -42,6 +42,16 @@ control:
   ka1: 2.5   # attitude error gain (1/s^2)
   ka2: 4     # attitude rate error gain (1/s)
 
+# What `decotune check` holds the set to, beside the paper's rules of section 4.3. Not in the
+# paper: these are decotune's defaults, written out so they can be edited.
+tolerances:
+  corrector_amplitude: 1      # amplitude of xh1 - y1 the corrector is judged at (m)
+  observer_amplitude: 0.1     # amplitude of xh3 - y2 the observer is judged at (m/s)
+  sensing_error_max: 5        # largest sensing-error effect delta_c of eq. (62)
+  position_noise_max: 0.1     # largest RMS of position noise passed to xh1 (m)
+  uncertainty_noise_max: 0.1  # largest RMS of velocity noise passed to xh4 (m/s^2)
+  chatter_max: 0.01           # largest predicted chatter band of xh2 - y2 at Ts (m/s)
+
 # The scenario this preset runs by default: a built-in name (or a scenario file's path) in
 # `base`, then any scenario field to override, e.g. duration_s: 120.
 scenario:

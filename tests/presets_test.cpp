@@ -225,6 +225,20 @@ TEST(Presets, ScenarioBaseFileIsFoundBesideThePreset) {
 
 Preset reparse(const Preset& p) { return parse_preset(to_yaml(p), "written.yaml"); }
 
+TEST(Presets, TolerancesAreReadWrittenAndChecked) {
+  const Preset p = parse_preset(std::string(kMinimal) + "tolerances: {chatter_max: 0.05}\n", "t.yaml");
+  EXPECT_EQ(p.tolerances.chatter_max, 0.05);
+  EXPECT_EQ(p.tolerances.sensing_error_max, DesignTolerances{}.sensing_error_max);
+  EXPECT_EQ(parse_preset(to_yaml(p), "again.yaml"), p);
+  try {
+    (void)parse_preset(std::string(kMinimal) + "tolerances: {chatter_max: -1}\n", "t.yaml");
+    ADD_FAILURE() << "accepted";
+  } catch (const PresetError& e) {
+    EXPECT_EQ(e.field(), "tolerances.chatter_max") << e.what();
+  }
+  EXPECT_EQ(load_preset("paper").tolerances, DesignTolerances{});
+}
+
 TEST(Presets, PaperRoundTrips) {
   const Preset p = load_preset("paper");
   const std::string text = to_yaml(p);
@@ -366,7 +380,7 @@ std::vector<BadInput> bad_inputs() {
        "expected well-formed YAML, got a syntax error", 2},
       {"empty", "", "",
        "expected a map of preset fields (name, description, estimators, control, "
-       "scenario), got an empty document",
+       "tolerances, scenario), got an empty document",
        1},
       {"only_comments", "# nothing\n", "", "got an empty document", 1},
       {"binary_junk", std::string("\x00\xff\xfe\x01garbage\x7f", 12), "",

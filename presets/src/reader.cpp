@@ -137,6 +137,15 @@ ControlGains read_control(const Value& value) {
   return g;
 }
 
+DesignTolerances read_tolerances(const Value& value) {
+  const Map m(value, "design tolerances", kToleranceKeys);
+  DesignTolerances t;
+  for (std::size_t i = 0; i < kToleranceKeys.size(); ++i) {
+    if (auto v = m.find(kToleranceKeys[i])) t.*kToleranceMembers[i] = number(*v, Range::kPositive);
+  }
+  return t;
+}
+
 // ---------------------------------------------------------------------------------------------
 // Scenarios
 
@@ -344,6 +353,7 @@ Preset read_preset(const std::string& source, std::string_view yaml) {
     check_engine(estimators, at + ".observer", p.estimators[c].observer);
   }
   if (auto v = top.find("control")) p.control = read_control(*v);
+  if (auto v = top.find("tolerances")) p.tolerances = read_tolerances(*v);
 
   const std::optional<Value> block = top.find("scenario");
   std::string base(kDefaultScenario);

@@ -19,12 +19,20 @@ namespace decotune::presets::detail {
 inline constexpr std::string_view kDefaultScenario = "gps-large-error";
 inline constexpr std::string_view kPlantDoubleIntegrator = "double-integrator";
 
-inline constexpr std::array<std::string_view, 5> kPresetKeys{"name", "description", "estimators",
-                                                             "control", "scenario"};
+inline constexpr std::array<std::string_view, 6> kPresetKeys{
+    "name", "description", "estimators", "control", "tolerances", "scenario"};
 inline constexpr std::array<std::string_view, 5> kEstimatorKeys{
     "sample_period_s", "discretisation", "corrector", "observer", "channels"};
 inline constexpr std::array<std::string_view, 2> kChannelOverrideKeys{"corrector", "observer"};
 inline constexpr std::array<std::string_view, 4> kControlKeys{"kp1", "kp2", "ka1", "ka2"};
+/// The keys of `tolerances` and the DesignTolerances members they fill, in the same order.
+inline constexpr std::array<std::string_view, 6> kToleranceKeys{
+    "corrector_amplitude", "observer_amplitude",    "sensing_error_max",
+    "position_noise_max",  "uncertainty_noise_max", "chatter_max"};
+inline constexpr std::array<double DesignTolerances::*, 6> kToleranceMembers{
+    &DesignTolerances::corrector_amplitude, &DesignTolerances::observer_amplitude,
+    &DesignTolerances::sensing_error_max,   &DesignTolerances::position_noise_max,
+    &DesignTolerances::uncertainty_noise_max, &DesignTolerances::chatter_max};
 
 /// The keys of a scenario file, in the order the writer emits them.
 inline constexpr std::array<std::string_view, 16> kScenarioKeys{

@@ -139,6 +139,21 @@ void write_control(Writer& w, const ControlGains& g) {
   w.end_map();
 }
 
+void write_tolerances(Writer& w, const DesignTolerances& t) {
+  static constexpr const char* kComments[] = {
+      "amplitude of xh1 - y1 the corrector is judged at (m or rad)",
+      "amplitude of xh3 - y2 the observer is judged at (m/s or rad/s)",
+      "largest sensing-error effect delta_c of eq. (62)",
+      "largest RMS of position noise passed to xh1 (m or rad)",
+      "largest RMS of velocity noise passed to xh4 (m/s^2 or rad/s^2)",
+      "largest predicted chatter band of the corrector's velocity error at Ts (m/s)"};
+  w.begin_map("tolerances", "what decotune check holds the set to, beside the paper's rules");
+  for (std::size_t i = 0; i < kToleranceKeys.size(); ++i) {
+    w.number(kToleranceKeys[i], t.*kToleranceMembers[i], kComments[i]);
+  }
+  w.end_map();
+}
+
 template <class Field, class T>
 void write_fields(Writer& w, std::span<const Field> fields, const T& value) {
   for (const Field& f : fields) w.number(f.key, value.*f.member);
@@ -219,6 +234,7 @@ std::string to_yaml(const Preset& preset) {
   w.string("description", preset.description);
   write_estimators(w, preset.estimators);
   write_control(w, preset.control);
+  write_tolerances(w, preset.tolerances);
   // Every scenario field is written, so the preset means the same even if the base changes.
   const bool builtin = builtin_text(kScenarioKind, preset.scenario.name).has_value();
   w.begin_map("scenario", "the default scenario, in full");

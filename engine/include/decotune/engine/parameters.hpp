@@ -51,4 +51,22 @@ struct ControlGains {
   friend bool operator==(const ControlGains&, const ControlGains&) = default;
 };
 
+/// The tolerances a parameter set is checked against (`decotune check`), beside the paper's own
+/// rules of section 4.3, which need none.
+struct DesignTolerances {
+  /// Amplitude of xh1 - y1 at which the corrector's quasi-linear model is judged (m or rad).
+  double corrector_amplitude{1.0};
+  /// Amplitude of xh3 - y2 at which the observer's quasi-linear model is judged (m/s or rad/s).
+  double observer_amplitude{0.1};
+  /// Largest sensing-error effect delta_c = 2^(1-rho) k1 L_d^rho + L_p of eq. (62).
+  double sensing_error_max{5.0};
+  /// Largest RMS of the position sensor's noise passed to xh1 (m or rad).
+  double position_noise_max{0.1};
+  /// Largest RMS of the velocity sensor's noise passed to xh4 (m/s^2 or rad/s^2).
+  double uncertainty_noise_max{0.1};
+  /// Largest predicted chatter band of the discrete corrector's velocity error at Ts (m/s).
+  double chatter_max{0.01};
+  friend bool operator==(const DesignTolerances&, const DesignTolerances&) = default;
+};
+
 }  // namespace decotune

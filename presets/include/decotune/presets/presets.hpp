@@ -26,6 +26,8 @@ struct Preset {
   std::string description;
   EstimatorSet estimators;
   ControlGains control;
+  /// What `decotune check` holds the set to beside the paper's rules.
+  DesignTolerances tolerances;
   /// The preset's default scenario, resolved: a built-in (or file) scenario with the preset's
   /// overrides applied. `decotune simulate --scenario S` replaces it.
   DoubleIntegratorScenario scenario;
