@@ -1,0 +1,99 @@
+#include "decotune/analysis/quasi_linear.hpp"
+
+#include <cmath>
+#include <numbers>
+#include <stdexcept>
+
+#include "decotune/analysis/describing_function.hpp"
+
+namespace decotune::analysis {
+
+namespace {
+void require_amplitude(double a, const char* what) {
+  if (!(a > 0.0) || !std::isfinite(a)) {
+    throw std::domain_error(std::string(what) + ": amplitude must be a finite number > 0");
+  }
+}
+}  // namespace
+
+double SecondOrder::natural_frequency() const { return std::sqrt(a0); }
+double SecondOrder::damping() const { return a1 / (2.0 * std::sqrt(a0)); }
+
+SecondOrder corrector_quasi_linear(const CorrectorParams& p, double a_c1, double a_c2) {
+  require_amplitude(a_c1, "corrector A_c1");
+  require_amplitude(a_c2, "corrector A_c2");
+  const double rho = p.rho();
+  const double a0 = p.k1 * omega(rho) * std::pow(p.eps_c, rho - 3.0) * std::pow(a_c1, rho - 1.0);
+  const double a1 = p.k2 * omega(p.alpha_c) * std::pow(p.eps_c, -3.0) *
+                    std::pow(a_c2, p.alpha_c - 1.0);
+  return {a0, a1};
+}
+
+SecondOrder corrector_at_amplitude(const CorrectorParams& p, double amplitude) {
+  require_amplitude(amplitude, "corrector");
+  // a0 does not depend on A_c2: take w_c from it, then A_c2 = w_c A.
+  const double w_c = corrector_quasi_linear(p, amplitude, 1.0).natural_frequency();
+  return corrector_quasi_linear(p, amplitude, w_c * amplitude);
+}
+
+SecondOrder observer_quasi_linear(const ObserverParams& p, double a_o) {
+  require_amplitude(a_o, "observer A_o");
+  const double a = p.alpha_o;
+  const double b1 = p.k4 * omega(0.5 * (1.0 + a)) / (p.eps_o * std::pow(a_o, 0.5 * (1.0 - a)));
+  const double b0 = p.k3 * omega(a) / (p.eps_o * p.eps_o * std::pow(a_o, 1.0 - a));
+  return {b0, b1};
+}
+
+std::complex<double> TransferFunction::operator()(std::complex<double> s) const {
+  auto horner = [s](const std::vector<double>& c) {
+    std::complex<double> v = 0.0;
+    for (double x : c) v = v * s + x;
+    return v;
+  };
+  return horner(num) / horner(den);
+}
+
+TransferFunction position_to_estimate(const SecondOrder& c) { return {{c.a0}, {1.0, c.a1, c.a0}}; }
+TransferFunction velocity_to_estimate(const SecondOrder& c) { return {{c.a1}, {1.0, c.a1, c.a0}}; }
+TransferFunction uncertainty_to_estimate(const SecondOrder& o) {
+  return {{o.a0}, {1.0, o.a1, o.a0}};
+}
+TransferFunction noise_to_uncertainty_estimate(const SecondOrder& o) {
+  return {{o.a0, 0.0}, {1.0, o.a1, o.a0}};
+}
+
+double low_pass_bandwidth(const SecondOrder& m) {
+  const double z = m.damping();
+  const double q = 1.0 - 2.0 * z * z;
+  return m.natural_frequency() * std::sqrt(q + std::sqrt(q * q + 1.0));
+}
+
+std::vector<double> log_grid(double w_min, double w_max, int points) {
+  if (!(w_min > 0.0 && w_max > w_min && points >= 2)) {
+    throw std::domain_error("log_grid: expected 0 < w_min < w_max and at least 2 points");
+  }
+  std::vector<double> w(static_cast<std::size_t>(points));
+  const double step = std::log(w_max / w_min) / (points - 1);
+  for (int i = 0; i < points; ++i) w[static_cast<std::size_t>(i)] = w_min * std::exp(step * i);
+  return w;
+}
+
+Bode bode(const TransferFunction& h, const std::vector<double>& frequencies_rad_s) {
+  Bode b;
+  b.frequency_rad_s = frequencies_rad_s;
+  double previous = 0.0;
+  for (std::size_t i = 0; i < frequencies_rad_s.size(); ++i) {
+    const std::complex<double> v = h.at(frequencies_rad_s[i]);
+    b.magnitude_db.push_back(20.0 * std::log10(std::abs(v)));
+    double phase = std::arg(v) * 180.0 / std::numbers::pi;
+    if (i > 0) {
+      while (phase - previous > 180.0) phase -= 360.0;
+      while (phase - previous < -180.0) phase += 360.0;
+    }
+    b.phase_deg.push_back(phase);
+    previous = phase;
+  }
+  return b;
+}
+
+}  // namespace decotune::analysis
