@@ -53,6 +53,24 @@ double Signal::operator()(double t) const noexcept {
   return v;
 }
 
+double derivative_bound(const SignalSpec& spec) noexcept {
+  using K = SignalComponent::Kind;
+  double b = 0.0;
+  for (const auto& c : spec.components) {
+    switch (c.kind) {
+      case K::kSine: b += std::fabs(c.amplitude) * kTwoPi * std::fabs(c.frequency_hz); break;
+      case K::kRamp: b += std::fabs(c.slope); break;
+      case K::kRandom:
+        b += std::fabs(c.rms) * std::sqrt(2.0 * std::max(c.count, 1)) * kTwoPi *
+             std::fabs(c.bandwidth_hz);
+        break;
+      case K::kConstant:
+      case K::kStep: break;
+    }
+  }
+  return b;
+}
+
 double Signal::derivative_bound() const noexcept {
   double b = 0.0;
   for (const auto& s : sines_) b += std::fabs(s.amplitude * s.omega);

@@ -48,6 +48,11 @@ struct SignalSpec {
   friend bool operator==(const SignalSpec&, const SignalSpec&) = default;
 };
 
+/// An upper bound of |d/dt| of every signal the spec can produce, whatever the seed: sines
+/// |amplitude| 2 pi f, ramps |slope|, random terms rms sqrt(2 count) 2 pi bandwidth_hz; steps
+/// count as 0 away from their jump.
+double derivative_bound(const SignalSpec& spec) noexcept;
+
 /// A signal ready to evaluate at any time: random components are drawn once at construction, so
 /// evaluation is a pure function of t (the plant integrator may evaluate it at any stage time).
 class Signal {

@@ -1,0 +1,39 @@
+#pragma once
+// Discrete time: the chatter band a discretisation leaves near zero error.
+//
+// Near zero error a fractional term c sig(e, a), a < 1, has unbounded local gain, so an explicit
+// scheme cannot follow it below some amplitude. For the scalar dynamics e' = -c sig(e, a) the
+// map of one step is homogeneous: scaling e by lambda scales the step's effective length by
+// lambda^(a-1). So the period-2 orbit +-lambda of the map, which is where the discrete error
+// settles, follows from one number per scheme and exponent, tau*(a): the step length at which one
+// step from 1 lands on -1. Then lambda = (Ts c / tau*)^(1/(1-a)).
+//   forward Euler: tau* = 2 exactly; RK4: tau* found numerically; semi-implicit (backward Euler):
+//   no period-2 orbit exists (the step is a contraction), so no band.
+
+#include <optional>
+
+#include "decotune/engine/estimators.hpp"
+
+namespace decotune::analysis {
+
+/// tau*(a) of the scheme for e' = -sig(e, a), or nullopt when the scheme has no period-2 orbit
+/// (semi-implicit), a in [0, 1).
+std::optional<double> period_two_step(Discretisation scheme, double a);
+
+/// Half-width lambda of the period-2 orbit of e' = -c sig(e, a) stepped at Ts (units of e), or 0
+/// when the scheme has none. Precondition c > 0, Ts > 0, 0 <= a < 1.
+double chatter_amplitude(Discretisation scheme, double c, double a, double ts);
+
+/// The corrector's chatter band at Ts: peak-to-peak of its velocity error xh2 - y2 (m/s) once
+/// settled, with constant measurements.
+struct ChatterBand {
+  /// 2 lambda of the velocity term c2 sig(e2, alpha_c), where the scheme has a period-2 orbit
+  /// (forward Euler); nullopt otherwise.
+  std::optional<double> predicted;
+  /// Measured on the discrete corrector itself: started with a 1 m/s velocity error, stepped
+  /// 4000 times at Ts, peak-to-peak over the last 400 steps. Any scheme.
+  double simulated;
+};
+ChatterBand corrector_chatter(const CorrectorParams& c, Discretisation scheme, double ts);
+
+}  // namespace decotune::analysis

@@ -1,0 +1,69 @@
+#pragma once
+// The parameter selection rules of section 4.3, plus the filtering and discrete-time rules the
+// product adds. Every rule reports its value, its threshold, how the two compare, the equation
+// it comes from, its severity, and what to change to pass it.
+
+#include <string>
+#include <vector>
+
+#include "decotune/engine/parameters.hpp"
+#include "decotune/engine/scenario.hpp"
+
+namespace decotune::analysis {
+
+enum class Severity {
+  kError,    ///< the estimator is undefined or unstable (ranges, Hurwitz)
+  kWarning,  ///< a recommendation of the paper or of discrete time
+};
+std::string_view to_string(Severity s) noexcept;
+
+struct Rule {
+  std::string id;        ///< e.g. "corrector.hurwitz"
+  Channel channel;
+  bool passed;
+  double value;
+  std::string relation;  ///< how value must compare to threshold: ">", ">=", "<", "<="
+  double threshold;
+  std::string equation;  ///< where it comes from: "section 4.3", "eq. (62)", ...
+  Severity severity;
+  std::string hint;      ///< what to change to pass
+};
+
+/// What the rules need from a scenario: the bounds of eq. (62) and the sensors' noise.
+struct RuleContext {
+  double l_d{0.0};                   ///< L_d, bound of the large measurement error (m)
+  double l_p{0.0};                   ///< L_p, bound of |x2''| = |d/dt (h + sigma)| (m/s^3)
+  double position_noise_std{0.0};    ///< of n1 (m)
+  double position_rate_hz{1.0};      ///< of the position sensor
+  double velocity_noise_std{0.0};    ///< of n2 (m/s)
+  double velocity_rate_hz{1.0};      ///< of the velocity sensor
+};
+RuleContext rule_context(const DoubleIntegratorScenario& scenario);
+
+/// RMS of white measurement noise of standard deviation `std`, sampled at `rate_hz` and held,
+/// after the low-pass a0/(s^2 + a1 s + a0): std sqrt(w_n / (4 zeta rate_hz)) (its one-sided
+/// density 2 std^2 / rate_hz times the filter's noise bandwidth w_n / (8 zeta)); valid while the
+/// filter's bandwidth is well below rate_hz / 2.
+double passed_noise_low_pass(double a0, double a1, double std, double rate_hz);
+/// The same through c/(s^2 + a1 s + a0): std |c| sqrt(1 / (2 a1 a0 rate_hz)).
+double passed_noise_scaled(double c, double a0, double a1, double std, double rate_hz);
+/// The same through b0 s/(s^2 + b1 s + b0): std b0 sqrt(1 / (2 b1 rate_hz)).
+double passed_noise_band_pass(double b0, double b1, double std, double rate_hz);
+
+/// Every rule for one channel.
+std::vector<Rule> check_channel(const ChannelEstimators& estimators, Channel channel,
+                                Discretisation scheme, double ts, const DesignTolerances& tol,
+                                const RuleContext& context);
+
+struct CheckReport {
+  std::vector<Rule> rules;
+  /// No rule of severity error failed.
+  [[nodiscard]] bool passed() const;
+  /// No rule failed at all.
+  [[nodiscard]] bool passed_strict() const;
+};
+
+/// Every rule for every channel of the set.
+CheckReport check(const EstimatorSet& set, const DesignTolerances& tol, const RuleContext& context);
+
+}  // namespace decotune::analysis

@@ -1,0 +1,83 @@
+#include "decotune/analysis/discrete.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+#include "decotune/engine/sig.hpp"
+
+namespace decotune::analysis {
+
+namespace {
+
+// One RK4 step of e' = -sig(e, a) from e = 1 with step tau.
+double rk4_from_one(double a, double tau) {
+  auto f = [a](double e) { return -sig(e, a); };
+  const double k1 = f(1.0);
+  const double k2 = f(1.0 + 0.5 * tau * k1);
+  const double k3 = f(1.0 + 0.5 * tau * k2);
+  const double k4 = f(1.0 + tau * k3);
+  return 1.0 + tau / 6.0 * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
+}
+
+}  // namespace
+
+std::optional<double> period_two_step(Discretisation scheme, double a) {
+  if (!(a >= 0.0 && a < 1.0)) throw std::domain_error("period_two_step: a must lie in [0, 1)");
+  switch (scheme) {
+    case Discretisation::kForwardEuler: return 2.0;  // 1 - tau = -1
+    case Discretisation::kSemiImplicit: return std::nullopt;
+    case Discretisation::kRk4: {
+      // The smallest tau > 0 with rk4_from_one(tau) = -1: bracket by scanning, then bisect.
+      double lo = 0.0, hi = 0.0;
+      for (double tau = 0.05; tau < 10.0; tau += 0.05) {
+        if (rk4_from_one(a, tau) <= -1.0) {
+          hi = tau;
+          lo = tau - 0.05;
+          break;
+        }
+      }
+      if (hi == 0.0) return std::nullopt;
+      for (int i = 0; i < 200 && hi - lo > 1e-15 * hi; ++i) {
+        const double mid = 0.5 * (lo + hi);
+        (rk4_from_one(a, mid) <= -1.0 ? hi : lo) = mid;
+      }
+      return 0.5 * (lo + hi);
+    }
+  }
+  return std::nullopt;
+}
+
+double chatter_amplitude(Discretisation scheme, double c, double a, double ts) {
+  const std::optional<double> tau = period_two_step(scheme, a);
+  if (!tau || !(c > 0.0) || !(ts > 0.0)) return 0.0;
+  return std::pow(ts * c / *tau, 1.0 / (1.0 - a));
+}
+
+ChatterBand corrector_chatter(const CorrectorParams& c, Discretisation scheme, double ts) {
+  const SignalCorrector corrector(c);
+  ChatterBand band{std::nullopt, 0.0};
+  if (c.alpha_c < 1.0 && period_two_step(scheme, c.alpha_c)) {
+    band.predicted = 2.0 * chatter_amplitude(scheme, corrector.c2(), c.alpha_c, ts);
+  }
+  CorrectorState s{0.0, 1.0};
+  double lo = 0.0, hi = 0.0;
+  constexpr int kSteps = 4000, kTail = 400;
+  for (int k = 0; k < kSteps; ++k) {
+    corrector.step(s, 0.0, 0.0, ts, scheme);
+    if (!std::isfinite(s.x2)) {
+      band.simulated = std::numeric_limits<double>::infinity();
+      return band;
+    }
+    if (k == kSteps - kTail) lo = hi = s.x2;
+    if (k > kSteps - kTail) {
+      lo = std::min(lo, s.x2);
+      hi = std::max(hi, s.x2);
+    }
+  }
+  band.simulated = hi - lo;
+  return band;
+}
+
+}  // namespace decotune::analysis

@@ -1,0 +1,161 @@
+#include "decotune/analysis/rules.hpp"
+
+#include <cmath>
+#include <limits>
+#include <sstream>
+
+#include "decotune/analysis/discrete.hpp"
+#include "decotune/analysis/quasi_linear.hpp"
+
+namespace decotune::analysis {
+
+std::string_view to_string(Severity s) noexcept {
+  return s == Severity::kError ? "error" : "warning";
+}
+
+RuleContext rule_context(const DoubleIntegratorScenario& s) {
+  RuleContext c;
+  c.l_d = s.measurement_error.bound_m;
+  c.l_p = derivative_bound(s.known_input) + derivative_bound(s.uncertainty);
+  c.position_noise_std = s.position_sensor.noise.standard_deviation();
+  c.position_rate_hz = s.position_sensor.rate_hz;
+  c.velocity_noise_std = s.velocity_sensor.noise.standard_deviation();
+  c.velocity_rate_hz = s.velocity_sensor.rate_hz;
+  return c;
+}
+
+double passed_noise_low_pass(double a0, double a1, double std, double rate_hz) {
+  return passed_noise_scaled(a0, a0, a1, std, rate_hz);
+}
+
+double passed_noise_scaled(double c, double a0, double a1, double std, double rate_hz) {
+  // One-sided density 2 std^2 / rate (per Hz) times int_0^inf |c / ((jw)^2 + a1 jw + a0)|^2 df
+  // = c^2 / (4 a1 a0).
+  return std * std::fabs(c) * std::sqrt(1.0 / (2.0 * a1 * a0 * rate_hz));
+}
+
+double passed_noise_band_pass(double b0, double b1, double std, double rate_hz) {
+  // int_0^inf |b0 jw / ((jw)^2 + b1 jw + b0)|^2 df = b0^2 / (4 b1).
+  return std * b0 * std::sqrt(1.0 / (2.0 * b1 * rate_hz));
+}
+
+namespace {
+
+bool compare(double value, const std::string& relation, double threshold) {
+  if (relation == ">") return value > threshold;
+  if (relation == ">=") return value >= threshold;
+  if (relation == "<") return value < threshold;
+  return value <= threshold;
+}
+
+struct RuleList {
+  Channel channel;
+  std::vector<Rule> rules;
+  void add(std::string id, double value, std::string relation, double threshold,
+           std::string equation, Severity severity, std::string hint) {
+    const bool ok = std::isfinite(value) && compare(value, relation, threshold);
+    rules.push_back({std::move(id), channel, ok, value, std::move(relation), threshold,
+                     std::move(equation), severity, std::move(hint)});
+  }
+  void range(const std::string& prefix, const char* name, double value, bool upper_too) {
+    add(prefix + ".range." + name + (upper_too ? ".lower" : ""), value, ">", 0.0,
+        "section 4.3", Severity::kError, std::string(name) + " must be > 0");
+    if (upper_too) {
+      add(prefix + ".range." + name + ".upper", value, "<", 1.0, "section 4.3", Severity::kError,
+          std::string(name) + " must be < 1");
+    }
+  }
+};
+
+}  // namespace
+
+std::vector<Rule> check_channel(const ChannelEstimators& e, Channel channel, Discretisation scheme,
+                                double ts, const DesignTolerances& tol, const RuleContext& ctx) {
+  RuleList r{channel, {}};
+  const CorrectorParams& c = e.corrector;
+  const ObserverParams& o = e.observer;
+
+  r.range("corrector", "k1", c.k1, false);
+  r.range("corrector", "k2", c.k2, false);
+  r.range("corrector", "alpha_c", c.alpha_c, true);
+  r.range("corrector", "eps_c", c.eps_c, true);
+  r.range("observer", "k3", o.k3, false);
+  r.range("observer", "k4", o.k4, false);
+  r.range("observer", "alpha_o", o.alpha_o, true);
+  r.range("observer", "eps_o", o.eps_o, true);
+
+  // s^2 + (k2 / eps_c^(2 alpha_c)) s + k1 is Hurwitz iff both coefficients are positive.
+  r.add("corrector.hurwitz", std::min(c.k1, c.k2 / std::pow(c.eps_c, 2.0 * c.alpha_c)), ">", 0.0,
+        "section 4.3: s^2 + (k2/eps_c^(2 alpha_c)) s + k1", Severity::kError,
+        "make k1 and k2 positive");
+  r.add("corrector.no_oscillation", c.k2 * c.k2, ">=",
+        4.0 * std::pow(c.eps_c, 4.0 * c.alpha_c) * c.k1,
+        "section 4.3: k2^2 >= 4 eps_c^(4 alpha_c) k1", Severity::kWarning,
+        "raise k2 or lower k1");
+  r.add("observer.hurwitz", std::min(o.k3, o.k4), ">", 0.0, "section 4.3: s^2 + k4 s + k3",
+        Severity::kError, "make k3 and k4 positive");
+  r.add("observer.no_oscillation", o.k4 * o.k4, ">=", 4.0 * o.k3, "section 4.3: k4^2 >= 4 k3",
+        Severity::kWarning, "raise k4 or lower k3");
+
+  const double rho = c.rho();
+  const double delta_c = std::pow(2.0, 1.0 - rho) * c.k1 * std::pow(ctx.l_d, rho) + ctx.l_p;
+  r.add("corrector.sensing_error", delta_c, "<=", tol.sensing_error_max,
+        "eq. (62): delta_c = 2^(1-rho) k1 L_d^rho + L_p", Severity::kWarning,
+        "lower k1 or alpha_c (or raise tolerances.sensing_error_max)");
+
+  // Filtering: the quasi-linear models at the design amplitudes, against the scenario's noise.
+  if (c.k1 > 0 && c.k2 > 0 && c.eps_c > 0) {
+    const SecondOrder m = corrector_at_amplitude(c, tol.corrector_amplitude);
+    const double from_position =
+        passed_noise_low_pass(m.a0, m.a1, ctx.position_noise_std, ctx.position_rate_hz);
+    const double from_velocity =
+        passed_noise_scaled(m.a1, m.a0, m.a1, ctx.velocity_noise_std, ctx.velocity_rate_hz);
+    r.add("corrector.filtering", std::hypot(from_position, from_velocity), "<=",
+          tol.position_noise_max,
+          "section 4.2: noise through a0/(s^2+a1 s+a0) and a1/(s^2+a1 s+a0) at A_c1", Severity::kWarning,
+          "raise eps_c or alpha_c to narrow the band (section 4.3, filtering)");
+  }
+  if (o.k3 > 0 && o.k4 > 0 && o.eps_o > 0) {
+    const SecondOrder m = observer_quasi_linear(o, tol.observer_amplitude);
+    r.add("observer.filtering",
+          passed_noise_band_pass(m.a0, m.a1, ctx.velocity_noise_std, ctx.velocity_rate_hz), "<=",
+          tol.uncertainty_noise_max, "section 4.2: noise n2 through b0 s/(s^2+b1 s+b0) at A_o",
+          Severity::kWarning, "raise eps_o or alpha_o to narrow the band (section 4.3, filtering)");
+  }
+
+  // Discrete time: the chatter the firmware's Ts leaves in the corrector's velocity error.
+  if (c.is_valid()) {
+    const ChatterBand band = corrector_chatter(c, scheme, ts);
+    std::ostringstream eq;
+    eq << "docs/theory.md 4.1: discrete corrector at Ts = " << ts << " s, " << to_string(scheme);
+    if (band.predicted) eq << " (period-2 prediction " << *band.predicted << " m/s)";
+    r.add("corrector.chatter", band.simulated, "<=", tol.chatter_max, eq.str(), Severity::kWarning,
+          "use the semi-implicit discretisation, shorten Ts, or raise alpha_c or eps_c");
+  }
+  return r.rules;
+}
+
+bool CheckReport::passed() const {
+  for (const Rule& r : rules) {
+    if (!r.passed && r.severity == Severity::kError) return false;
+  }
+  return true;
+}
+
+bool CheckReport::passed_strict() const {
+  for (const Rule& r : rules) {
+    if (!r.passed) return false;
+  }
+  return true;
+}
+
+CheckReport check(const EstimatorSet& set, const DesignTolerances& tol, const RuleContext& ctx) {
+  CheckReport report;
+  for (Channel ch : kAllChannels) {
+    auto rules = check_channel(set[ch], ch, set.discretisation, set.sample_period_s, tol, ctx);
+    report.rules.insert(report.rules.end(), rules.begin(), rules.end());
+  }
+  return report;
+}
+
+}  // namespace decotune::analysis

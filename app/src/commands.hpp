@@ -1,0 +1,63 @@
+#pragma once
+// What the subcommands of the command line share: their argument structs, their entry points,
+// and the checks of flag values.
+
+#include <cstdint>
+#include <optional>
+#include <ostream>
+#include <stdexcept>
+#include <string>
+
+#include "decotune/engine/parameters.hpp"
+
+namespace decotune::cli {
+
+/// Bad input found by the command line itself (not by a loader): reported with exit code 2.
+struct UsageError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+/// Throws UsageError "<flag>: expected <what>, got <v>" unless v is unset or finite and > 0.
+void require_positive(const std::optional<double>& v, const char* flag, const char* what);
+/// The channel named `name`; throws UsageError naming `flag` for anything else.
+Channel parse_channel_flag(const std::string& name, const char* flag);
+
+struct SimulateArgs {
+  std::string preset{"paper"};
+  std::string scenario;
+  std::uint64_t seed{1};
+  std::optional<double> duration_s;
+  std::string out_dir;
+  bool json{false};
+  std::string discretisation;
+  std::optional<double> sample_period_s;
+  std::string channel;
+  int decimation{1};
+};
+
+int run_simulate(const SimulateArgs& args, std::ostream& out, std::ostream& err);
+
+struct DfArgs {
+  std::optional<double> alpha;
+  std::optional<double> amplitude;
+  bool json{false};
+};
+int run_df(const DfArgs& args, std::ostream& out);
+
+struct AnalyzeArgs {
+  std::string preset{"paper"};
+  std::optional<double> amplitude;  ///< A_c1 for the corrector and A_o for the observer
+  std::string channel{"x"};
+  bool json{false};
+};
+int run_analyze(const AnalyzeArgs& args, std::ostream& out);
+
+struct CheckArgs {
+  std::string preset{"paper"};
+  std::string scenario;  ///< default: the preset's
+  bool strict{false};
+  bool json{false};
+};
+int run_check(const CheckArgs& args, std::ostream& out);
+
+}  // namespace decotune::cli
