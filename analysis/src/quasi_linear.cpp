@@ -65,7 +65,9 @@ TransferFunction noise_to_uncertainty_estimate(const SecondOrder& o) {
 double low_pass_bandwidth(const SecondOrder& m) {
   const double z = m.damping();
   const double q = 1.0 - 2.0 * z * z;
-  return m.natural_frequency() * std::sqrt(q + std::sqrt(q * q + 1.0));
+  const double r = std::sqrt(q * q + 1.0);
+  // q + r loses its digits for heavy damping (q << 0): there use 1 / (r - q), the same number.
+  return m.natural_frequency() * std::sqrt(q >= 0.0 ? q + r : 1.0 / (r - q));
 }
 
 std::vector<double> log_grid(double w_min, double w_max, int points) {

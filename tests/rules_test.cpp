@@ -1,0 +1,157 @@
+// The rule checks on hand-built sets that pass and fail each rule, and the discrete-time chatter
+// prediction against the simulated discrete corrector over a grid of Ts and alpha.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+#include "decotune/analysis/discrete.hpp"
+#include "decotune/analysis/rules.hpp"
+
+namespace decotune::analysis {
+namespace {
+
+const Rule& find(const std::vector<Rule>& rules, const std::string& id) {
+  const auto it = std::find_if(rules.begin(), rules.end(), [&](const Rule& r) { return r.id == id; });
+  if (it == rules.end()) throw std::runtime_error("no rule " + id);
+  return *it;
+}
+
+// A set that passes every rule: well damped, narrow band, semi-implicit.
+ChannelEstimators good() { return {{1.0, 30.0, 0.5, 0.8}, {4.0, 5.0, 0.6, 0.9}}; }
+
+RuleContext quiet() {
+  RuleContext c;
+  c.l_d = 5.0;
+  c.l_p = 0.5;
+  c.position_noise_std = 0.5;
+  c.position_rate_hz = 10.0;
+  c.velocity_noise_std = 0.01;
+  c.velocity_rate_hz = 100.0;
+  return c;
+}
+
+std::vector<Rule> rules_of(const ChannelEstimators& e, Discretisation d = Discretisation::kSemiImplicit,
+                           double ts = 0.01, DesignTolerances tol = {}) {
+  return check_channel(e, Channel::kX, d, ts, tol, quiet());
+}
+
+TEST(Rules, AGoodSetPassesEveryRule) {
+  for (const Rule& r : rules_of(good())) {
+    EXPECT_TRUE(r.passed) << r.id << ": " << r.value << " " << r.relation << " " << r.threshold;
+    EXPECT_FALSE(r.equation.empty()) << r.id;
+    EXPECT_FALSE(r.hint.empty()) << r.id;
+  }
+}
+
+TEST(Rules, RangesAndHurwitzAreErrors) {
+  ChannelEstimators e = good();
+  e.corrector.k1 = 0.0;
+  e.observer.alpha_o = 1.0;
+  e.observer.eps_o = 1.2;
+  const auto rules = rules_of(e);
+  for (const char* id : {"corrector.range.k1", "corrector.hurwitz", "observer.range.alpha_o.upper",
+                         "observer.range.eps_o.upper"}) {
+    const Rule& r = find(rules, id);
+    EXPECT_FALSE(r.passed) << id;
+    EXPECT_EQ(r.severity, Severity::kError) << id;
+  }
+  CheckReport report{rules};
+  EXPECT_FALSE(report.passed());
+}
+
+TEST(Rules, NoOscillationIsTheInequalityOfSection43) {
+  ChannelEstimators e = good();
+  // k2^2 >= 4 eps^(4 alpha) k1: with eps = 0.8, alpha = 0.5, k1 = 1 the bound on k2 is
+  // 2 * 0.8 = 1.6.
+  e.corrector.k2 = 1.61;
+  EXPECT_TRUE(find(rules_of(e), "corrector.no_oscillation").passed);
+  e.corrector.k2 = 1.59;
+  const Rule& r = find(rules_of(e), "corrector.no_oscillation");
+  EXPECT_FALSE(r.passed);
+  EXPECT_EQ(r.severity, Severity::kWarning);
+  EXPECT_NEAR(r.threshold, 4 * std::pow(0.8, 2.0) * 1.0, 1e-12);
+  // k4^2 >= 4 k3: the paper's own observer (k3 = 20, k4 = 4) fails it.
+  e = good();
+  e.observer.k3 = 20.0;
+  e.observer.k4 = 4.0;
+  EXPECT_FALSE(find(rules_of(e), "observer.no_oscillation").passed);
+  CheckReport report{rules_of(e)};
+  EXPECT_TRUE(report.passed()) << "a warning does not fail the check";
+  EXPECT_FALSE(report.passed_strict());
+}
+
+TEST(Rules, SensingErrorIsEquation62) {
+  ChannelEstimators e = good();
+  const double rho = 0.5 / 1.5;
+  const double delta = std::pow(2.0, 1 - rho) * 1.0 * std::pow(5.0, rho) + 0.5;
+  const Rule& r = find(rules_of(e), "corrector.sensing_error");
+  EXPECT_NEAR(r.value, delta, 1e-12);
+  DesignTolerances tight;
+  tight.sensing_error_max = delta - 1e-9;
+  EXPECT_FALSE(find(rules_of(e, Discretisation::kSemiImplicit, 0.01, tight), "corrector.sensing_error").passed);
+}
+
+TEST(Rules, FilteringFailsWhenTheBandIsTooWide) {
+  ChannelEstimators e = good();
+  e.observer.eps_o = 0.05;  // w_o grows as 1/eps_o: far more radar noise reaches xh4
+  EXPECT_FALSE(find(rules_of(e), "observer.filtering").passed);
+  e = good();
+  e.corrector.k1 = 1e4;  // a stiff pull towards the GPS lets its noise through
+  EXPECT_FALSE(find(rules_of(e), "corrector.filtering").passed);
+}
+
+TEST(Rules, ChatterFailsForForwardEulerAtTheFlightRate) {
+  const ChannelEstimators paper{{1.0, 30.0, 0.1, 1 / 1.2}, {20.0, 4.0, 0.6, 1 / 1.1}};
+  const Rule& euler = find(rules_of(paper, Discretisation::kForwardEuler, 0.01), "corrector.chatter");
+  EXPECT_FALSE(euler.passed);
+  EXPECT_NEAR(euler.value, 0.433, 0.001);  // measured; the period-2 orbit predicts 0.446
+  EXPECT_TRUE(find(rules_of(paper, Discretisation::kSemiImplicit, 0.01), "corrector.chatter").passed);
+}
+
+TEST(Rules, EveryChannelIsChecked) {
+  EstimatorSet set;
+  for (auto& c : set.channels) c = good();
+  set[Channel::kTheta].corrector.k2 = -1.0;
+  const CheckReport report = check(set, {}, quiet());
+  int failed_theta = 0, failed_other = 0;
+  for (const Rule& r : report.rules) {
+    if (!r.passed) ++(r.channel == Channel::kTheta ? failed_theta : failed_other);
+  }
+  EXPECT_GT(failed_theta, 0);
+  EXPECT_EQ(failed_other, 0);
+  EXPECT_FALSE(report.passed());
+}
+
+// Forward Euler's period-2 prediction against the simulated discrete corrector over a grid of
+// Ts and alpha_c. The simulated band is narrower than the scalar orbit of the velocity term by
+// the position term's share: measured 2.98% (alpha_c = 0.1), 2.30% (0.3), 1.68% (0.5), the same
+// at every Ts, as homogeneity says it must be. The bound is 4%.
+TEST(Chatter, PeriodTwoPredictionMatchesTheDiscreteCorrector) {
+  for (double alpha : {0.1, 0.3, 0.5}) {
+    double first_ratio = 0.0;
+    for (double ts : {0.005, 0.01, 0.02}) {
+      const ChatterBand band =
+          corrector_chatter({1.0, 30.0, alpha, 1 / 1.2}, Discretisation::kForwardEuler, ts);
+      ASSERT_TRUE(band.predicted.has_value());
+      const double ratio = band.simulated / *band.predicted;
+      EXPECT_NEAR(ratio, 1.0, 0.04) << "alpha_c = " << alpha << ", Ts = " << ts;
+      if (first_ratio == 0.0) first_ratio = ratio;
+      EXPECT_NEAR(ratio, first_ratio, 1e-6) << "homogeneity: the ratio may not depend on Ts";
+    }
+  }
+}
+
+TEST(Chatter, SemiImplicitHasNoBandAndRk4IsFarBelowEuler) {
+  const CorrectorParams p{1.0, 30.0, 0.1, 1 / 1.2};
+  const ChatterBand si = corrector_chatter(p, Discretisation::kSemiImplicit, 0.01);
+  EXPECT_FALSE(si.predicted.has_value());
+  EXPECT_LT(si.simulated, 1e-12);
+  const ChatterBand rk4 = corrector_chatter(p, Discretisation::kRk4, 0.01);
+  const ChatterBand euler = corrector_chatter(p, Discretisation::kForwardEuler, 0.01);
+  EXPECT_LT(rk4.simulated, 0.01 * euler.simulated);
+}
+
+}  // namespace
+}  // namespace decotune::analysis
