@@ -1,0 +1,111 @@
+// decotune df, analyze and check: pinned JSON fields and exit codes.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <numbers>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "cli.hpp"
+
+namespace decotune::cli {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct Result {
+  int code;
+  std::string out, err;
+};
+
+Result cli(std::vector<std::string> args) {
+  args.insert(args.begin(), "decotune");
+  std::vector<const char*> argv;
+  for (const auto& a : args) argv.push_back(a.c_str());
+  std::ostringstream out, err;
+  const int code = run(static_cast<int>(argv.size()), argv.data(), out, err);
+  return {code, out.str(), err.str()};
+}
+
+TEST(CliDf, JsonHasThePinnedFields) {
+  const Result r = cli({"df", "--alpha", "0", "--amplitude", "2", "--json"});
+  ASSERT_EQ(r.code, kExitOk) << r.err;
+  const auto doc = nlohmann::json::parse(r.out);
+  EXPECT_EQ(doc["alpha"], 0.0);
+  EXPECT_EQ(doc["amplitude"], 2.0);
+  EXPECT_NEAR(doc["Omega"].get<double>(), 4 / std::numbers::pi, 1e-15);
+  EXPECT_NEAR(doc["gain"].get<double>(), 4 / std::numbers::pi / 2, 1e-15);
+}
+
+TEST(CliDf, BadValuesAreUsageErrors) {
+  EXPECT_EQ(cli({"df", "--alpha", "1.5", "--amplitude", "1"}).code, kExitBadInput);
+  EXPECT_EQ(cli({"df", "--alpha", "0.5", "--amplitude", "0"}).code, kExitBadInput);
+  EXPECT_EQ(cli({"df", "--alpha", "nan", "--amplitude", "1"}).code, kExitBadInput);
+  EXPECT_EQ(cli({"df", "--amplitude", "1"}).code, kExitBadInput);
+}
+
+TEST(CliAnalyze, JsonHasThePinnedFieldsBodeAndMaps) {
+  const Result r = cli({"analyze", "--preset", "paper", "--amplitude", "0.5", "--json"});
+  ASSERT_EQ(r.code, kExitOk) << r.err;
+  const auto doc = nlohmann::json::parse(r.out);
+  for (const char* part : {"corrector", "observer"}) {
+    EXPECT_GT(doc[part]["omega_n"].get<double>(), 0.0) << part;
+    EXPECT_GT(doc[part]["zeta"].get<double>(), 0.0) << part;
+    EXPECT_EQ(doc[part]["amplitude"], 0.5) << part;
+  }
+  const auto& bode = doc["bode"];
+  EXPECT_EQ(bode["frequency_rad_s"].size(), 500u);
+  for (const char* path : {"y1_to_xh1", "y2_to_xh1", "sigma_to_xh4", "n2_to_xh4"}) {
+    EXPECT_EQ(bode[path]["magnitude_db"].size(), 500u) << path;
+    EXPECT_EQ(bode[path]["phase_deg"].size(), 500u) << path;
+  }
+  EXPECT_EQ(doc["maps"]["amplitude"].size(), 200u);
+  EXPECT_EQ(doc["maps"]["alpha"].size(), 50u);
+  EXPECT_EQ(doc["maps"]["corrector_omega_n"].size(), 50u);
+  EXPECT_EQ(doc["maps"]["corrector_omega_n"][0].size(), 200u);
+}
+
+TEST(CliAnalyze, UnknownChannelAndBadAmplitudeAreUsageErrors) {
+  EXPECT_EQ(cli({"analyze", "--channel", "w"}).code, kExitBadInput);
+  EXPECT_EQ(cli({"analyze", "--amplitude", "-1"}).code, kExitBadInput);
+  EXPECT_EQ(cli({"analyze", "--preset", "nonexistent.yaml"}).code, kExitBadInput);
+}
+
+TEST(CliCheck, JsonHasThePinnedFieldsAndRuleIds) {
+  const Result r = cli({"check", "--preset", "paper", "--json"});
+  ASSERT_EQ(r.code, kExitOk) << r.err;  // the paper's set fails warnings only
+  const auto doc = nlohmann::json::parse(r.out);
+  EXPECT_TRUE(doc["passed"].get<bool>());
+  std::vector<std::string> ids;
+  for (const auto& rule : doc["rules"]) {
+    for (const char* key : {"id", "passed", "value", "threshold", "equation", "severity"}) {
+      EXPECT_TRUE(rule.contains(key)) << key;
+    }
+    ids.push_back(rule["id"]);
+  }
+  for (const char* id : {"corrector.hurwitz", "corrector.no_oscillation", "observer.hurwitz",
+                         "observer.no_oscillation"}) {
+    EXPECT_NE(std::find(ids.begin(), ids.end(), id), ids.end()) << id;
+  }
+}
+
+TEST(CliCheck, StrictFailsOnWarningsAndErrorsFailAlways) {
+  // The paper's observer violates k4^2 >= 4 k3 (a warning).
+  EXPECT_EQ(cli({"check", "--preset", "paper", "--strict"}).code, kExitNegative);
+  const fs::path p = fs::temp_directory_path() / "decotune-check-negative-gain.yaml";
+  std::ofstream(p) << "name: zero\n"
+                      "estimators:\n"
+                      "  corrector: {k1: 0, k2: 30, alpha_c: 0.1, eps_c: 0.8}\n"
+                      "  observer: {k3: 20, k4: 4, alpha_o: 0.6, eps_o: 0.9}\n";
+  const Result r = cli({"check", "--preset", p.string()});
+  fs::remove(p);
+  EXPECT_EQ(r.code, kExitNegative);
+  EXPECT_NE(r.out.find("FAIL error   corrector.range.k1"), std::string::npos) << r.out;
+}
+
+}  // namespace
+}  // namespace decotune::cli
