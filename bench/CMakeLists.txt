@@ -8,3 +8,7 @@ decotune_warnings(decotune_bench_engine)
 add_executable(decotune_step_profile step_profile.cpp)
 target_link_libraries(decotune_step_profile PRIVATE decotune::engine)
 decotune_warnings(decotune_step_profile)
+
+add_executable(decotune_bench_analysis analysis_bench.cpp)
+target_link_libraries(decotune_bench_analysis PRIVATE decotune::analysis benchmark::benchmark)
+decotune_warnings(decotune_bench_analysis)

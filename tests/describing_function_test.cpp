@@ -1,5 +1,7 @@
 // Describing functions against their closed forms (section 4.2) and against the classical
 // describing functions of saturation, relay and dead zone.
+#include "decotune/analysis/describing_function.hpp"
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -7,7 +9,6 @@
 #include <numbers>
 #include <vector>
 
-#include "decotune/analysis/describing_function.hpp"
 #include "decotune/engine/sig.hpp"
 
 namespace decotune::analysis {
@@ -26,7 +27,8 @@ TEST(Omega, ClosedFormEqualsTheDefiningIntegral) {
   for (int i = 0; i <= 20; ++i) {
     const double a = i / 20.0;
     const double integral =
-        2.0 / kPi * integrate_tanh_sinh([a](double t) { return std::pow(std::sin(t), a + 1); }, 0.0, kPi);
+        2.0 / kPi *
+        integrate_tanh_sinh([a](double t) { return std::pow(std::sin(t), a + 1); }, 0.0, kPi);
     EXPECT_NEAR(omega(a), integral, 1e-12) << "a = " << a;
   }
 }
@@ -38,8 +40,7 @@ TEST(Omega, DecreasesFromFourOverPiToOne) {
 TEST(DescribingFunction, NumericalMatchesClosedFormOfTheSignedPower) {
   for (double a : {0.05, 0.1, 0.3, 0.6, 1.0}) {
     for (double amplitude : {1e-6, 0.01, 1.0, 30.0}) {
-      const double numerical =
-          describing_function([a](double x) { return sig(x, a); }, amplitude);
+      const double numerical = describing_function([a](double x) { return sig(x, a); }, amplitude);
       const double closed = describing_function_gain(a, amplitude);
       EXPECT_NEAR(numerical, closed, 1e-12 * closed) << "a = " << a << ", A = " << amplitude;
     }
@@ -50,8 +51,8 @@ TEST(DescribingFunction, NumericalMatchesClosedFormOfTheSignedPower) {
 TEST(DescribingFunction, Relay) {
   const double m = 2.5;
   for (double amplitude : {0.1, 1.0, 7.0}) {
-    const double n = describing_function([m](double x) { return x > 0 ? m : (x < 0 ? -m : 0.0); },
-                                         amplitude);
+    const double n =
+        describing_function([m](double x) { return x > 0 ? m : (x < 0 ? -m : 0.0); }, amplitude);
     EXPECT_NEAR(n, 4 * m / (kPi * amplitude), 1e-13 * n);
   }
 }
@@ -64,8 +65,8 @@ TEST(DescribingFunction, SaturationAndDeadZone) {
   for (double amplitude : {0.5, 1.0, 3.0, 50.0}) {
     const double r = d / amplitude;
     const double expected = 2.0 / kPi * (std::asin(r) + r * std::sqrt(1 - r * r));
-    const double sat = describing_function(
-        [d](double x) { return std::clamp(x, -d, d); }, amplitude, knee);
+    const double sat =
+        describing_function([d](double x) { return std::clamp(x, -d, d); }, amplitude, knee);
     const double dead = describing_function(
         [d](double x) { return std::fabs(x) <= d ? 0.0 : x - std::copysign(d, x); }, amplitude,
         knee);

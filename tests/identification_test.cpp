@@ -1,11 +1,12 @@
 // Describing-function identification by simulation: the nonlinear estimators driven by
 // sinusoids against their quasi-linear models, and the eps exponent of the corrector's a0.
+#include "decotune/analysis/identification.hpp"
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
 
-#include "decotune/analysis/identification.hpp"
 #include "decotune/analysis/quasi_linear.hpp"
 
 namespace decotune::analysis {
@@ -35,11 +36,12 @@ TEST(Identification, CorrectorFollowsTheQuasiLinearModelAndTheDerivedEpsExponent
         const double w = f * w_c;
         const SineResponse sim = identify_corrector(p, 0.5, w, 2e-3 / std::max(1.0, w_c));
         const double derived = relative_error(sim.gain, predict_corrector(p, 0.5, w).gain);
-        const double printed = relative_error(
-            sim.gain, predict_corrector(p, 0.5, w, -alpha / (2 - alpha)).gain);
+        const double printed =
+            relative_error(sim.gain, predict_corrector(p, 0.5, w, -alpha / (2 - alpha)).gain);
         EXPECT_LT(derived, bound[i]) << "alpha " << alpha << " eps " << eps << " w/w_c " << f;
         if (eps <= 0.6) {
-          EXPECT_GT(printed, 2.2 * derived) << "alpha " << alpha << " eps " << eps << " w/w_c " << f;
+          EXPECT_GT(printed, 2.2 * derived)
+              << "alpha " << alpha << " eps " << eps << " w/w_c " << f;
         }
         if (eps == 0.4) printed_gap_at_04 = std::max(printed_gap_at_04, printed);
         if (eps == 0.8) printed_gap_at_08 = std::min(printed_gap_at_08, printed);
@@ -60,7 +62,8 @@ TEST(Identification, ObserverFollowsTheQuasiLinearModel) {
     for (double f : {0.5, 1.0, 2.0}) {
       const SineResponse sim = identify_observer(p, 0.5, f * w_o, 1e-3 / std::max(1.0, w_o));
       const SineResponse pred = predict_observer(p, 0.5, f * w_o);
-      EXPECT_LT(relative_error(sim.gain, pred.gain), bound[i]) << "alpha " << alphas[i] << " w/w_o " << f;
+      EXPECT_LT(relative_error(sim.gain, pred.gain), bound[i])
+          << "alpha " << alphas[i] << " w/w_o " << f;
     }
   }
 }

@@ -226,7 +226,8 @@ TEST(Presets, ScenarioBaseFileIsFoundBesideThePreset) {
 Preset reparse(const Preset& p) { return parse_preset(to_yaml(p), "written.yaml"); }
 
 TEST(Presets, TolerancesAreReadWrittenAndChecked) {
-  const Preset p = parse_preset(std::string(kMinimal) + "tolerances: {chatter_max: 0.05}\n", "t.yaml");
+  const Preset p =
+      parse_preset(std::string(kMinimal) + "tolerances: {chatter_max: 0.05}\n", "t.yaml");
   EXPECT_EQ(p.tolerances.chatter_max, 0.05);
   EXPECT_EQ(p.tolerances.sensing_error_max, DesignTolerances{}.sensing_error_max);
   EXPECT_EQ(parse_preset(to_yaml(p), "again.yaml"), p);

@@ -1,5 +1,7 @@
 // Quasi-linear models (section 4.2) against their closed forms: eqs. (17) and (18), the
 // observer's amplitude-free damping, the complementary corrector, bandwidth and noise formulas.
+#include "decotune/analysis/quasi_linear.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -7,22 +9,22 @@
 #include <numbers>
 
 #include "decotune/analysis/describing_function.hpp"
-#include "decotune/analysis/quasi_linear.hpp"
 #include "decotune/analysis/rules.hpp"
 
 namespace decotune::analysis {
 namespace {
 
-// Eq. (17): w_c = sqrt(Omega(rho) k1) / (eps_c^((3 - 2 alpha)/(2 - alpha)) A_c1^((1 - alpha)/(2 - alpha))).
+// Eq. (17): w_c = sqrt(Omega(rho) k1) / (eps_c^((3 - 2 alpha)/(2 - alpha)) A_c1^((1 - alpha)/(2 -
+// alpha))).
 TEST(QuasiLinear, CorrectorNaturalFrequencyIsEquation17) {
   for (double alpha : {0.1, 0.4, 0.8}) {
     for (double eps : {0.3, 0.8333}) {
       for (double amplitude : {1e-3, 0.5, 20.0}) {
         const CorrectorParams p{1.7, 30.0, alpha, eps};
         const double rho = alpha / (2 - alpha);
-        const double eq17 = std::sqrt(omega(rho) * p.k1) /
-                            (std::pow(eps, (3 - 2 * alpha) / (2 - alpha)) *
-                             std::pow(amplitude, (1 - alpha) / (2 - alpha)));
+        const double eq17 =
+            std::sqrt(omega(rho) * p.k1) / (std::pow(eps, (3 - 2 * alpha) / (2 - alpha)) *
+                                            std::pow(amplitude, (1 - alpha) / (2 - alpha)));
         const double w = corrector_quasi_linear(p, amplitude, 1.0).natural_frequency();
         EXPECT_NEAR(w, eq17, 1e-12 * eq17);
       }
@@ -70,7 +72,8 @@ TEST(QuasiLinear, CorrectorPathsAreComplementary) {
   const SecondOrder c = corrector_at_amplitude({1.0, 3.0, 0.5, 0.8}, 0.3);
   for (double w : {0.01, 0.3, 1.0, 7.0, 100.0}) {
     const std::complex<double> s(0.0, w);
-    const std::complex<double> both = position_to_estimate(c).at(w) + s * velocity_to_estimate(c).at(w);
+    const std::complex<double> both =
+        position_to_estimate(c).at(w) + s * velocity_to_estimate(c).at(w);
     const std::complex<double> complement = s * s / (s * s + c.a1 * s + c.a0);
     EXPECT_LT(std::abs(both + complement - 1.0), 1e-12);
   }

@@ -1,5 +1,7 @@
 // The rule checks on hand-built sets that pass and fail each rule, and the discrete-time chatter
 // prediction against the simulated discrete corrector over a grid of Ts and alpha.
+#include "decotune/analysis/rules.hpp"
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -7,13 +9,13 @@
 #include <string>
 
 #include "decotune/analysis/discrete.hpp"
-#include "decotune/analysis/rules.hpp"
 
 namespace decotune::analysis {
 namespace {
 
 const Rule& find(const std::vector<Rule>& rules, const std::string& id) {
-  const auto it = std::find_if(rules.begin(), rules.end(), [&](const Rule& r) { return r.id == id; });
+  const auto it =
+      std::find_if(rules.begin(), rules.end(), [&](const Rule& r) { return r.id == id; });
   if (it == rules.end()) throw std::runtime_error("no rule " + id);
   return *it;
 }
@@ -32,8 +34,9 @@ RuleContext quiet() {
   return c;
 }
 
-std::vector<Rule> rules_of(const ChannelEstimators& e, Discretisation d = Discretisation::kSemiImplicit,
-                           double ts = 0.01, DesignTolerances tol = {}) {
+std::vector<Rule> rules_of(const ChannelEstimators& e,
+                           Discretisation d = Discretisation::kSemiImplicit, double ts = 0.01,
+                           DesignTolerances tol = {}) {
   return check_channel(e, Channel::kX, d, ts, tol, quiet());
 }
 
@@ -90,7 +93,9 @@ TEST(Rules, SensingErrorIsEquation62) {
   EXPECT_NEAR(r.value, delta, 1e-12);
   DesignTolerances tight;
   tight.sensing_error_max = delta - 1e-9;
-  EXPECT_FALSE(find(rules_of(e, Discretisation::kSemiImplicit, 0.01, tight), "corrector.sensing_error").passed);
+  EXPECT_FALSE(
+      find(rules_of(e, Discretisation::kSemiImplicit, 0.01, tight), "corrector.sensing_error")
+          .passed);
 }
 
 TEST(Rules, FilteringFailsWhenTheBandIsTooWide) {
@@ -104,10 +109,12 @@ TEST(Rules, FilteringFailsWhenTheBandIsTooWide) {
 
 TEST(Rules, ChatterFailsForForwardEulerAtTheFlightRate) {
   const ChannelEstimators paper{{1.0, 30.0, 0.1, 1 / 1.2}, {20.0, 4.0, 0.6, 1 / 1.1}};
-  const Rule& euler = find(rules_of(paper, Discretisation::kForwardEuler, 0.01), "corrector.chatter");
+  const Rule& euler =
+      find(rules_of(paper, Discretisation::kForwardEuler, 0.01), "corrector.chatter");
   EXPECT_FALSE(euler.passed);
   EXPECT_NEAR(euler.value, 0.433, 0.001);  // measured; the period-2 orbit predicts 0.446
-  EXPECT_TRUE(find(rules_of(paper, Discretisation::kSemiImplicit, 0.01), "corrector.chatter").passed);
+  EXPECT_TRUE(
+      find(rules_of(paper, Discretisation::kSemiImplicit, 0.01), "corrector.chatter").passed);
 }
 
 TEST(Rules, EveryChannelIsChecked) {

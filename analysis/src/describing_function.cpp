@@ -66,8 +66,8 @@ double describing_function(const std::function<double(double)>& f, double amplit
   double integral = 0.0;
   for (std::size_t i = 1; i < cuts.size(); ++i) {
     integral += integrate_tanh_sinh(
-        [&](double theta) { return f(amplitude * std::sin(theta)) * std::sin(theta); },
-        cuts[i - 1], cuts[i]);
+        [&](double theta) { return f(amplitude * std::sin(theta)) * std::sin(theta); }, cuts[i - 1],
+        cuts[i]);
   }
   return 4.0 / (std::numbers::pi * amplitude) * integral;
 }

@@ -26,8 +26,10 @@ double rk4_from_one(double a, double tau) {
 std::optional<double> period_two_step(Discretisation scheme, double a) {
   if (!(a >= 0.0 && a < 1.0)) throw std::domain_error("period_two_step: a must lie in [0, 1)");
   switch (scheme) {
-    case Discretisation::kForwardEuler: return 2.0;  // 1 - tau = -1
-    case Discretisation::kSemiImplicit: return std::nullopt;
+    case Discretisation::kForwardEuler:
+      return 2.0;  // 1 - tau = -1
+    case Discretisation::kSemiImplicit:
+      return std::nullopt;
     case Discretisation::kRk4: {
       // The smallest tau > 0 with rk4_from_one(tau) = -1: bracket by scanning, then bisect.
       double lo = 0.0, hi = 0.0;

@@ -24,8 +24,8 @@ SecondOrder corrector_quasi_linear(const CorrectorParams& p, double a_c1, double
   require_amplitude(a_c2, "corrector A_c2");
   const double rho = p.rho();
   const double a0 = p.k1 * omega(rho) * std::pow(p.eps_c, rho - 3.0) * std::pow(a_c1, rho - 1.0);
-  const double a1 = p.k2 * omega(p.alpha_c) * std::pow(p.eps_c, -3.0) *
-                    std::pow(a_c2, p.alpha_c - 1.0);
+  const double a1 =
+      p.k2 * omega(p.alpha_c) * std::pow(p.eps_c, -3.0) * std::pow(a_c2, p.alpha_c - 1.0);
   return {a0, a1};
 }
 

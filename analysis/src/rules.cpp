@@ -58,8 +58,8 @@ struct RuleList {
                      std::move(equation), severity, std::move(hint)});
   }
   void range(const std::string& prefix, const char* name, double value, bool upper_too) {
-    add(prefix + ".range." + name + (upper_too ? ".lower" : ""), value, ">", 0.0,
-        "section 4.3", Severity::kError, std::string(name) + " must be > 0");
+    add(prefix + ".range." + name + (upper_too ? ".lower" : ""), value, ">", 0.0, "section 4.3",
+        Severity::kError, std::string(name) + " must be > 0");
     if (upper_too) {
       add(prefix + ".range." + name + ".upper", value, "<", 1.0, "section 4.3", Severity::kError,
           std::string(name) + " must be < 1");
@@ -70,7 +70,8 @@ struct RuleList {
 }  // namespace
 
 std::vector<Rule> check_channel(const ChannelEstimators& e, Channel channel, Discretisation scheme,
-                                double ts, const DesignTolerances& tol, const RuleContext& ctx) {
+                                double ts, const DesignTolerances& tol, const RuleContext& ctx,
+                                const ChatterBand* chatter) {
   RuleList r{channel, {}};
   const CorrectorParams& c = e.corrector;
   const ObserverParams& o = e.observer;
@@ -88,10 +89,9 @@ std::vector<Rule> check_channel(const ChannelEstimators& e, Channel channel, Dis
   r.add("corrector.hurwitz", std::min(c.k1, c.k2 / std::pow(c.eps_c, 2.0 * c.alpha_c)), ">", 0.0,
         "section 4.3: s^2 + (k2/eps_c^(2 alpha_c)) s + k1", Severity::kError,
         "make k1 and k2 positive");
-  r.add("corrector.no_oscillation", c.k2 * c.k2, ">=",
-        4.0 * std::pow(c.eps_c, 4.0 * c.alpha_c) * c.k1,
-        "section 4.3: k2^2 >= 4 eps_c^(4 alpha_c) k1", Severity::kWarning,
-        "raise k2 or lower k1");
+  r.add("corrector.no_oscillation", c.k2 * c.k2,
+        ">=", 4.0 * std::pow(c.eps_c, 4.0 * c.alpha_c) * c.k1,
+        "section 4.3: k2^2 >= 4 eps_c^(4 alpha_c) k1", Severity::kWarning, "raise k2 or lower k1");
   r.add("observer.hurwitz", std::min(o.k3, o.k4), ">", 0.0, "section 4.3: s^2 + k4 s + k3",
         Severity::kError, "make k3 and k4 positive");
   r.add("observer.no_oscillation", o.k4 * o.k4, ">=", 4.0 * o.k3, "section 4.3: k4^2 >= 4 k3",
@@ -110,22 +110,23 @@ std::vector<Rule> check_channel(const ChannelEstimators& e, Channel channel, Dis
         passed_noise_low_pass(m.a0, m.a1, ctx.position_noise_std, ctx.position_rate_hz);
     const double from_velocity =
         passed_noise_scaled(m.a1, m.a0, m.a1, ctx.velocity_noise_std, ctx.velocity_rate_hz);
-    r.add("corrector.filtering", std::hypot(from_position, from_velocity), "<=",
-          tol.position_noise_max,
-          "section 4.2: noise through a0/(s^2+a1 s+a0) and a1/(s^2+a1 s+a0) at A_c1", Severity::kWarning,
-          "raise eps_c or alpha_c to narrow the band (section 4.3, filtering)");
+    r.add("corrector.filtering", std::hypot(from_position, from_velocity),
+          "<=", tol.position_noise_max,
+          "section 4.2: noise through a0/(s^2+a1 s+a0) and a1/(s^2+a1 s+a0) at A_c1",
+          Severity::kWarning, "raise eps_c or alpha_c to narrow the band (section 4.3, filtering)");
   }
   if (o.k3 > 0 && o.k4 > 0 && o.eps_o > 0) {
     const SecondOrder m = observer_quasi_linear(o, tol.observer_amplitude);
     r.add("observer.filtering",
-          passed_noise_band_pass(m.a0, m.a1, ctx.velocity_noise_std, ctx.velocity_rate_hz), "<=",
-          tol.uncertainty_noise_max, "section 4.2: noise n2 through b0 s/(s^2+b1 s+b0) at A_o",
-          Severity::kWarning, "raise eps_o or alpha_o to narrow the band (section 4.3, filtering)");
+          passed_noise_band_pass(m.a0, m.a1, ctx.velocity_noise_std, ctx.velocity_rate_hz),
+          "<=", tol.uncertainty_noise_max,
+          "section 4.2: noise n2 through b0 s/(s^2+b1 s+b0) at A_o", Severity::kWarning,
+          "raise eps_o or alpha_o to narrow the band (section 4.3, filtering)");
   }
 
   // Discrete time: the chatter the firmware's Ts leaves in the corrector's velocity error.
   if (c.is_valid()) {
-    const ChatterBand band = corrector_chatter(c, scheme, ts);
+    const ChatterBand band = chatter ? *chatter : corrector_chatter(c, scheme, ts);
     std::ostringstream eq;
     eq << "docs/theory.md 4.1: discrete corrector at Ts = " << ts << " s, " << to_string(scheme);
     if (band.predicted) eq << " (period-2 prediction " << *band.predicted << " m/s)";

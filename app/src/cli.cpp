@@ -54,8 +54,9 @@ int run(int argc, const char* const* argv, std::ostream& out, std::ostream& err)
 
   AnalyzeArgs analyze;
   CLI::App* analyze_cmd = app.add_subcommand(
-      "analyze", "Quasi-linear corrector and observer of a channel: natural frequency, damping, "
-                 "bandwidths, Bode, maps, discrete-time chatter");
+      "analyze",
+      "Quasi-linear corrector and observer of a channel: natural frequency, damping, "
+      "bandwidths, Bode, maps, discrete-time chatter");
   analyze_cmd->add_option("--preset", analyze.preset, "Built-in preset name or preset file")
       ->capture_default_str();
   analyze_cmd->add_option("--amplitude", analyze.amplitude,

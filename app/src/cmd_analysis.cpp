@@ -8,6 +8,7 @@
 
 #include "cli.hpp"
 #include "commands.hpp"
+#include "decotune/analysis/channel_analysis.hpp"
 #include "decotune/analysis/describing_function.hpp"
 #include "decotune/analysis/discrete.hpp"
 #include "decotune/analysis/quasi_linear.hpp"
@@ -30,10 +31,6 @@ std::string fmt(const char* format, double v) {
 json bode_json(const an::Bode& b) {
   return {{"magnitude_db", b.magnitude_db}, {"phase_deg", b.phase_deg}};
 }
-
-constexpr int kMapAmplitudes = 200;
-constexpr int kMapAlphas = 50;
-constexpr int kBodePoints = 500;
 
 }  // namespace
 
@@ -62,120 +59,113 @@ int run_df(const DfArgs& args, std::ostream& out) {
   return kExitOk;
 }
 
+namespace {
+
+json rule_json(const an::Rule& r) {
+  return {{"id", r.id},
+          {"channel", to_string(r.channel)},
+          {"passed", r.passed},
+          {"value", std::isfinite(r.value) ? json(r.value) : json(nullptr)},
+          {"relation", r.relation},
+          {"threshold", r.threshold},
+          {"equation", r.equation},
+          {"severity", an::to_string(r.severity)},
+          {"hint", r.hint}};
+}
+
+}  // namespace
+
 int run_analyze(const AnalyzeArgs& args, std::ostream& out) {
   require_positive(args.amplitude, "--amplitude", "a finite amplitude > 0");
   const Channel channel = parse_channel_flag(args.channel, "--channel");
   const presets::Preset preset = presets::load_preset(args.preset);
   const ChannelEstimators& e = preset.estimators[channel];
-  const double a_c1 = args.amplitude.value_or(preset.tolerances.corrector_amplitude);
-  const double a_o = args.amplitude.value_or(preset.tolerances.observer_amplitude);
-  for (const auto& [name, v] : {std::pair{"k1", e.corrector.k1}, {"k2", e.corrector.k2},
-                                {"k3", e.observer.k3}, {"k4", e.observer.k4}}) {
+  for (const auto& [name, v] : {std::pair{"k1", e.corrector.k1},
+                                {"k2", e.corrector.k2},
+                                {"k3", e.observer.k3},
+                                {"k4", e.observer.k4}}) {
     if (!(v > 0.0)) {
-      throw UsageError(std::string("analyze: ") + name + " of channel " + args.channel +
-                       " must be > 0 for a quasi-linear model, got " + std::to_string(v) +
+      throw UsageError(args.preset + ": estimators." + name + " of channel " + args.channel +
+                       ": expected > 0 for a quasi-linear model, got " + std::to_string(v) +
                        " (decotune check lists every rule)");
     }
   }
-
-  const an::SecondOrder c = an::corrector_at_amplitude(e.corrector, a_c1);
-  const an::SecondOrder o = an::observer_quasi_linear(e.observer, a_o);
   const double ts = preset.estimators.sample_period_s;
-  const an::ChatterBand chatter = an::corrector_chatter(e.corrector, preset.estimators.discretisation, ts);
-
-  const double w_lo = 1e-2 * std::min(c.natural_frequency(), o.natural_frequency());
-  const double w_hi = 1e2 * std::max(c.natural_frequency(), o.natural_frequency());
-  const std::vector<double> w = an::log_grid(w_lo, w_hi, kBodePoints);
+  const Discretisation scheme = preset.estimators.discretisation;
+  const an::ChannelAnalysis a = an::analyze_channel(
+      e, channel, scheme, ts, preset.tolerances, an::rule_context(preset.scenario),
+      args.amplitude.value_or(preset.tolerances.corrector_amplitude),
+      args.amplitude.value_or(preset.tolerances.observer_amplitude));
 
   if (!args.json) {
     out << "decotune analyze: preset '" << preset.name << "', channel " << args.channel << "\n"
-        << "  corrector (eq. 13) at A_c1 = " << a_c1 << " (A_c2 = w_c A_c1 = "
-        << fmt("%.6g", c.natural_frequency() * a_c1) << "):\n"
-        << "    omega_n = " << fmt("%.6g", c.natural_frequency()) << " rad/s, zeta = "
-        << fmt("%.6g", c.damping()) << ", y1 -> xh1 bandwidth (-3 dB) = "
-        << fmt("%.6g", an::low_pass_bandwidth(c)) << " rad/s\n"
-        << "  observer (eq. 14) at A_o = " << a_o << ":\n"
-        << "    omega_n = " << fmt("%.6g", o.natural_frequency()) << " rad/s, zeta = "
-        << fmt("%.6g", o.damping()) << ", sigma -> xh4 bandwidth (-3 dB) = "
-        << fmt("%.6g", an::low_pass_bandwidth(o)) << " rad/s\n"
-        << "  discrete time, Ts = " << ts << " s, " << to_string(preset.estimators.discretisation)
-        << ": corrector velocity chatter " << fmt("%.4g", chatter.simulated) << " m/s peak-to-peak"
-        << (chatter.predicted ? " (period-2 prediction " + fmt("%.4g", *chatter.predicted) + ")"
-                              : std::string())
+        << "  corrector (eq. 13) at A_c1 = " << a.corrector_amplitude << " (A_c2 = w_c A_c1 = "
+        << fmt("%.6g", a.corrector.natural_frequency() * a.corrector_amplitude) << "):\n"
+        << "    omega_n = " << fmt("%.6g", a.corrector.natural_frequency())
+        << " rad/s, zeta = " << fmt("%.6g", a.corrector.damping())
+        << ", y1 -> xh1 bandwidth (-3 dB) = " << fmt("%.6g", a.corrector_bandwidth) << " rad/s\n"
+        << "  observer (eq. 14) at A_o = " << a.observer_amplitude << ":\n"
+        << "    omega_n = " << fmt("%.6g", a.observer.natural_frequency())
+        << " rad/s, zeta = " << fmt("%.6g", a.observer.damping())
+        << ", sigma -> xh4 bandwidth (-3 dB) = " << fmt("%.6g", a.observer_bandwidth) << " rad/s\n"
+        << "  discrete time, Ts = " << ts << " s, " << to_string(scheme)
+        << ": corrector velocity chatter " << fmt("%.4g", a.chatter.simulated)
+        << " m/s peak-to-peak"
+        << (a.chatter.predicted ? " (period-2 prediction " + fmt("%.4g", *a.chatter.predicted) + ")"
+                                : std::string())
         << "\n\n"
         << "  amplitude    corrector omega_n  zeta        observer omega_n  zeta\n";
-    for (double a : {1e-3, 1e-2, 1e-1, 1.0, 10.0}) {
-      const an::SecondOrder ca = an::corrector_at_amplitude(e.corrector, a);
-      const an::SecondOrder oa = an::observer_quasi_linear(e.observer, a);
+    for (double amplitude : {1e-3, 1e-2, 1e-1, 1.0, 10.0}) {
+      const an::SecondOrder ca = an::corrector_at_amplitude(e.corrector, amplitude);
+      const an::SecondOrder oa = an::observer_quasi_linear(e.observer, amplitude);
       char line[160];
-      std::snprintf(line, sizeof line, "  %-10g   %-17.6g  %-10.4g  %-16.6g  %-10.4g\n", a,
+      std::snprintf(line, sizeof line, "  %-10g   %-17.6g  %-10.4g  %-16.6g  %-10.4g\n", amplitude,
                     ca.natural_frequency(), ca.damping(), oa.natural_frequency(), oa.damping());
       out << line;
     }
     return kExitOk;
   }
 
-  // Maps over amplitude (log grid) and alpha, other parameters as in the preset.
-  const std::vector<double> amplitudes = an::log_grid(1e-4, 1e2, kMapAmplitudes);
-  std::vector<double> alphas;
-  for (int i = 0; i < kMapAlphas; ++i) alphas.push_back((i + 0.5) / kMapAlphas);
-  json c_wn = json::array(), c_zeta = json::array(), o_wn = json::array(), o_zeta = json::array();
-  for (double alpha : alphas) {
-    CorrectorParams cp = e.corrector;
-    cp.alpha_c = alpha;
-    ObserverParams op = e.observer;
-    op.alpha_o = alpha;
-    std::vector<double> r1, r2, r3, r4;
-    for (double a : amplitudes) {
-      const an::SecondOrder cm = an::corrector_at_amplitude(cp, a);
-      const an::SecondOrder om = an::observer_quasi_linear(op, a);
-      r1.push_back(cm.natural_frequency());
-      r2.push_back(cm.damping());
-      r3.push_back(om.natural_frequency());
-      r4.push_back(om.damping());
-    }
-    c_wn.push_back(r1);
-    c_zeta.push_back(r2);
-    o_wn.push_back(r3);
-    o_zeta.push_back(r4);
-  }
-  json doc = {
+  json rules = json::array();
+  for (const an::Rule& r : a.rules) rules.push_back(rule_json(r));
+  const json doc = {
       {"preset", preset.name},
       {"channel", args.channel},
       {"corrector",
-       {{"amplitude", a_c1},
-        {"velocity_amplitude", c.natural_frequency() * a_c1},
-        {"a0", c.a0},
-        {"a1", c.a1},
-        {"omega_n", c.natural_frequency()},
-        {"zeta", c.damping()},
-        {"bandwidth_rad_s", an::low_pass_bandwidth(c)}}},
+       {{"amplitude", a.corrector_amplitude},
+        {"velocity_amplitude", a.corrector.natural_frequency() * a.corrector_amplitude},
+        {"a0", a.corrector.a0},
+        {"a1", a.corrector.a1},
+        {"omega_n", a.corrector.natural_frequency()},
+        {"zeta", a.corrector.damping()},
+        {"bandwidth_rad_s", a.corrector_bandwidth}}},
       {"observer",
-       {{"amplitude", a_o},
-        {"b0", o.a0},
-        {"b1", o.a1},
-        {"omega_n", o.natural_frequency()},
-        {"zeta", o.damping()},
-        {"bandwidth_rad_s", an::low_pass_bandwidth(o)}}},
+       {{"amplitude", a.observer_amplitude},
+        {"b0", a.observer.a0},
+        {"b1", a.observer.a1},
+        {"omega_n", a.observer.natural_frequency()},
+        {"zeta", a.observer.damping()},
+        {"bandwidth_rad_s", a.observer_bandwidth}}},
       {"discrete",
        {{"sample_period_s", ts},
-        {"discretisation", to_string(preset.estimators.discretisation)},
-        {"corrector_chatter_band", chatter.simulated},
+        {"discretisation", to_string(scheme)},
+        {"corrector_chatter_band", a.chatter.simulated},
         {"corrector_chatter_band_predicted",
-         chatter.predicted ? json(*chatter.predicted) : json(nullptr)}}},
+         a.chatter.predicted ? json(*a.chatter.predicted) : json(nullptr)}}},
       {"bode",
-       {{"frequency_rad_s", w},
-        {"y1_to_xh1", bode_json(an::bode(an::position_to_estimate(c), w))},
-        {"y2_to_xh1", bode_json(an::bode(an::velocity_to_estimate(c), w))},
-        {"sigma_to_xh4", bode_json(an::bode(an::uncertainty_to_estimate(o), w))},
-        {"n2_to_xh4", bode_json(an::bode(an::noise_to_uncertainty_estimate(o), w))}}},
+       {{"frequency_rad_s", a.frequency_rad_s},
+        {"y1_to_xh1", bode_json(a.y1_to_xh1)},
+        {"y2_to_xh1", bode_json(a.y2_to_xh1)},
+        {"sigma_to_xh4", bode_json(a.sigma_to_xh4)},
+        {"n2_to_xh4", bode_json(a.n2_to_xh4)}}},
       {"maps",
-       {{"amplitude", amplitudes},
-        {"alpha", alphas},
-        {"corrector_omega_n", c_wn},
-        {"corrector_zeta", c_zeta},
-        {"observer_omega_n", o_wn},
-        {"observer_zeta", o_zeta}}},
+       {{"amplitude", a.map_amplitude},
+        {"alpha", a.map_alpha},
+        {"corrector_omega_n", a.corrector_omega_n.values},
+        {"corrector_zeta", a.corrector_zeta.values},
+        {"observer_omega_n", a.observer_omega_n.values},
+        {"observer_zeta", a.observer_zeta.values}}},
+      {"rules", rules},
   };
   out << doc.dump(2) << '\n';
   return kExitOk;
@@ -191,17 +181,7 @@ int run_check(const CheckArgs& args, std::ostream& out) {
 
   if (args.json) {
     json rules = json::array();
-    for (const an::Rule& r : report.rules) {
-      rules.push_back({{"id", r.id},
-                       {"channel", to_string(r.channel)},
-                       {"passed", r.passed},
-                       {"value", std::isfinite(r.value) ? json(r.value) : json(nullptr)},
-                       {"relation", r.relation},
-                       {"threshold", r.threshold},
-                       {"equation", r.equation},
-                       {"severity", an::to_string(r.severity)},
-                       {"hint", r.hint}});
-    }
+    for (const an::Rule& r : report.rules) rules.push_back(rule_json(r));
     out << json{{"preset", preset.name},
                 {"scenario", scenario.name},
                 {"strict", args.strict},
@@ -234,8 +214,7 @@ int run_check(const CheckArgs& args, std::ostream& out) {
         char line[256];
         std::snprintf(line, sizeof line, "    %-4s %-7s %-34s %12.6g %-2s %-12.6g %s\n",
                       r.passed ? "pass" : "FAIL", std::string(an::to_string(r.severity)).c_str(),
-                      r.id.c_str(), r.value, r.relation.c_str(), r.threshold,
-                      r.equation.c_str());
+                      r.id.c_str(), r.value, r.relation.c_str(), r.threshold, r.equation.c_str());
         out << line;
         if (!r.passed) out << "         to pass: " << r.hint << "\n";
       }

@@ -5,7 +5,8 @@
 //
 // Corrector (eq. 13), with A_c1 the amplitude of xh1 - y1 and A_c2 that of xh2 - y2:
 //   xh2' = -a0 (xh1 - y1) - a1 (xh2 - y2),
-//   a0 = k1 Omega(rho) eps_c^(rho - 3) A_c1^(rho - 1),   a1 = k2 Omega(alpha_c) eps_c^-3 A_c2^(alpha_c - 1).
+//   a0 = k1 Omega(rho) eps_c^(rho - 3) A_c1^(rho - 1),   a1 = k2 Omega(alpha_c) eps_c^-3
+//   A_c2^(alpha_c - 1).
 // (eq. 15 prints the eps exponent of a0 as -(6 - 3 alpha_c)/(2 - alpha_c); dividing
 // k1 |eps e|^rho by eps^3 gives rho - 3 = -(6 - 4 alpha_c)/(2 - alpha_c), the exponent that
 // eq. (17) also implies. docs/theory.md section 7.)
@@ -22,8 +23,8 @@ namespace decotune::analysis {
 
 /// The polynomial s^2 + a1 s + a0 with a0, a1 > 0.
 struct SecondOrder {
-  double a0;  ///< (rad/s)^2
-  double a1;  ///< rad/s
+  double a0;                                       ///< (rad/s)^2
+  double a1;                                       ///< rad/s
   [[nodiscard]] double natural_frequency() const;  ///< sqrt(a0) (rad/s)
   [[nodiscard]] double damping() const;            ///< a1 / (2 sqrt(a0))
 };

@@ -18,7 +18,7 @@ enum class Severity {
 std::string_view to_string(Severity s) noexcept;
 
 struct Rule {
-  std::string id;        ///< e.g. "corrector.hurwitz"
+  std::string id;  ///< e.g. "corrector.hurwitz"
   Channel channel;
   bool passed;
   double value;
@@ -26,17 +26,17 @@ struct Rule {
   double threshold;
   std::string equation;  ///< where it comes from: "section 4.3", "eq. (62)", ...
   Severity severity;
-  std::string hint;      ///< what to change to pass
+  std::string hint;  ///< what to change to pass
 };
 
 /// What the rules need from a scenario: the bounds of eq. (62) and the sensors' noise.
 struct RuleContext {
-  double l_d{0.0};                   ///< L_d, bound of the large measurement error (m)
-  double l_p{0.0};                   ///< L_p, bound of |x2''| = |d/dt (h + sigma)| (m/s^3)
-  double position_noise_std{0.0};    ///< of n1 (m)
-  double position_rate_hz{1.0};      ///< of the position sensor
-  double velocity_noise_std{0.0};    ///< of n2 (m/s)
-  double velocity_rate_hz{1.0};      ///< of the velocity sensor
+  double l_d{0.0};                 ///< L_d, bound of the large measurement error (m)
+  double l_p{0.0};                 ///< L_p, bound of |x2''| = |d/dt (h + sigma)| (m/s^3)
+  double position_noise_std{0.0};  ///< of n1 (m)
+  double position_rate_hz{1.0};    ///< of the position sensor
+  double velocity_noise_std{0.0};  ///< of n2 (m/s)
+  double velocity_rate_hz{1.0};    ///< of the velocity sensor
 };
 RuleContext rule_context(const DoubleIntegratorScenario& scenario);
 
@@ -50,10 +50,13 @@ double passed_noise_scaled(double c, double a0, double a1, double std, double ra
 /// The same through b0 s/(s^2 + b1 s + b0): std b0 sqrt(1 / (2 b1 rate_hz)).
 double passed_noise_band_pass(double b0, double b1, double std, double rate_hz);
 
-/// Every rule for one channel.
+struct ChatterBand;
+
+/// Every rule for one channel. `chatter`, when given, is the corrector's chatter band at
+/// (scheme, ts) already computed by the caller.
 std::vector<Rule> check_channel(const ChannelEstimators& estimators, Channel channel,
                                 Discretisation scheme, double ts, const DesignTolerances& tol,
-                                const RuleContext& context);
+                                const RuleContext& context, const ChatterBand* chatter = nullptr);
 
 struct CheckReport {
   std::vector<Rule> rules;
