@@ -124,7 +124,7 @@ TEST(Cli, SimulateOutWritesTraceWithUnitsAndMetrics) {
 
 TEST(Cli, AttitudeChannelTraceIsInRadians) {
   TempDir dir;
-  const CliRun r = run_cli({"simulate", "--scenario", "step", "--duration", "0.1", "--channel",
+  const CliRun r = run_cli({"simulate", "--scenario", "step", "--duration", "1.1", "--channel",
                             "theta", "--out", dir.path().string()});
   ASSERT_EQ(r.code, kExitOk) << r.err;
   std::ifstream csv(dir.path() / "trace.csv");
@@ -205,6 +205,25 @@ TEST(Cli, EveryKindOfBadPresetExitsTwoWithItsMessage) {
   }
 }
 
+// A run that ends before the metrics window opens would report no error at all: refused.
+TEST(Cli, RunShorterThanTheSettlingWindowIsBadInput) {
+  const CliRun r = run_cli({"simulate", "--scenario", "gps-large-error", "--duration", "5"});
+  EXPECT_EQ(r.code, kExitBadInput);
+  EXPECT_NE(r.err.find("settle_after_s"), std::string::npos) << r.err;
+  EXPECT_TRUE(r.out.empty());
+}
+
+TEST(Cli, RunsBeyondTheWorkBudgetAreBadInput) {
+  for (const auto& flags :
+       std::vector<std::vector<std::string>>{{"--duration", "1e9"}, {"--sample-period", "1e-9"}}) {
+    std::vector<std::string> args{"simulate", "--scenario", "gps-large-error"};
+    args.insert(args.end(), flags.begin(), flags.end());
+    const CliRun r = run_cli(args);
+    EXPECT_EQ(r.code, kExitBadInput) << flags[0];
+    EXPECT_NE(r.err.find("at most"), std::string::npos) << r.err;
+  }
+}
+
 TEST(Cli, UnknownScenarioIsBadInput) {
   const CliRun r = run_cli({"simulate", "--scenario", "gps-large-eror"});
   EXPECT_EQ(r.code, kExitBadInput);
@@ -217,7 +236,11 @@ TEST(Cli, BadNumbersAreBadInputNamingTheFlag) {
     EXPECT_EQ(r.code, kExitBadInput) << v;
     EXPECT_NE(r.err.find("--duration"), std::string::npos) << r.err;
   }
-  EXPECT_EQ(run_cli({"simulate", "--seed", "abc"}).code, kExitBadInput);
+  for (const char* seed : {"abc", "-1", "18446744073709551616", "1e23", "1.5", ""}) {
+    const CliRun r = run_cli({"simulate", "--seed", seed});
+    EXPECT_EQ(r.code, kExitBadInput) << seed;
+    EXPECT_NE(r.err.find("--seed"), std::string::npos) << r.err;
+  }
   EXPECT_EQ(run_cli({"simulate", "--sample-period", "-0.01"}).code, kExitBadInput);
   EXPECT_EQ(run_cli({"simulate", "--discretisation", "euler"}).code, kExitBadInput);
   EXPECT_EQ(run_cli({"simulate", "--channel", "w"}).code, kExitBadInput);
@@ -261,7 +284,7 @@ TEST(Cli, BinaryExitCodesReachTheShell) {
     return WIFEXITED(s) ? WEXITSTATUS(s) : -1;
   };
   EXPECT_EQ(status(cli + " --version"), 0);
-  EXPECT_EQ(status(cli + " simulate --scenario step --duration 1"), 0);
+  EXPECT_EQ(status(cli + " simulate --scenario step --duration 2"), 0);
   EXPECT_EQ(status(cli + " simulate --preset /nonexistent.yaml"), 2);
 }
 

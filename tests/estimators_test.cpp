@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <utility>
 #include <vector>
 
 #include "decotune/engine/sig.hpp"
@@ -148,15 +149,16 @@ TEST(Observer, ConvergesInFiniteTimeWithoutNoise) {
 }
 
 // With the observer's input y2 = x2 of a plant with constant uncertainty sigma and h = 0 held
-// exactly (y2 is then linear in t), xh4 settles on sigma.
+// exactly (y2 is then linear in t), xh4 settles on sigma: the ramp is a fixed point of the
+// discrete observer (xh3 - y2 constant, xh4 = sigma), so the estimate is exact to rounding.
 TEST(Observer, EstimatesAConstantUncertainty) {
   const UncertaintyObserver o({20.0, 9.0, 0.6, 0.9});
-  ObserverState s;
   const double sigma = 0.8, ts = 1e-3;
-  for (int k = 0; k < 20000; ++k) o.step_semi_implicit(s, sigma * k * ts, 0.0, ts);
-  // y2 is held over each step, so xh3 lags the ramp by a fraction of a step: xh4 converges on
-  // the ramp's slope to within O(ts) relative.
-  EXPECT_NEAR(s.x4, sigma, 5e-3 * sigma);
+  for (auto d : {Discretisation::kForwardEuler, Discretisation::kSemiImplicit}) {
+    ObserverState s;
+    for (int k = 0; k < 20000; ++k) o.step(s, sigma * k * ts, 0.0, ts, d);
+    EXPECT_NEAR(s.x4, sigma, 1e-9) << to_string(d);
+  }
 }
 
 // Convergence order. With constant inputs the zero-order hold is exact, so the discrete
@@ -326,23 +328,72 @@ TEST(Corrector, PositionErrorFollowsTheSlowManifold) {
   }
 }
 
-// The semi-implicit step is well posed for any Ts: a huge step lands on the measurement
-// without overshoot.
+// The semi-implicit step is well posed for any Ts: one-second steps (a hundred times the
+// flight rate) land on the measurement without overshoot, and the observer's xh4 on zero.
 TEST(SemiImplicit, IsStableForLargeSteps) {
-  const SignalCorrector c({1.0, 30.0, 0.1, 1.0 / 1.2});
+  const SignalCorrector c({1.0, 3.0, 0.5, 0.8});
   CorrectorState s{0.0, 0.0};
-  for (int k = 0; k < 50; ++k) {
+  for (int k = 0; k < 200; ++k) {
     c.step_semi_implicit(s, 3.0, 0.0, 1.0);
     ASSERT_TRUE(std::isfinite(s.x1) && std::isfinite(s.x2));
     ASSERT_LE(s.x1, 3.0 + 1e-12) << "overshoot at step " << k;
   }
+  EXPECT_NEAR(s.x1, 3.0, 1e-6);
+  EXPECT_NEAR(s.x2, 0.0, 1e-6);
   const UncertaintyObserver o({20.0, 4.0, 0.6, 1.0 / 1.1});
   ObserverState q{0.0, 0.0};
   for (int k = 0; k < 50; ++k) {
     o.step_semi_implicit(q, 2.0, 0.0, 1.0);
     ASSERT_TRUE(std::isfinite(q.x3) && std::isfinite(q.x4));
   }
-  EXPECT_NEAR(q.x3, 2.0, 1e-6);
+  EXPECT_NEAR(q.x3, 2.0, 1e-9);
+  EXPECT_NEAR(q.x4, 0.0, 1e-9);
+  // Absurd steps stay sane: xh4 is taken from the equation the root satisfies.
+  ObserverState big{0.5, 0.2};
+  o.step_semi_implicit(big, 1.0, 0.0, 1e6);
+  EXPECT_NEAR(big.x3, 1.0, 1e-9);
+  EXPECT_LT(std::fabs(big.x4), 1e-5);
+}
+
+// Regression (review of the foundation work): the observer's xh4 was recomputed from
+// |e|^alpha_o of the root, whose last-ulp error the small power amplified into chatter.
+TEST(SemiImplicit, ObserverHasNoChatterForSmallAlpha) {
+  for (double alpha : {0.001, 0.01, 0.05, 0.2}) {
+    const UncertaintyObserver o({20.0, 4.0, alpha, 1.0 / 1.1});
+    ObserverState s{0.0, 0.0};
+    const double band = residual_band([&] { o.step_semi_implicit(s, 0.4, 0.0, 0.01); },
+                                      [&] { return s.x4; }, 4000, 200);
+    EXPECT_LT(band, 1e-12) << "alpha_o = " << alpha;
+  }
+}
+
+// A NaN or infinite input cannot give a finite estimate: the semi-implicit steps pass it on
+// (as the explicit ones do) instead of inventing a value.
+TEST(SemiImplicit, NonFiniteInputsPropagate) {
+  const SignalCorrector c({1.0, 30.0, 0.1, 1.0 / 1.2});
+  const UncertaintyObserver o({20.0, 4.0, 0.6, 1.0 / 1.1});
+  const double nan = std::nan(""), inf = std::numeric_limits<double>::infinity();
+  for (auto [y1, y2] : {std::pair{nan, 0.0}, {0.0, nan}, {inf, 0.0}}) {
+    CorrectorState s{0.0, 0.0};
+    c.step_semi_implicit(s, y1, y2, 0.01);
+    EXPECT_TRUE(std::isnan(s.x1) && std::isnan(s.x2)) << y1 << ", " << y2;
+  }
+  for (auto [y2, h] : {std::pair{nan, 0.0}, {0.0, nan}, {inf, 0.0}}) {
+    ObserverState s{0.0, 0.0};
+    o.step_semi_implicit(s, y2, h, 0.01);
+    EXPECT_TRUE(std::isnan(s.x3) && std::isnan(s.x4)) << y2 << ", " << h;
+  }
+  ObserverState bad{nan, 0.0};
+  o.step_semi_implicit(bad, 1.0, 0.0, 0.01);
+  EXPECT_TRUE(std::isnan(bad.x3));
+}
+
+TEST(Params, DerivedGainsMustBeFinite) {
+  std::string why;
+  EXPECT_FALSE((CorrectorParams{1.0, 30.0, 0.1, 1e-120}).is_valid(&why));
+  EXPECT_NE(why.find("eps_c"), std::string::npos) << why;
+  EXPECT_FALSE((ObserverParams{20.0, 4.0, 0.6, 1e-170}).is_valid(&why));
+  EXPECT_NE(why.find("eps_o"), std::string::npos) << why;
 }
 
 }  // namespace

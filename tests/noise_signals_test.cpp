@@ -173,6 +173,14 @@ TEST(MeasurementError, JumpsAreBoundedPiecewiseConstantLevels) {
   EXPECT_NEAR(changes, 100, 40);
 }
 
+// Regression (review of the foundation work): a huge jump rate looped for ever once the
+// exponential increments fell below one ulp of the jump time.
+TEST(MeasurementError, HugeJumpRatesCostOneDrawPerQuery) {
+  using K = ErrorComponent::Kind;
+  MeasurementError d({10.0, {{.kind = K::kJumps, .amplitude = 8.0, .rate_hz = 1e300}}}, Rng(4));
+  for (double t = 0.0; t < 1000.0; t += 0.5) EXPECT_LE(std::fabs(d(t)), 8.0);
+}
+
 TEST(Sensor, AddsBiasAndHoldsReadingsInOutages) {
   const SensorSpec spec{
       .rate_hz = 10.0, .bias = 0.25, .dropout = {.probability = 0.3, .mean_duration_s = 0.5}};

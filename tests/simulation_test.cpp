@@ -33,9 +33,11 @@ DoubleIntegratorScenario circle_axis(double bound_m) {
       {.kind = SK::kSine, .amplitude = 0.15, .frequency_hz = 1 / (2 * kPi)},
       {.kind = SK::kSine, .amplitude = 0.1, .frequency_hz = 0.5 / (2 * kPi), .phase_rad = kPi / 2}};
   s.measurement_error.bound_m = bound_m;
-  s.measurement_error.components = {
-      {.kind = EK::kGaussMarkov, .std = 0.5 * bound_m, .tau_s = 30.0},
-      {.kind = EK::kJumps, .amplitude = 0.5 * bound_m, .rate_hz = 0.05}};
+  if (bound_m > 0.0) {
+    s.measurement_error.components = {
+        {.kind = EK::kGaussMarkov, .std = 0.5 * bound_m, .tau_s = 30.0},
+        {.kind = EK::kJumps, .amplitude = 0.5 * bound_m, .rate_hz = 0.05}};
+  }
   s.position_sensor = {.rate_hz = 5.0,
                        .noise = {NoiseKind::kGaussian, 1.0},
                        .dropout = {.probability = 0.05, .mean_duration_s = 2.0}};
@@ -204,6 +206,22 @@ TEST(Simulation, ReportsDivergenceWithTimeAndState) {
   EXPECT_NE(r.message.find("xh4 = "), std::string::npos) << r.message;
 }
 
+// The corrector uses the position measurement: with a biased velocity sensor (5 cm/s) and
+// clean GPS, a corrector with k1 = 0 drifts with the bias (3 m in a minute) while one with
+// k1 > 0 holds its position error to a fraction of that.
+TEST(Simulation, CorrectorUsesThePositionMeasurementAgainstVelocityBias) {
+  DoubleIntegratorScenario s = circle_axis(0.0);
+  s.position_sensor = {.rate_hz = 10.0, .noise = {NoiseKind::kGaussian, 0.1}};
+  s.velocity_sensor = {.rate_hz = 50.0, .bias = 0.05, .noise = {NoiseKind::kGaussian, 0.01}};
+  EstimatorSet set = paper_estimators(Discretisation::kSemiImplicit, 0.01);
+  set.channels[0].corrector = {1.0, 3.0, 0.5, 0.8};
+  const double with_gps = simulate(s, set, {.seed = 2}).metrics.position_error.max_abs();
+  set.channels[0].corrector.k1 = 0.0;
+  const double without = simulate(s, set, {.seed = 2}).metrics.position_error.max_abs();
+  EXPECT_GT(without, 2.5);  // 0.05 m/s for 60 s
+  EXPECT_LT(with_gps, 0.2 * without);
+}
+
 TEST(Simulation, RefusesWhatCannotBeSimulated) {
   DoubleIntegratorScenario s = circle_axis(20.0);
   const EstimatorSet set = paper_estimators(Discretisation::kForwardEuler, 0.01);
@@ -220,6 +238,19 @@ TEST(Simulation, RefusesWhatCannotBeSimulated) {
   EstimatorSet bad = set;
   bad.sample_period_s = std::nan("");
   EXPECT_THROW(simulate(circle_axis(20.0), bad), std::invalid_argument);
+  // Work that would take days is refused, not started.
+  EXPECT_THROW(simulate(circle_axis(20.0), set, {.duration_s = 1e9}), std::invalid_argument);
+  s = circle_axis(20.0);
+  s.uncertainty.components.push_back({.kind = SignalComponent::Kind::kRandom, .count = 4096});
+  for (int i = 0; i < 4; ++i) s.uncertainty.components.push_back(s.uncertainty.components.back());
+  std::string why;
+  EXPECT_FALSE(is_valid(s, &why));
+  EXPECT_NE(why.find("terms"), std::string::npos) << why;
+  // Error components without their bound would be clamped to nothing.
+  s = circle_axis(20.0);
+  s.measurement_error.bound_m = 0.0;
+  EXPECT_FALSE(is_valid(s, &why));
+  EXPECT_NE(why.find("measurement_error.bound_m"), std::string::npos) << why;
 }
 
 }  // namespace

@@ -1,4 +1,5 @@
 // decotune simulate: a preset's estimators on a scenario, metrics and an optional trace.
+#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -21,6 +22,17 @@ void require_positive(const std::optional<double>& v, const char* flag, const ch
   if (v && !(std::isfinite(*v) && *v > 0.0)) {
     throw UsageError(std::string(flag) + ": expected " + what + ", got " + std::to_string(*v));
   }
+}
+
+std::uint64_t parse_seed(const std::string& text, const char* flag) {
+  std::uint64_t value = 0;
+  const char* end = text.data() + text.size();
+  const auto [ptr, ec] = std::from_chars(text.data(), end, value);
+  if (text.empty() || ec != std::errc() || ptr != end) {
+    throw UsageError(std::string(flag) + ": expected an integer in [0, 18446744073709551615], got '" +
+                     text + "'");
+  }
+  return value;
 }
 
 Channel parse_channel_flag(const std::string& name, const char* flag) {
@@ -63,8 +75,15 @@ int run_simulate(const SimulateArgs& args, std::ostream& out, std::ostream& err)
     scenario.channel = parse_channel_flag(args.channel, "--channel");
   }
 
+  const double duration = args.duration_s.value_or(scenario.duration_s);
+  if (!(scenario.settle_after_s < duration)) {
+    throw UsageError("--duration / scenario.duration_s: expected more than the scenario's "
+                     "settle_after_s (" + std::to_string(scenario.settle_after_s) +
+                     " s), got " + std::to_string(duration) + " s: no sample would be measured");
+  }
+
   SimulationOptions options;
-  options.seed = args.seed;
+  options.seed = parse_seed(args.seed, "--seed");
   options.duration_s = args.duration_s;
   options.trace_decimation = args.decimation;
 
@@ -74,14 +93,19 @@ int run_simulate(const SimulateArgs& args, std::ostream& out, std::ostream& err)
     bool keep = false;
     ~CreatedFolder() {
       std::error_code ignored;
-      if (!keep && !path.empty()) fs::remove(path, ignored);
+      if (!keep && !path.empty()) fs::remove_all(path, ignored);
     }
   } created;
   std::unique_ptr<presets::AtomicFile> trace_file;
   if (!args.out_dir.empty()) {
     const fs::path dir(args.out_dir);
     std::error_code ec;
-    if (!fs::exists(dir, ec)) created.path = dir;
+    // The outermost folder this run creates, so a failure can remove all it made.
+    for (fs::path p = fs::absolute(dir, ec); !p.empty() && !fs::exists(p, ec);
+         p = p.parent_path()) {
+      created.path = p;
+      if (p == p.parent_path()) break;
+    }
     fs::create_directories(dir, ec);
     if (ec || !fs::is_directory(dir)) {
       throw UsageError(args.out_dir + ": --out: expected a folder that can be created or written" +
@@ -96,13 +120,12 @@ int run_simulate(const SimulateArgs& args, std::ostream& out, std::ostream& err)
 
   const SimulationResult result = simulate(scenario, estimators, options);
   const bool diverged = result.status == SimulationStatus::kDiverged;
-  const double duration = options.duration_s.value_or(scenario.duration_s);
 
   nlohmann::json doc = {
       {"preset", preset.name},
       {"scenario", scenario.name},
       {"channel", to_string(scenario.channel)},
-      {"seed", args.seed},
+      {"seed", options.seed},
       {"duration_s", duration},
       {"sample_period_s", estimators.sample_period_s},
       {"discretisation", to_string(estimators.discretisation)},
@@ -129,7 +152,7 @@ int run_simulate(const SimulateArgs& args, std::ostream& out, std::ostream& err)
                          scenario.channel == Channel::kPhi;
     const std::string p = angular ? "rad" : "m";
     out << "decotune simulate: preset '" << preset.name << "', scenario '" << scenario.name
-        << "', channel " << to_string(scenario.channel) << ", seed " << args.seed << "\n"
+        << "', channel " << to_string(scenario.channel) << ", seed " << options.seed << "\n"
         << format("  %g s of plant at %g s steps", duration, scenario.plant_step_s)
         << format(", estimators at Ts = %g s (%g Hz), ", estimators.sample_period_s,
                   1.0 / estimators.sample_period_s)

@@ -19,13 +19,16 @@ struct UsageError : std::runtime_error {
 
 /// Throws UsageError "<flag>: expected <what>, got <v>" unless v is unset or finite and > 0.
 void require_positive(const std::optional<double>& v, const char* flag, const char* what);
+/// `text` as an unsigned 64-bit integer; throws UsageError naming `flag` for anything else
+/// (signs, fractions, exponents, values beyond 2^64 - 1).
+std::uint64_t parse_seed(const std::string& text, const char* flag);
 /// The channel named `name`; throws UsageError naming `flag` for anything else.
 Channel parse_channel_flag(const std::string& name, const char* flag);
 
 struct SimulateArgs {
   std::string preset{"paper"};
   std::string scenario;
-  std::uint64_t seed{1};
+  std::string seed{"1"};  ///< parsed as an unsigned 64-bit integer
   std::optional<double> duration_s;
   std::string out_dir;
   bool json{false};

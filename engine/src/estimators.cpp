@@ -92,11 +92,25 @@ inline double sig_slope(double c, double a, double abs_e, double abs_e_pow_a) no
 }  // namespace
 
 bool CorrectorParams::is_valid(std::string* why) const {
-  return check_estimator_params(why, "k1", k1, "k2", k2, "alpha_c", alpha_c, "eps_c", eps_c);
+  if (!check_estimator_params(why, "k1", k1, "k2", k2, "alpha_c", alpha_c, "eps_c", eps_c)) {
+    return false;
+  }
+  // The derived gains of eq. (13) divided by eps_c^3 must be numbers too.
+  if (!std::isfinite(k1 * std::pow(eps_c, rho() - 3.0)) ||
+      !std::isfinite(k2 / (eps_c * eps_c * eps_c))) {
+    return fail(why, "eps_c is too small: k1 eps_c^(rho-3) and k2 / eps_c^3 overflow");
+  }
+  return true;
 }
 
 bool ObserverParams::is_valid(std::string* why) const {
-  return check_estimator_params(why, "k3", k3, "k4", k4, "alpha_o", alpha_o, "eps_o", eps_o);
+  if (!check_estimator_params(why, "k3", k3, "k4", k4, "alpha_o", alpha_o, "eps_o", eps_o)) {
+    return false;
+  }
+  if (!std::isfinite(k3 / (eps_o * eps_o)) || !std::isfinite(k4 / eps_o)) {
+    return fail(why, "eps_o is too small: k3 / eps_o^2 and k4 / eps_o overflow");
+  }
+  return true;
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -144,6 +158,12 @@ void SignalCorrector::step_rk4(CorrectorState& s, double y1, double y2, double t
 void SignalCorrector::step_semi_implicit(CorrectorState& s, double y1, double y2,
                                          double ts) const noexcept {
   const double alpha = params_.alpha_c;
+  if (!(std::isfinite(s.x1) && std::isfinite(s.x2) && std::isfinite(y1) && std::isfinite(y2) &&
+        std::isfinite(ts))) {
+    // Nothing finite can come of it: pass the failure on rather than a made-up estimate.
+    s = {std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::quiet_NaN()};
+    return;
+  }
   const double e1_at_y2 = s.x1 - y1 + ts * y2;  // e1(0)
   const double z_kink = -e1_at_y2 / ts;         // e1(z_kink) = 0
   const double z_start = s.x2 - y2;
@@ -261,17 +281,23 @@ void UncertaintyObserver::step_semi_implicit(ObserverState& s, double y2, double
   const double big_b = ts * d4_;
   const double r = s.x3 + ts * (s.x4 + h) - y2;
   const double abs_r = std::fabs(r);
-  double pow_a = 0.0;  // |e|^alpha_o at the root, reused for xh4
+  if (!(std::isfinite(r) && std::isfinite(s.x4))) {
+    s = {std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::quiet_NaN()};
+    return;
+  }
   const double u = solve_monotone(0.0, abs_r, abs_r, [&](double x, double* slope) {
-    pow_a = abs_pow(x, a);
+    const double pow_a = abs_pow(x, a);
     const double pow_p = std::sqrt(x * pow_a);
     *slope = 1.0 + sig_slope(big_a, a, x, pow_a) + sig_slope(big_b, p, x, pow_p);
     return x + big_a * pow_a + big_b * pow_p - abs_r;
   });
-  pow_a = abs_pow(u, a);
-  const double e = std::copysign(u, r);
-  s.x3 = y2 + e;
-  s.x4 -= ts * d3_ * (u == 0.0 ? 0.0 : std::copysign(pow_a, r));
+  // xh4 from the equation the root satisfies, A |e|^alpha_o = |r| - |e| - B |e|^p, not from
+  // |e|^alpha_o itself: the root carries a rounding error of a few ulp of |r|, which the power
+  // alpha_o < 1 would amplify into xh4 (chatter for small alpha_o, nonsense for huge Ts).
+  const double pow_p = std::sqrt(u * abs_pow(u, a));
+  const double ts_d3_pow_a = std::max(abs_r - u - big_b * pow_p, 0.0) / ts;  // ts d3 |e|^alpha_o
+  s.x3 = y2 + std::copysign(u, r);
+  s.x4 -= std::copysign(ts_d3_pow_a, r);
 }
 
 void UncertaintyObserver::step(ObserverState& s, double y2, double h, double ts,

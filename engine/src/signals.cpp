@@ -98,9 +98,11 @@ double MeasurementError::operator()(double t) noexcept {
   last_t_ = std::max(t, last_t_);
   double v = 0.0;
   for (auto& j : jumps_) {
-    while (t >= j.next_jump_s) {
+    if (t >= j.next_jump_s) {
+      // Only the last jump before t matters, and a Poisson process is memoryless: one new level,
+      // and the next jump an exponential time after t. O(1) whatever the rate.
       j.level = j.amplitude * (2.0 * rng_.uniform() - 1.0);
-      j.next_jump_s += rng_.exponential(1.0 / j.rate_hz);
+      j.next_jump_s = t + rng_.exponential(1.0 / j.rate_hz);
     }
     v += j.level;
   }

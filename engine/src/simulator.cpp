@@ -16,6 +16,12 @@ bool fail(std::string* why, std::string text) {
 
 bool positive_finite(double v) { return std::isfinite(v) && v > 0.0; }
 
+std::string text(double v) {
+  std::ostringstream out;
+  out << v;
+  return out.str();
+}
+
 bool valid_sensor(const SensorSpec& s, const char* name, std::string* why) {
   const std::string n(name);
   if (!positive_finite(s.rate_hz)) return fail(why, n + ".rate_hz must be a finite number > 0");
@@ -75,6 +81,11 @@ bool is_valid(const DoubleIntegratorScenario& s, std::string* why) {
   if (!std::isfinite(s.measurement_error.bound_m) || s.measurement_error.bound_m < 0.0) {
     return fail(why, "measurement_error.bound_m must be a finite number >= 0");
   }
+  if (!s.measurement_error.components.empty() && s.measurement_error.bound_m == 0.0) {
+    return fail(why,
+                "measurement_error.bound_m must be > 0 when components are given (it is L_d, the "
+                "bound |d| is clamped to; 0 would clamp every error to zero)");
+  }
   for (const auto& c : s.measurement_error.components) {
     if (c.kind == ErrorComponent::Kind::kGaussMarkov && !positive_finite(c.tau_s)) {
       return fail(why, "measurement_error: gauss-markov tau_s must be a finite number > 0");
@@ -90,8 +101,25 @@ bool is_valid(const DoubleIntegratorScenario& s, std::string* why) {
       }
     }
   }
+  std::size_t sines = 0;
+  for (const SignalSpec* sig : {&s.known_input, &s.uncertainty}) {
+    for (const auto& c : sig->components) {
+      sines += c.kind == SignalComponent::Kind::kRandom ? static_cast<std::size_t>(c.count) : 1;
+    }
+  }
+  if (sines > kMaxSignalTerms) {
+    return fail(why, "known_input and uncertainty have " + std::to_string(sines) +
+                         " terms (sines count individually); at most " +
+                         std::to_string(kMaxSignalTerms) + " are simulated");
+  }
   return valid_sensor(s.position_sensor, "position_sensor", why) &&
          valid_sensor(s.velocity_sensor, "velocity_sensor", why);
+}
+
+double simulation_events(const DoubleIntegratorScenario& s, double sample_period_s,
+                         double duration_s) {
+  return duration_s * (1.0 / s.plant_step_s + s.position_sensor.rate_hz +
+                       s.velocity_sensor.rate_hz + 1.0 / sample_period_s);
 }
 
 SimulationResult simulate(const DoubleIntegratorScenario& scenario, const EstimatorSet& set,
@@ -102,8 +130,16 @@ SimulationResult simulate(const DoubleIntegratorScenario& scenario, const Estima
     throw std::invalid_argument("estimators: sample_period_s must be a finite number > 0");
   }
   const double duration = options.duration_s.value_or(scenario.duration_s);
-  if (!positive_finite(duration))
+  if (!positive_finite(duration)) {
     throw std::invalid_argument("duration_s must be a finite number > 0");
+  }
+  const double events = simulation_events(scenario, set.sample_period_s, duration);
+  if (!(events <= kMaxSimulationEvents)) {
+    throw std::invalid_argument(
+        "duration_s, plant_step_s, the sensor rates and sample_period_s ask for " +
+        text(events) + " plant steps and samples; at most " + text(kMaxSimulationEvents) +
+        " are simulated (shorten the run or coarsen a rate)");
+  }
   if (options.trace_decimation < 1) throw std::invalid_argument("trace decimation must be >= 1");
 
   const ChannelEstimators& params = set[scenario.channel];
@@ -200,7 +236,8 @@ SimulationResult simulate(const DoubleIntegratorScenario& scenario, const Estima
       // NaN fails every comparison, so this also catches non-finite states.
       constexpr double kLimit = 1e12;
       if (!(std::fabs(c.x1) < kLimit && std::fabs(c.x2) < kLimit && std::fabs(o.x3) < kLimit &&
-            std::fabs(o.x4) < kLimit && std::fabs(x.x1) < kLimit && std::fabs(x.x2) < kLimit)) {
+            std::fabs(o.x4) < kLimit && std::fabs(x.x1) < kLimit && std::fabs(x.x2) < kLimit &&
+            std::isfinite(y1) && std::isfinite(y2))) {
         std::ostringstream msg;
         msg.precision(6);
         msg << "diverged at t = " << t << " s (estimator step " << k << "): xh1 = " << c.x1

@@ -16,10 +16,11 @@ class ErrorStats {
     max_abs_ = std::max(max_abs_, std::fabs(e));
     ++count_;
   }
+  /// NaN when no sample was added: no measurement is not a zero error.
   [[nodiscard]] double rms() const noexcept {
-    return count_ ? std::sqrt(sum_sq_ / static_cast<double>(count_)) : 0.0;
+    return count_ ? std::sqrt(sum_sq_ / static_cast<double>(count_)) : std::nan("");
   }
-  [[nodiscard]] double max_abs() const noexcept { return max_abs_; }
+  [[nodiscard]] double max_abs() const noexcept { return count_ ? max_abs_ : std::nan(""); }
   [[nodiscard]] std::int64_t count() const noexcept { return count_; }
 
  private:

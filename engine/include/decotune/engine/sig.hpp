@@ -11,7 +11,7 @@ namespace decotune {
 /// (returns sign(x)); never NaN for finite x and a >= 0.
 inline double sig(double x, double a) noexcept {
   if (x == 0.0) return 0.0;
-  if (a == 0.0) return x > 0.0 ? 1.0 : -1.0;
+  if (a == 0.0) return x > 0.0 ? 1.0 : (x < 0.0 ? -1.0 : x);  // NaN stays NaN
   return std::copysign(std::pow(std::fabs(x), a), x);
 }
 

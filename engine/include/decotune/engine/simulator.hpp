@@ -4,6 +4,7 @@
 // as the discrete-time algorithm at the flight code's period Ts. A run owns its random streams,
 // so its result depends on the seed alone.
 
+#include <cstddef>
 #include <cstdint>
 #include <functional>
 #include <optional>
@@ -59,5 +60,15 @@ SimulationResult simulate(const DoubleIntegratorScenario& scenario, const Estima
 
 /// Checks that the scenario can be simulated; on failure writes the reason to *why.
 bool is_valid(const DoubleIntegratorScenario& scenario, std::string* why);
+
+/// At most this many plant steps plus sensor and estimator samples in one run (a few minutes
+/// of one core); a longer run is refused rather than left to run for days.
+inline constexpr double kMaxSimulationEvents = 2e9;
+/// At most this many terms (each sine of a random component counts) in h and sigma together.
+inline constexpr std::size_t kMaxSignalTerms = 16384;
+
+/// Plant steps plus sensor and estimator samples a run of `duration_s` takes.
+double simulation_events(const DoubleIntegratorScenario& scenario, double sample_period_s,
+                         double duration_s);
 
 }  // namespace decotune
