@@ -7,7 +7,7 @@
 // constant-folded. items_per_second = corrector+observer steps per second.
 //
 // BM_HandWrittenLoop and BM_Simulate run the same maths: the double integrator with
-// h = 0.2 sin(0.2 t) and sigma = 0.15 sin t + 0.1 cos 0.5 t integrated by RK4 at 1 kHz, both
+// h = 0.2 sin(0.2 t + pi) and sigma = 0.15 sin t + 0.1 cos 0.5 t integrated by RK4 at 1 kHz, both
 // sensors sampled at 1 kHz with Gaussian noise, the estimators (forward Euler) at 1 kHz and the
 // error statistics accumulated. The first is a plain loop with everything inlined, the second
 // is decotune::simulate(). items_per_second = simulated steps per second.
@@ -66,13 +66,18 @@ constexpr double kStep = 1e-3;
 constexpr double kDuration = 10.0;
 constexpr double kNoisePosition = 1.0, kNoiseVelocity = 0.05;
 
-double known_input(double t) { return 0.2 * std::sin(0.2 * t + std::numbers::pi); }
+// Arg 1: h and sigma as in the comment above; arg 0: h = 0 and sigma = 0.1 (no sines), the
+// plainest loop with the same estimators, plant integrator and noise.
+bool g_sines = true;
+double known_input(double t) { return g_sines ? 0.2 * std::sin(0.2 * t + std::numbers::pi) : 0.0; }
 double uncertainty(double t) {
-  return 0.15 * std::sin(t) + 0.1 * std::sin(0.5 * t + 0.5 * std::numbers::pi);
+  return g_sines ? 0.15 * std::sin(t) + 0.1 * std::sin(0.5 * t + 0.5 * std::numbers::pi) : 0.1;
 }
 
 // The same computation as BM_Simulate, written as one flat loop.
 void BM_HandWrittenLoop(benchmark::State& state) {
+  g_sines = state.range(0) != 0;
+  state.SetLabel(g_sines ? "with sines" : "no sines");
   const double rho = kCorrector.alpha_c / (2 - kCorrector.alpha_c);
   const double c1 = kCorrector.k1 * std::pow(kCorrector.eps_c, rho - 3);
   const double c2 = kCorrector.k2 / std::pow(kCorrector.eps_c, 3);
@@ -119,7 +124,7 @@ void BM_HandWrittenLoop(benchmark::State& state) {
   }
   state.SetItemsProcessed(state.iterations() * static_cast<long>(kDuration / kStep));
 }
-BENCHMARK(BM_HandWrittenLoop)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_HandWrittenLoop)->Arg(1)->Arg(0)->Unit(benchmark::kMillisecond);
 
 void BM_Simulate(benchmark::State& state) {
   DoubleIntegratorScenario s;
@@ -129,16 +134,21 @@ void BM_Simulate(benchmark::State& state) {
   s.settle_after_s = 0.0;
   s.x2_initial_m_per_s = 1.0;
   using K = SignalComponent::Kind;
-  s.known_input.components = {{.kind = K::kSine,
-                               .amplitude = 0.2,
-                               .frequency_hz = 0.2 / (2 * std::numbers::pi),
-                               .phase_rad = std::numbers::pi}};
-  s.uncertainty.components = {
-      {.kind = K::kSine, .amplitude = 0.15, .frequency_hz = 1 / (2 * std::numbers::pi)},
-      {.kind = K::kSine,
-       .amplitude = 0.1,
-       .frequency_hz = 0.5 / (2 * std::numbers::pi),
-       .phase_rad = 0.5 * std::numbers::pi}};
+  const bool sines = state.range(1) != 0;
+  if (sines) {
+    s.known_input.components = {{.kind = K::kSine,
+                                 .amplitude = 0.2,
+                                 .frequency_hz = 0.2 / (2 * std::numbers::pi),
+                                 .phase_rad = std::numbers::pi}};
+    s.uncertainty.components = {
+        {.kind = K::kSine, .amplitude = 0.15, .frequency_hz = 1 / (2 * std::numbers::pi)},
+        {.kind = K::kSine,
+         .amplitude = 0.1,
+         .frequency_hz = 0.5 / (2 * std::numbers::pi),
+         .phase_rad = 0.5 * std::numbers::pi}};
+  } else {
+    s.uncertainty.components = {{.kind = K::kConstant, .value = 0.1}};
+  }
   s.position_sensor = {
       .rate_hz = 1 / kStep, .noise = {NoiseKind::kGaussian, kNoisePosition}, .dropout = {}};
   s.velocity_sensor = {
@@ -147,7 +157,8 @@ void BM_Simulate(benchmark::State& state) {
   for (auto& ch : set.channels) ch = {kCorrector, kObserver};
   set.discretisation = static_cast<Discretisation>(state.range(0));
   set.sample_period_s = kStep;
-  state.SetLabel(std::string(to_string(set.discretisation)));
+  state.SetLabel(std::string(to_string(set.discretisation)) +
+                 (sines ? ", with sines" : ", no sines"));
   for (auto _ : state) {
     const SimulationResult r = simulate(s, set);
     benchmark::DoNotOptimize(r.metrics.position_error.rms());
@@ -155,8 +166,9 @@ void BM_Simulate(benchmark::State& state) {
   state.SetItemsProcessed(state.iterations() * static_cast<long>(kDuration / kStep));
 }
 BENCHMARK(BM_Simulate)
-    ->Arg(static_cast<int>(Discretisation::kForwardEuler))
-    ->Arg(static_cast<int>(Discretisation::kSemiImplicit))
+    ->Args({static_cast<int>(Discretisation::kForwardEuler), 1})
+    ->Args({static_cast<int>(Discretisation::kForwardEuler), 0})
+    ->Args({static_cast<int>(Discretisation::kSemiImplicit), 1})
     ->Unit(benchmark::kMillisecond);
 
 }  // namespace

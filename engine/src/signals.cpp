@@ -39,9 +39,10 @@ Signal::Signal(const SignalSpec& spec, Rng rng) {
       }
     }
   }
+  constant_only_ = sines_.empty() && steps_.empty() && ramps_.empty();
 }
 
-double Signal::operator()(double t) const noexcept {
+double Signal::evaluate(double t) const noexcept {
   double v = constant_;
   for (const auto& s : sines_) v += s.amplitude * std::sin(s.omega * t + s.phase);
   for (const auto& s : steps_) {
@@ -58,14 +59,19 @@ double derivative_bound(const SignalSpec& spec) noexcept {
   double b = 0.0;
   for (const auto& c : spec.components) {
     switch (c.kind) {
-      case K::kSine: b += std::fabs(c.amplitude) * kTwoPi * std::fabs(c.frequency_hz); break;
-      case K::kRamp: b += std::fabs(c.slope); break;
+      case K::kSine:
+        b += std::fabs(c.amplitude) * kTwoPi * std::fabs(c.frequency_hz);
+        break;
+      case K::kRamp:
+        b += std::fabs(c.slope);
+        break;
       case K::kRandom:
         b += std::fabs(c.rms) * std::sqrt(2.0 * std::max(c.count, 1)) * kTwoPi *
              std::fabs(c.bandwidth_hz);
         break;
       case K::kConstant:
-      case K::kStep: break;
+      case K::kStep:
+        break;
     }
   }
   return b;
@@ -92,7 +98,7 @@ MeasurementError::MeasurementError(const MeasurementErrorSpec& spec, Rng rng)
   }
 }
 
-double MeasurementError::operator()(double t) noexcept {
+double MeasurementError::evaluate(double t) noexcept {
   using K = ErrorComponent::Kind;
   const double dt = std::max(t - last_t_, 0.0);
   last_t_ = std::max(t, last_t_);

@@ -136,8 +136,8 @@ SimulationResult simulate(const DoubleIntegratorScenario& scenario, const Estima
   const double events = simulation_events(scenario, set.sample_period_s, duration);
   if (!(events <= kMaxSimulationEvents)) {
     throw std::invalid_argument(
-        "duration_s, plant_step_s, the sensor rates and sample_period_s ask for " +
-        text(events) + " plant steps and samples; at most " + text(kMaxSimulationEvents) +
+        "duration_s, plant_step_s, the sensor rates and sample_period_s ask for " + text(events) +
+        " plant steps and samples; at most " + text(kMaxSimulationEvents) +
         " are simulated (shorten the run or coarsen a rate)");
   }
   if (options.trace_decimation < 1) throw std::invalid_argument("trace decimation must be >= 1");
@@ -178,7 +178,10 @@ SimulationResult simulate(const DoubleIntegratorScenario& scenario, const Estima
   std::int64_t i_pos = 0, i_vel = 0, k = 0;
   double t_pos = 0.0, t_vel = 0.0, t_est = 0.0;
   double t = 0.0;
-  double u_now = input(0.0);
+  // h and sigma at the current time t, kept from the last plant sub-step so the estimator
+  // sample reuses them.
+  double h_now = known_input(0.0);
+  double sigma_now = uncertainty(0.0);
 
   while (true) {
     const double t_next = std::min({t_pos, t_vel, t_est});
@@ -187,14 +190,19 @@ SimulationResult simulate(const DoubleIntegratorScenario& scenario, const Estima
     // Plant: RK4 from t to t_next in equal sub-steps no longer than the plant step.
     if (t_next > t + tol) {
       const double span = t_next - t;
-      const auto n = static_cast<std::int64_t>(std::ceil(span / h_max - 1e-9));
-      const double hs = span / static_cast<double>(n);
+      // One sub-step in the common case that events come once per plant step.
+      const auto n = span <= h_max * (1.0 + 1e-9)
+                         ? std::int64_t{1}
+                         : static_cast<std::int64_t>(std::ceil(span / h_max - 1e-9));
+      const double hs = n == 1 ? span : span / static_cast<double>(n);
       for (std::int64_t i = 0; i < n; ++i) {
         const double t0 = t + static_cast<double>(i) * hs;
         const double u_mid = input(t0 + 0.5 * hs);
-        const double u1 = input(t0 + hs);
-        rk4_plant_step(x, u_now, u_mid, u1, hs);
-        u_now = u1;
+        const double h1 = known_input(t0 + hs);
+        const double sigma1 = uncertainty(t0 + hs);
+        rk4_plant_step(x, h_now + sigma_now, u_mid, h1 + sigma1, hs);
+        h_now = h1;
+        sigma_now = sigma1;
       }
       t = t_next;
     }
@@ -213,7 +221,7 @@ SimulationResult simulate(const DoubleIntegratorScenario& scenario, const Estima
         c = {y1, y2};
         o = {y2, 0.0};
       }
-      const double sigma = uncertainty(t);
+      const double sigma = sigma_now;
       const double e_pos = c.x1 - x.x1;
       const double e_unc = o.x4 - sigma;
       position_settling.add(t, e_pos);
@@ -226,7 +234,7 @@ SimulationResult simulate(const DoubleIntegratorScenario& scenario, const Estima
         m.measurement_error.add(y1 - x.x1);
         m.velocity_measurement_error.add(y2 - x.x2);
       }
-      const double h = known_input(t);
+      const double h = h_now;
       if (options.trace && k % options.trace_decimation == 0) {
         options.trace({t, x.x1, x.x2, sigma, h, d, y1, y2, c.x1, c.x2, o.x3, o.x4});
       }

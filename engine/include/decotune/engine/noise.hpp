@@ -3,6 +3,8 @@
 // noise; each model is zero-mean and parameterised by the quantity an engineer reads off a
 // datasheet or a log.
 
+#include <cmath>
+#include <numbers>
 #include <optional>
 #include <string_view>
 
@@ -39,7 +41,36 @@ struct NoiseModel {
   friend bool operator==(const NoiseModel&, const NoiseModel&) = default;
 };
 
-/// One draw of the noise from `rng`.
-double sample(const NoiseModel& model, Rng& rng) noexcept;
+/// One draw of the noise from `rng` (inline: it runs at every sensor sample).
+inline double sample(const NoiseModel& m, Rng& rng) noexcept {
+  switch (m.kind) {
+    case NoiseKind::kNone:
+      return 0.0;
+    case NoiseKind::kGaussian:
+      return m.std * rng.normal();
+    case NoiseKind::kLaplace: {
+      // An exponential magnitude with scale b = std / sqrt(2) and a random sign.
+      const double magnitude = -(m.std / std::numbers::sqrt2) * std::log(rng.uniform_open0());
+      return (rng.next() >> 63) ? magnitude : -magnitude;
+    }
+    case NoiseKind::kStudentT: {
+      // Bailey's polar method (Math. Comp. 62, 1994): exact for every dof > 0.
+      double u, w;
+      do {
+        u = 2.0 * rng.uniform() - 1.0;
+        const double v = 2.0 * rng.uniform() - 1.0;
+        w = u * u + v * v;
+      } while (w >= 1.0 || w == 0.0);
+      return m.scale * u * std::sqrt(m.dof * (std::pow(w, -2.0 / m.dof) - 1.0) / w);
+    }
+    case NoiseKind::kUniform:
+      return m.std * std::numbers::sqrt3 * (2.0 * rng.uniform() - 1.0);
+    case NoiseKind::kOutlierMixture: {
+      const bool outlier = rng.uniform() < m.outlier_probability;
+      return (outlier ? m.outlier_std : m.std) * rng.normal();
+    }
+  }
+  return 0.0;
+}
 
 }  // namespace decotune

@@ -60,7 +60,9 @@ class Signal {
   Signal() = default;
   Signal(const SignalSpec& spec, Rng rng);
 
-  [[nodiscard]] double operator()(double t) const noexcept;
+  [[nodiscard]] double operator()(double t) const noexcept {
+    return constant_only_ ? constant_ : evaluate(t);
+  }
   /// An upper bound of |d/dt signal| over all t (for Assumption 3.1's L_sigma); steps count as 0
   /// away from their jump.
   [[nodiscard]] double derivative_bound() const noexcept;
@@ -73,6 +75,9 @@ class Signal {
   std::vector<SignalComponent> steps_;
   std::vector<SignalComponent> ramps_;
   double constant_{0.0};
+  bool constant_only_{true};  // no sines, steps or ramps: the hot loop skips the call
+
+  [[nodiscard]] double evaluate(double t) const noexcept;
 };
 
 /// One term of the large measurement error d(t).
@@ -119,7 +124,7 @@ class MeasurementError {
   MeasurementError(const MeasurementErrorSpec& spec, Rng rng);
 
   /// d(t) for t >= the previous query's t.
-  double operator()(double t) noexcept;
+  double operator()(double t) noexcept { return spec_.components.empty() ? 0.0 : evaluate(t); }
 
  private:
   struct Jumps {
@@ -133,6 +138,8 @@ class MeasurementError {
   std::vector<Jumps> jumps_;
   std::vector<GaussMarkov> markov_;
   double last_t_{0.0};
+
+  double evaluate(double t) noexcept;
 };
 
 }  // namespace decotune
