@@ -15,23 +15,27 @@ estimators:
   discretisation: semi-implicit
 
   # Signal corrector, eq. (13). Section 6: "k_{1,i} = 1, k_{2,i} = 30, 1/eps_{c,i} = 1.2,
-  # alpha_{c,i} = 0.1, i = 1, 2, 3". The same values serve every channel here.
+  # alpha_{c,i} = 0.1, i = 1, 2, 3", for the three position channels. The paper gives no other
+  # values, so decotune uses these for the attitude channels psi, theta, phi as well.
+  # Units (position in m; rad for the attitude channels): k1 in m^(1-rho)/s^2 with
+  # rho = alpha_c/(2 - alpha_c), k2 in m^(1-alpha_c) s^(alpha_c-2).
   corrector:
-    k1: 1            # position-error gain
-    k2: 30           # velocity-error gain
+    k1: 1            # position-error gain (m^(1-rho)/s^2)
+    k2: 30           # velocity-error gain (m^(1-alpha_c) s^(alpha_c-2))
     alpha_c: 0.1     # fractional exponent (dimensionless)
     inv_eps_c: 1.2   # 1/eps_c; eps_c itself may be given instead (dimensionless)
 
   # Uncertainty observer, eq. (14). Section 6: "k_{3,i} = 20, k_{4,i} = 4, 1/eps = 1.1,
-  # alpha_{o,i} = 0.6" (the paper prints "1/eps_{c,i} = 1.1", a misprint for eps_o).
+  # alpha_{o,i} = 0.6, i = 1, 2, 3" (the paper prints "1/eps_{c,i} = 1.1", a misprint for
+  # eps_o); used for the attitude channels too, as above.
   observer:
-    k3: 20           # uncertainty-estimate gain
-    k4: 4            # velocity-error gain
+    k3: 20           # uncertainty-estimate gain (m^(1-alpha_o) s^(alpha_o-3))
+    k4: 4            # velocity-error gain (m^((1-alpha_o)/2) s^((alpha_o-3)/2))
     alpha_o: 0.6     # fractional exponent (dimensionless)
     inv_eps_o: 1.1   # 1/eps_o (dimensionless)
 
   # Per-channel overrides of the values above: channels: {psi: {corrector: {k1: 0.5}}}.
-  # The paper uses one set for all channels, so there are none.
+  # None: the paper gives one set.
   channels: {}
 
 # Gains of the position law (27) and attitude law (29). Section 6: "k_p1 = 2.5, k_p2 = 4,
