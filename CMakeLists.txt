@@ -14,12 +14,15 @@ set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 
 option(DECOTUNE_BUILD_TESTS "Build the test suite" ON)
 option(DECOTUNE_BUILD_BENCH "Build the benchmarks" ON)
+option(DECOTUNE_WERROR "Treat warnings in decotune's own code as errors (the test script sets it)" OFF)
 
-# Warnings on everywhere, as errors for our own targets only through this helper.
+# Warnings on for every target of ours (designated initialisers may leave members to their
+# defaults, so that warning is off).
 function(decotune_warnings target)
   target_compile_options(${target} PRIVATE -Wall -Wextra -Wpedantic -Wshadow -Wconversion
                                            -Wno-sign-conversion
-                                           -Wno-missing-field-initializers)
+                                           -Wno-missing-field-initializers
+                                           $<$<BOOL:${DECOTUNE_WERROR}>:-Werror>)
 endfunction()
 
 find_package(yaml-cpp CONFIG REQUIRED)

@@ -3,6 +3,6 @@
 set -euo pipefail
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 "$root/scripts/setup.sh"
-"$root/scripts/build.sh"
+DECOTUNE_WERROR=ON "$root/scripts/build.sh"
 cd "$root/build"
 ctest --output-on-failure -j"${JOBS:-2}"

@@ -148,9 +148,7 @@ int run_simulate(const SimulateArgs& args, std::ostream& out, std::ostream& err)
     out << doc.dump(2) << '\n';
   } else {
     const Metrics& m = result.metrics;
-    const bool angular = scenario.channel == Channel::kPsi || scenario.channel == Channel::kTheta ||
-                         scenario.channel == Channel::kPhi;
-    const std::string p = angular ? "rad" : "m";
+    const std::string p(position_unit(scenario.channel));
     out << "decotune simulate: preset '" << preset.name << "', scenario '" << scenario.name
         << "', channel " << to_string(scenario.channel) << ", seed " << options.seed << "\n"
         << format("  %g s of plant at %g s steps", duration, scenario.plant_step_s)

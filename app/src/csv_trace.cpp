@@ -7,9 +7,7 @@
 namespace decotune::cli {
 
 void write_trace_header(std::ostream& out, Channel channel) {
-  const bool angular =
-      channel == Channel::kPsi || channel == Channel::kTheta || channel == Channel::kPhi;
-  const std::string p = angular ? "rad" : "m";
+  const std::string p(position_unit(channel));
   const std::string v = p + "_per_s";
   const std::string a = p + "_per_s2";
   out << "t_s,x1_" << p << ",x2_" << v << ",sigma_" << a << ",h_" << a << ",d_" << p << ",y1_" << p

@@ -16,6 +16,13 @@ enum class Channel { kX, kY, kZ, kPsi, kTheta, kPhi };
 inline constexpr std::array<Channel, 6> kAllChannels{Channel::kX,   Channel::kY,     Channel::kZ,
                                                      Channel::kPsi, Channel::kTheta, Channel::kPhi};
 
+/// Whether the channel is an attitude angle (psi, theta, phi: rad) rather than a position (m).
+constexpr bool is_angular(Channel c) noexcept {
+  return c == Channel::kPsi || c == Channel::kTheta || c == Channel::kPhi;
+}
+/// The unit of the channel's position-like quantity: "rad" or "m".
+constexpr std::string_view position_unit(Channel c) noexcept { return is_angular(c) ? "rad" : "m"; }
+
 /// "x", "y", "z", "psi", "theta", "phi".
 std::string_view to_string(Channel c) noexcept;
 std::optional<Channel> parse_channel(std::string_view name) noexcept;
