@@ -150,6 +150,42 @@ TEST(Chatter, PeriodTwoPredictionMatchesTheDiscreteCorrector) {
   }
 }
 
+// The describing-function boundary: below A* the quasi-linear step's multiplier leaves the unit
+// circle (|1 - Ts g| for Euler, |R(-Ts g)| for RK4), never for the semi-implicit step.
+TEST(Chatter, QuasiLinearMultiplierCrossesOneAtTheBoundary) {
+  const double c = 51.84, a = 0.1, ts = 0.01;
+  for (auto scheme : {Discretisation::kForwardEuler, Discretisation::kRk4}) {
+    const double boundary = quasi_linear_boundary(scheme, c, a, ts);
+    ASSERT_GT(boundary, 0.0);
+    EXPECT_NEAR(std::fabs(quasi_linear_multiplier(scheme, c, a, ts, boundary)), 1.0, 1e-9);
+    EXPECT_LT(std::fabs(quasi_linear_multiplier(scheme, c, a, ts, 1.01 * boundary)), 1.0);
+    EXPECT_GT(std::fabs(quasi_linear_multiplier(scheme, c, a, ts, 0.99 * boundary)), 1.0);
+  }
+  EXPECT_EQ(quasi_linear_boundary(Discretisation::kSemiImplicit, c, a, ts), 0.0);
+  for (double amplitude : {1e-12, 1e-3, 1.0}) {
+    EXPECT_LT(quasi_linear_multiplier(Discretisation::kSemiImplicit, c, a, ts, amplitude), 1.0);
+  }
+}
+
+// How good the describing function is at this: for forward Euler its band 2 A* is wider than
+// the discrete corrector's by a constant factor (measured 0.767, 0.781, 0.794 for alpha_c =
+// 0.1, 0.3, 0.5; A*/e* = Omega(alpha)^(1/(1-alpha)), less the position term's 2-3%); for RK4
+// it predicts a band where the discrete corrector at rest has none.
+TEST(Chatter, QuasiLinearBoundaryAgainstTheDiscreteCorrector) {
+  for (double alpha : {0.1, 0.3, 0.5}) {
+    for (double ts : {0.005, 0.01, 0.02}) {
+      const CorrectorParams p{1.0, 30.0, alpha, 1 / 1.2};
+      const ChatterBand euler = corrector_chatter(p, Discretisation::kForwardEuler, ts);
+      const double ratio = euler.simulated / euler.quasi_linear;
+      EXPECT_GT(ratio, 0.75) << alpha << " " << ts;
+      EXPECT_LT(ratio, 0.80) << alpha << " " << ts;
+      const ChatterBand rk4 = corrector_chatter(p, Discretisation::kRk4, ts);
+      EXPECT_GT(rk4.quasi_linear, 0.02);
+      EXPECT_LT(rk4.simulated, 1e-3 * rk4.quasi_linear);
+    }
+  }
+}
+
 TEST(Chatter, SemiImplicitHasNoBandAndRk4IsFarBelowEuler) {
   const CorrectorParams p{1.0, 30.0, 0.1, 1 / 1.2};
   const ChatterBand si = corrector_chatter(p, Discretisation::kSemiImplicit, 0.01);

@@ -5,6 +5,7 @@
 #include <limits>
 #include <stdexcept>
 
+#include "decotune/analysis/describing_function.hpp"
 #include "decotune/engine/sig.hpp"
 
 namespace decotune::analysis {
@@ -57,9 +58,53 @@ double chatter_amplitude(Discretisation scheme, double c, double a, double ts) {
   return std::pow(ts * c / *tau, 1.0 / (1.0 - a));
 }
 
+namespace {
+// |1 - z + z^2/2 - z^3/6 + z^4/24| = 1 at z = tau_max (the other root of R = 1 besides 0).
+double rk4_tau_max() {
+  auto r = [](double z) { return 1.0 - z + z * z / 2.0 - z * z * z / 6.0 + z * z * z * z / 24.0; };
+  double lo = 2.0, hi = 3.0;  // r(2) = 1/3 < 1 < r(3) = 1.375
+  for (int i = 0; i < 100; ++i) {
+    const double mid = 0.5 * (lo + hi);
+    (r(mid) < 1.0 ? lo : hi) = mid;
+  }
+  return 0.5 * (lo + hi);
+}
+}  // namespace
+
+double quasi_linear_multiplier(Discretisation scheme, double c, double a, double ts,
+                               double amplitude) {
+  const double z = ts * c * describing_function_gain(a, amplitude);
+  switch (scheme) {
+    case Discretisation::kForwardEuler:
+      return 1.0 - z;
+    case Discretisation::kRk4:
+      return 1.0 - z + z * z / 2.0 - z * z * z / 6.0 + z * z * z * z / 24.0;
+    case Discretisation::kSemiImplicit:
+      return 1.0 / (1.0 + z);
+  }
+  return 1.0;
+}
+
+double quasi_linear_boundary(Discretisation scheme, double c, double a, double ts) {
+  if (!(a < 1.0) || !(c > 0.0) || !(ts > 0.0)) return 0.0;
+  double tau_max = 0.0;
+  switch (scheme) {
+    case Discretisation::kForwardEuler:
+      tau_max = 2.0;
+      break;
+    case Discretisation::kRk4:
+      tau_max = rk4_tau_max();
+      break;
+    case Discretisation::kSemiImplicit:
+      return 0.0;
+  }
+  return std::pow(ts * c * omega(a) / tau_max, 1.0 / (1.0 - a));
+}
+
 ChatterBand corrector_chatter(const CorrectorParams& c, Discretisation scheme, double ts) {
   const SignalCorrector corrector(c);
-  ChatterBand band{std::nullopt, 0.0};
+  ChatterBand band{std::nullopt, 0.0, 0.0};
+  band.quasi_linear = 2.0 * quasi_linear_boundary(scheme, corrector.c2(), c.alpha_c, ts);
   if (c.alpha_c < 1.0 && period_two_step(scheme, c.alpha_c)) {
     band.predicted = 2.0 * chatter_amplitude(scheme, corrector.c2(), c.alpha_c, ts);
   }

@@ -29,8 +29,8 @@ std::uint64_t parse_seed(const std::string& text, const char* flag) {
   const char* end = text.data() + text.size();
   const auto [ptr, ec] = std::from_chars(text.data(), end, value);
   if (text.empty() || ec != std::errc() || ptr != end) {
-    throw UsageError(std::string(flag) + ": expected an integer in [0, 18446744073709551615], got '" +
-                     text + "'");
+    throw UsageError(std::string(flag) +
+                     ": expected an integer in [0, 18446744073709551615], got '" + text + "'");
   }
   return value;
 }
@@ -77,9 +77,11 @@ int run_simulate(const SimulateArgs& args, std::ostream& out, std::ostream& err)
 
   const double duration = args.duration_s.value_or(scenario.duration_s);
   if (!(scenario.settle_after_s < duration)) {
-    throw UsageError("--duration / scenario.duration_s: expected more than the scenario's "
-                     "settle_after_s (" + std::to_string(scenario.settle_after_s) +
-                     " s), got " + std::to_string(duration) + " s: no sample would be measured");
+    throw UsageError(
+        "--duration / scenario.duration_s: expected more than the scenario's "
+        "settle_after_s (" +
+        std::to_string(scenario.settle_after_s) + " s), got " + std::to_string(duration) +
+        " s: no sample would be measured");
   }
 
   SimulationOptions options;

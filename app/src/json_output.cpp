@@ -10,7 +10,9 @@ nlohmann::json optional_seconds(const std::optional<double>& t) {
 }
 
 /// NaN (no samples) becomes null: JSON has no NaN.
-nlohmann::json number(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
+nlohmann::json number(double v) {
+  return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr);
+}
 }  // namespace
 
 nlohmann::json to_json(const Metrics& m) {

@@ -24,12 +24,28 @@ std::optional<double> period_two_step(Discretisation scheme, double a);
 /// when the scheme has none. Precondition c > 0, Ts > 0, 0 <= a < 1.
 double chatter_amplitude(Discretisation scheme, double c, double a, double ts);
 
+/// The describing-function view of the same question: replace the term c sig(e, a) by its
+/// quasi-linear gain c N_a(A) = c Omega(a) A^(a-1) and ask where one step of the scheme on
+/// e' = -g e stops being a contraction. The step's multiplier is 1 - Ts g (forward Euler),
+/// R(-Ts g) = 1 - z + z^2/2 - z^3/6 + z^4/24 at z = Ts g (RK4) or 1/(1 + Ts g) (semi-implicit).
+/// |multiplier| < 1 exactly while Ts g < tau_max: 2 (Euler), 2.7853 (RK4), none (semi-implicit).
+/// Returns the multiplier at amplitude A.
+double quasi_linear_multiplier(Discretisation scheme, double c, double a, double ts,
+                               double amplitude);
+/// The amplitude below which the quasi-linear step loses stability,
+/// A* = (Ts c Omega(a) / tau_max)^(1/(1-a)), or 0 when it never does (semi-implicit).
+double quasi_linear_boundary(Discretisation scheme, double c, double a, double ts);
+
 /// The corrector's chatter band at Ts: peak-to-peak of its velocity error xh2 - y2 (m/s) once
 /// settled, with constant measurements.
 struct ChatterBand {
   /// 2 lambda of the velocity term c2 sig(e2, alpha_c), where the scheme has a period-2 orbit
   /// (forward Euler); nullopt otherwise.
   std::optional<double> predicted;
+  /// 2 A* of the quasi-linear velocity term: the describing function's prediction (0 when the
+  /// scheme never loses stability). It overestimates forward Euler's band by about a quarter
+  /// and predicts an RK4 band the discrete corrector does not show (docs/theory.md 4.3).
+  double quasi_linear;
   /// Measured on the discrete corrector itself: started with a 1 m/s velocity error, stepped
   /// 4000 times at Ts, peak-to-peak over the last 400 steps. Any scheme.
   double simulated;
