@@ -11,25 +11,16 @@
 #include <vector>
 
 #include "cli.hpp"
+#include "cli_support.hpp"
 
 namespace decotune::cli {
 namespace {
 
 namespace fs = std::filesystem;
 
-struct Result {
-  int code;
-  std::string out, err;
-};
+using Result = test_support::CliRun;
 
-Result cli(std::vector<std::string> args) {
-  args.insert(args.begin(), "decotune");
-  std::vector<const char*> argv;
-  for (const auto& a : args) argv.push_back(a.c_str());
-  std::ostringstream out, err;
-  const int code = run(static_cast<int>(argv.size()), argv.data(), out, err);
-  return {code, out.str(), err.str()};
-}
+Result cli(std::vector<std::string> args) { return test_support::run_cli(std::move(args)); }
 
 TEST(CliDf, JsonHasThePinnedFields) {
   const Result r = cli({"df", "--alpha", "0", "--amplitude", "2", "--json"});

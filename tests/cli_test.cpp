@@ -12,24 +12,15 @@
 #include <string>
 #include <vector>
 
+#include "cli_support.hpp"
+
 namespace decotune::cli {
 namespace {
 
 namespace fs = std::filesystem;
 
-struct CliRun {
-  int code;
-  std::string out, err;
-};
-
-CliRun run_cli(std::vector<std::string> args) {
-  args.insert(args.begin(), "decotune");
-  std::vector<const char*> argv;
-  for (const auto& a : args) argv.push_back(a.c_str());
-  std::ostringstream out, err;
-  const int code = run(static_cast<int>(argv.size()), argv.data(), out, err);
-  return {code, out.str(), err.str()};
-}
+using test_support::CliRun;
+using test_support::run_cli;
 
 class TempDir {
  public:
