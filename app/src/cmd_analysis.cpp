@@ -37,7 +37,7 @@ json bode_json(const an::Bode& b) {
 int run_df(const DfArgs& args, std::ostream& out) {
   if (!args.alpha || !(std::isfinite(*args.alpha) && *args.alpha >= 0.0 && *args.alpha <= 1.0)) {
     throw UsageError("--alpha: expected a number in [0, 1]" +
-                     (args.alpha ? ", got " + std::to_string(*args.alpha) : std::string()));
+                     (args.alpha ? ", got " + text(*args.alpha) : std::string()));
   }
   require_positive(args.amplitude, "--amplitude", "a finite number > 0");
   if (!args.amplitude) throw UsageError("--amplitude: expected a finite number > 0");
@@ -86,7 +86,7 @@ int run_analyze(const AnalyzeArgs& args, std::ostream& out) {
                                 {"k4", e.observer.k4}}) {
     if (!(v > 0.0)) {
       throw UsageError(args.preset + ": estimators." + name + " of channel " + args.channel +
-                       ": expected > 0 for a quasi-linear model, got " + std::to_string(v) +
+                       ": expected > 0 for a quasi-linear model, got " + text(v) +
                        " (decotune check lists every rule)");
     }
   }

@@ -18,9 +18,15 @@ namespace decotune::cli {
 
 namespace fs = std::filesystem;
 
+std::string text(double v) {
+  char buffer[32];
+  std::snprintf(buffer, sizeof buffer, "%g", v);
+  return buffer;
+}
+
 void require_positive(const std::optional<double>& v, const char* flag, const char* what) {
   if (v && !(std::isfinite(*v) && *v > 0.0)) {
-    throw UsageError(std::string(flag) + ": expected " + what + ", got " + std::to_string(*v));
+    throw UsageError(std::string(flag) + ": expected " + what + ", got " + text(*v));
   }
 }
 
@@ -80,7 +86,7 @@ int run_simulate(const SimulateArgs& args, std::ostream& out, std::ostream& err)
     throw UsageError(
         "--duration / scenario.duration_s: expected more than the scenario's "
         "settle_after_s (" +
-        std::to_string(scenario.settle_after_s) + " s), got " + std::to_string(duration) +
+        text(scenario.settle_after_s) + " s), got " + text(duration) +
         " s: no sample would be measured");
   }
 

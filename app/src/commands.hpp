@@ -17,6 +17,9 @@ struct UsageError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+/// A number as a message shows it: shortest of fixed and exponent form, 6 digits ("10", "1e+09").
+std::string text(double v);
+
 /// Throws UsageError "<flag>: expected <what>, got <v>" unless v is unset or finite and > 0.
 void require_positive(const std::optional<double>& v, const char* flag, const char* what);
 /// `text` as an unsigned 64-bit integer; throws UsageError naming `flag` for anything else
