@@ -9,6 +9,7 @@
 #include <string>
 
 #include "decotune/analysis/discrete.hpp"
+#include "decotune/analysis/quasi_linear.hpp"
 
 namespace decotune::analysis {
 namespace {
@@ -184,6 +185,37 @@ TEST(Chatter, QuasiLinearBoundaryAgainstTheDiscreteCorrector) {
       EXPECT_LT(rk4.simulated, 1e-3 * rk4.quasi_linear);
     }
   }
+}
+
+// The observer's 2x2 quasi-linear step against the discrete observer, over alpha_o in {0.3,
+// 0.6} and Ts in {10, 20, 50} ms (k3 = 20, k4 = 4, eps_o = 1/1.1). Measured band / (2 A*):
+// forward Euler 1.489 (alpha_o = 0.3), 1.028 (0.6); RK4 0.167, 0.472; the same at every Ts.
+// The semi-implicit step is stable at every amplitude and its band is zero.
+TEST(Chatter, ObserverQuasiLinearBoundaryAgainstTheDiscreteObserver) {
+  const struct {
+    double alpha;
+    Discretisation scheme;
+    double lo, hi;
+  } cases[] = {{0.3, Discretisation::kForwardEuler, 1.4, 1.6},
+               {0.6, Discretisation::kForwardEuler, 0.95, 1.1},
+               {0.3, Discretisation::kRk4, 0.12, 0.22},
+               {0.6, Discretisation::kRk4, 0.4, 0.55}};
+  for (const auto& c : cases) {
+    double first = 0.0;
+    for (double ts : {0.01, 0.02, 0.05}) {
+      const ObserverParams p{20.0, 4.0, c.alpha, 1 / 1.1};
+      const double ratio = observer_chatter(p, c.scheme, ts) /
+                           (2.0 * observer_quasi_linear_boundary(p, c.scheme, ts));
+      EXPECT_GT(ratio, c.lo) << c.alpha << " " << to_string(c.scheme) << " " << ts;
+      EXPECT_LT(ratio, c.hi) << c.alpha << " " << to_string(c.scheme) << " " << ts;
+      if (first == 0.0) first = ratio;
+      EXPECT_NEAR(ratio, first, 1e-3 * first) << "homogeneity";
+    }
+  }
+  const ObserverParams paper{20.0, 4.0, 0.6, 1 / 1.1};
+  EXPECT_EQ(observer_quasi_linear_boundary(paper, Discretisation::kSemiImplicit, 0.05), 0.0);
+  EXPECT_EQ(observer_chatter(paper, Discretisation::kSemiImplicit, 0.05), 0.0);
+  EXPECT_LT(observer_spectral_radius(paper, Discretisation::kSemiImplicit, 0.05, 1e-9), 1.0);
 }
 
 TEST(Chatter, SemiImplicitHasNoBandAndRk4IsFarBelowEuler) {

@@ -51,7 +51,14 @@ ChannelAnalysis analyze_channel(const ChannelEstimators& e, Channel channel, Dis
     }
   }
   a.chatter = corrector_chatter(e.corrector, scheme, ts);
-  a.rules = check_channel(e, channel, scheme, ts, tol, context, &a.chatter);
+  a.observer_chatter_band = observer_chatter(e.observer, scheme, ts);
+  a.observer_boundary = observer_quasi_linear_boundary(e.observer, scheme, ts);
+  for (double amplitude : a.map_amplitude) {
+    a.observer_spectral_radius.push_back(
+        observer_spectral_radius(e.observer, scheme, ts, amplitude));
+  }
+  const DiscreteFigures discrete{&a.chatter, a.observer_chatter_band, a.observer_boundary};
+  a.rules = check_channel(e, channel, scheme, ts, tol, context, &discrete);
   return a;
 }
 

@@ -1,11 +1,14 @@
 #include "decotune/analysis/discrete.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <complex>
 #include <limits>
 #include <stdexcept>
 
 #include "decotune/analysis/describing_function.hpp"
+#include "decotune/analysis/quasi_linear.hpp"
 #include "decotune/engine/sig.hpp"
 
 namespace decotune::analysis {
@@ -99,6 +102,79 @@ double quasi_linear_boundary(Discretisation scheme, double c, double a, double t
       return 0.0;
   }
   return std::pow(ts * c * omega(a) / tau_max, 1.0 / (1.0 - a));
+}
+
+double observer_spectral_radius(const ObserverParams& o, Discretisation scheme, double ts,
+                                double amplitude) {
+  using M = std::array<std::array<double, 2>, 2>;
+  const SecondOrder q = observer_quasi_linear(o, amplitude);
+  const M j{{{-ts * q.a1, ts}, {-ts * q.a0, 0.0}}};  // Ts J
+  auto mul = [](const M& a, const M& b) {
+    M c{};
+    for (int r = 0; r < 2; ++r)
+      for (int k = 0; k < 2; ++k) c[r][k] = a[r][0] * b[0][k] + a[r][1] * b[1][k];
+    return c;
+  };
+  M step{};
+  switch (scheme) {
+    case Discretisation::kForwardEuler:
+      step = {{{1.0 + j[0][0], j[0][1]}, {j[1][0], 1.0 + j[1][1]}}};
+      break;
+    case Discretisation::kRk4: {
+      const M j2 = mul(j, j), j3 = mul(j2, j), j4 = mul(j3, j);
+      for (int r = 0; r < 2; ++r)
+        for (int k = 0; k < 2; ++k)
+          step[r][k] = (r == k) + j[r][k] + j2[r][k] / 2 + j3[r][k] / 6 + j4[r][k] / 24;
+      break;
+    }
+    case Discretisation::kSemiImplicit: {
+      // (I - Ts J)^-1
+      const double a = 1.0 - j[0][0], b = -j[0][1], c = -j[1][0], d = 1.0 - j[1][1];
+      const double det = a * d - b * c;
+      step = {{{d / det, -b / det}, {-c / det, a / det}}};
+      break;
+    }
+  }
+  // Eigenvalues of a 2x2 matrix: tr/2 +- sqrt(tr^2/4 - det).
+  const double tr = step[0][0] + step[1][1];
+  const double det = step[0][0] * step[1][1] - step[0][1] * step[1][0];
+  const std::complex<double> disc = std::sqrt(std::complex<double>(tr * tr / 4.0 - det, 0.0));
+  return std::max(std::abs(tr / 2.0 + disc), std::abs(tr / 2.0 - disc));
+}
+
+double observer_quasi_linear_boundary(const ObserverParams& o, Discretisation scheme, double ts) {
+  // The gains grow as the amplitude falls, so scan downwards for the first unstable amplitude.
+  double stable = 1e3;
+  if (observer_spectral_radius(o, scheme, ts, stable) > 1.0) return stable;
+  for (double a = stable / 2; a > 1e-12; a /= 2) {
+    if (observer_spectral_radius(o, scheme, ts, a) > 1.0) {
+      double lo = a, hi = stable;  // unstable at lo, stable at hi
+      for (int i = 0; i < 100; ++i) {
+        const double mid = std::sqrt(lo * hi);
+        (observer_spectral_radius(o, scheme, ts, mid) > 1.0 ? lo : hi) = mid;
+      }
+      return std::sqrt(lo * hi);
+    }
+    stable = a;
+  }
+  return 0.0;
+}
+
+double observer_chatter(const ObserverParams& o, Discretisation scheme, double ts) {
+  const UncertaintyObserver observer(o);
+  ObserverState s{1.0, 0.0};
+  double lo = 0.0, hi = 0.0;
+  constexpr int kSteps = 8000, kTail = 400;
+  for (int k = 0; k < kSteps; ++k) {
+    observer.step(s, 0.0, 0.0, ts, scheme);
+    if (!std::isfinite(s.x3)) return std::numeric_limits<double>::infinity();
+    if (k == kSteps - kTail) lo = hi = s.x3;
+    if (k > kSteps - kTail) {
+      lo = std::min(lo, s.x3);
+      hi = std::max(hi, s.x3);
+    }
+  }
+  return hi - lo;
 }
 
 ChatterBand corrector_chatter(const CorrectorParams& c, Discretisation scheme, double ts) {

@@ -71,7 +71,7 @@ struct RuleList {
 
 std::vector<Rule> check_channel(const ChannelEstimators& e, Channel channel, Discretisation scheme,
                                 double ts, const DesignTolerances& tol, const RuleContext& ctx,
-                                const ChatterBand* chatter) {
+                                const DiscreteFigures* discrete) {
   RuleList r{channel, {}};
   const CorrectorParams& c = e.corrector;
   const ObserverParams& o = e.observer;
@@ -126,12 +126,23 @@ std::vector<Rule> check_channel(const ChannelEstimators& e, Channel channel, Dis
 
   // Discrete time: the chatter the firmware's Ts leaves in the corrector's velocity error.
   if (c.is_valid()) {
-    const ChatterBand band = chatter ? *chatter : corrector_chatter(c, scheme, ts);
+    const ChatterBand band =
+        discrete ? *discrete->corrector_band : corrector_chatter(c, scheme, ts);
     std::ostringstream eq;
     eq << "docs/theory.md 4.1: discrete corrector at Ts = " << ts << " s, " << to_string(scheme);
     if (band.predicted) eq << " (period-2 prediction " << *band.predicted << " m/s)";
     r.add("corrector.chatter", band.simulated, "<=", tol.chatter_max, eq.str(), Severity::kWarning,
           "use the semi-implicit discretisation, shorten Ts, or raise alpha_c or eps_c");
+  }
+  if (o.is_valid()) {
+    const double band = discrete ? discrete->observer_band : observer_chatter(o, scheme, ts);
+    const double boundary =
+        discrete ? discrete->observer_boundary : observer_quasi_linear_boundary(o, scheme, ts);
+    std::ostringstream eq;
+    eq << "docs/theory.md 4.4: discrete observer at Ts = " << ts << " s, " << to_string(scheme)
+       << " (quasi-linear boundary " << 2.0 * boundary << " m/s)";
+    r.add("observer.chatter", band, "<=", tol.chatter_max, eq.str(), Severity::kWarning,
+          "use the semi-implicit discretisation, shorten Ts, or raise alpha_o or eps_o");
   }
   return r.rules;
 }

@@ -36,7 +36,10 @@ struct ChannelAnalysis {
   Bode y1_to_xh1, y2_to_xh1, sigma_to_xh4, n2_to_xh4;
   std::vector<double> map_amplitude, map_alpha;
   Map2d corrector_omega_n, corrector_zeta, observer_omega_n, observer_zeta;
-  ChatterBand chatter;
+  ChatterBand chatter;           ///< the corrector's
+  double observer_chatter_band;  ///< simulated peak-to-peak of xh3 - y2 at Ts (m/s)
+  double observer_boundary;      ///< quasi-linear A_o below which the step is unstable
+  std::vector<double> observer_spectral_radius;  ///< of the step, on map_amplitude
   std::vector<Rule> rules;
 };
 

@@ -36,6 +36,19 @@ double quasi_linear_multiplier(Discretisation scheme, double c, double a, double
 /// A* = (Ts c Omega(a) / tau_max)^(1/(1-a)), or 0 when it never does (semi-implicit).
 double quasi_linear_boundary(Discretisation scheme, double c, double a, double ts);
 
+/// The observer's quasi-linear error dynamics at amplitude A_o, e3' = e4 - b1 e3,
+/// e4' = -b0 e3 (J = [[-b1, 1], [-b0, 0]]), stepped by the scheme: the spectral radius of the
+/// step's 2x2 matrix (I + Ts J; the RK4 polynomial of Ts J; (I - Ts J)^-1).
+double observer_spectral_radius(const ObserverParams& o, Discretisation scheme, double ts,
+                                double amplitude);
+/// The amplitude A_o below which that spectral radius exceeds 1 (found on a log grid from 1e3
+/// down to 1e-12 and refined by bisection), or 0 when it never does.
+double observer_quasi_linear_boundary(const ObserverParams& o, Discretisation scheme, double ts);
+
+/// The observer's chatter band at Ts: peak-to-peak of xh3 - y2 (m/s) of the discrete observer
+/// with constant y2 and h = 0, started at xh3 - y2 = 1 m/s, after 8000 steps (last 400).
+double observer_chatter(const ObserverParams& o, Discretisation scheme, double ts);
+
 /// The corrector's chatter band at Ts: peak-to-peak of its velocity error xh2 - y2 (m/s) once
 /// settled, with constant measurements.
 struct ChatterBand {

@@ -52,11 +52,18 @@ double passed_noise_band_pass(double b0, double b1, double std, double rate_hz);
 
 struct ChatterBand;
 
-/// Every rule for one channel. `chatter`, when given, is the corrector's chatter band at
-/// (scheme, ts) already computed by the caller.
+/// The discrete-time figures the chatter rules use, when the caller has them already.
+struct DiscreteFigures {
+  const ChatterBand* corrector_band;  ///< corrector_chatter(corrector, scheme, ts)
+  double observer_band;               ///< observer_chatter(observer, scheme, ts)
+  double observer_boundary;           ///< observer_quasi_linear_boundary(observer, scheme, ts)
+};
+
+/// Every rule for one channel. `discrete`, when given, saves recomputing the chatter bands.
 std::vector<Rule> check_channel(const ChannelEstimators& estimators, Channel channel,
                                 Discretisation scheme, double ts, const DesignTolerances& tol,
-                                const RuleContext& context, const ChatterBand* chatter = nullptr);
+                                const RuleContext& context,
+                                const DiscreteFigures* discrete = nullptr);
 
 struct CheckReport {
   std::vector<Rule> rules;
