@@ -118,6 +118,13 @@ TEST(Rules, ChatterFailsForForwardEulerAtTheFlightRate) {
       find(rules_of(paper, Discretisation::kSemiImplicit, 0.01), "corrector.chatter").passed);
 }
 
+TEST(Rules, ExistenceExponentsOfTheorem41) {
+  const ExistenceExponents x = existence_exponents(good(), Channel::kZ);
+  EXPECT_DOUBLE_EQ(x.gamma_c_lower_bound, (6 - 3 * 0.5) / 0.5);
+  EXPECT_EQ(x.gamma_o_lower_bound, 1.0);
+  EXPECT_EQ(x.channel, Channel::kZ);
+}
+
 TEST(Rules, EveryChannelIsChecked) {
   EstimatorSet set;
   for (auto& c : set.channels) c = good();

@@ -161,11 +161,17 @@ bool CheckReport::passed_strict() const {
   return true;
 }
 
+ExistenceExponents existence_exponents(const ChannelEstimators& e, Channel channel) {
+  const double a = e.corrector.alpha_c;
+  return {channel, a > 0.0 ? (6.0 - 3.0 * a) / a : std::numeric_limits<double>::infinity(), 1.0};
+}
+
 CheckReport check(const EstimatorSet& set, const DesignTolerances& tol, const RuleContext& ctx) {
   CheckReport report;
   for (Channel ch : kAllChannels) {
     auto rules = check_channel(set[ch], ch, set.discretisation, set.sample_period_s, tol, ctx);
     report.rules.insert(report.rules.end(), rules.begin(), rules.end());
+    report.exponents.push_back(existence_exponents(set[ch], ch));
   }
   return report;
 }

@@ -186,11 +186,18 @@ int run_check(const CheckArgs& args, std::ostream& out) {
   if (args.json) {
     json rules = json::array();
     for (const an::Rule& r : report.rules) rules.push_back(rule_json(r));
-    out << json{{"preset", preset.name},
-                {"scenario", scenario.name},
-                {"strict", args.strict},
-                {"passed", passed},
-                {"rules", rules}}
+    json exponents = json::array();
+    for (const an::ExistenceExponents& x : report.exponents) {
+      exponents.push_back(
+          {{"channel", to_string(x.channel)},
+           {"gamma_c_lower_bound",
+            std::isfinite(x.gamma_c_lower_bound) ? json(x.gamma_c_lower_bound) : json(nullptr)},
+           {"gamma_o_lower_bound", x.gamma_o_lower_bound},
+           {"equation", "Theorem 4.1: gamma_c > (6 - 3 alpha_c)/alpha_c, gamma_o > 1"}});
+    }
+    out << json{{"preset", preset.name}, {"scenario", scenario.name},
+                {"strict", args.strict}, {"passed", passed},
+                {"rules", rules},        {"existence_exponents", exponents}}
                .dump(2)
         << '\n';
   } else {
@@ -223,6 +230,10 @@ int run_check(const CheckArgs& args, std::ostream& out) {
         if (!r.passed) out << "         to pass: " << r.hint << "\n";
       }
     }
+    const an::ExistenceExponents& x = report.exponents.front();
+    out << "  informational (Theorem 4.1, channel " << to_string(x.channel)
+        << "): errors O(eps_c^(rho gamma_c - 1)) for some gamma_c > "
+        << fmt("%.6g", x.gamma_c_lower_bound) << ", O(eps_o^(2 gamma_o - 1)) for gamma_o > 1\n";
     int failed_errors = 0, failed_warnings = 0;
     for (const an::Rule& r : report.rules) {
       if (!r.passed) ++(r.severity == an::Severity::kError ? failed_errors : failed_warnings);

@@ -65,8 +65,20 @@ std::vector<Rule> check_channel(const ChannelEstimators& estimators, Channel cha
                                 const RuleContext& context,
                                 const DiscreteFigures* discrete = nullptr);
 
+/// The existence exponents of Theorem 4.1 (informational: no verdict). The estimate errors are
+/// O(eps_c^(rho gamma_c - 1)) and O(eps_o^(2 gamma_o - 1)) for some gamma_c above
+/// (6 - 3 alpha_c)/alpha_c and gamma_o above 1; the lower bounds show how fast the guaranteed
+/// order grows as eps falls.
+struct ExistenceExponents {
+  Channel channel;
+  double gamma_c_lower_bound;  ///< (6 - 3 alpha_c) / alpha_c
+  double gamma_o_lower_bound;  ///< 1
+};
+ExistenceExponents existence_exponents(const ChannelEstimators& e, Channel channel);
+
 struct CheckReport {
   std::vector<Rule> rules;
+  std::vector<ExistenceExponents> exponents;  ///< one per channel, informational
   /// No rule of severity error failed.
   [[nodiscard]] bool passed() const;
   /// No rule failed at all.
