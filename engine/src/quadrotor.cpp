@@ -1,0 +1,175 @@
+#include "decotune/engine/quadrotor.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <utility>
+
+namespace decotune {
+
+namespace {
+
+bool fail(std::string* why, std::string text) {
+  if (why) *why = std::move(text);
+  return false;
+}
+
+}  // namespace
+
+bool QuadrotorParams::is_valid(std::string* why) const {
+  const std::pair<const char*, double> all[] = {
+      {"m", m},         {"g", g},     {"l", l},         {"j_psi", j_psi},     {"j_theta", j_theta},
+      {"j_phi", j_phi}, {"b", b},     {"k", k},         {"f_max", f_max},     {"k_x", k_x},
+      {"k_y", k_y},     {"k_z", k_z}, {"k_psi", k_psi}, {"k_theta", k_theta}, {"k_phi", k_phi}};
+  for (const auto& [name, value] : all) {
+    if (!std::isfinite(value)) return fail(why, std::string(name) + " must be a finite number");
+  }
+  const std::pair<const char*, double> positive[] = {
+      {"m", m},         {"l", l}, {"j_psi", j_psi}, {"j_theta", j_theta},
+      {"j_phi", j_phi}, {"b", b}, {"f_max", f_max}};
+  for (const auto& [name, value] : positive) {
+    if (!(value > 0.0)) return fail(why, std::string(name) + " must be > 0");
+  }
+  const std::pair<const char*, double> non_negative[] = {
+      {"g", g},     {"k", k},         {"k_x", k_x},         {"k_y", k_y},
+      {"k_z", k_z}, {"k_psi", k_psi}, {"k_theta", k_theta}, {"k_phi", k_phi}};
+  for (const auto& [name, value] : non_negative) {
+    if (value < 0.0) return fail(why, std::string(name) + " must be >= 0");
+  }
+  return true;
+}
+
+PositionControl position_control(double thrust, double psi, double theta, double phi) noexcept {
+  const double c_psi = std::cos(psi), s_psi = std::sin(psi);
+  const double c_theta = std::cos(theta), s_theta = std::sin(theta);
+  const double c_phi = std::cos(phi), s_phi = std::sin(phi);
+  return {(c_psi * s_theta * c_phi + s_psi * s_phi) * thrust,
+          (s_psi * s_theta * c_phi - c_psi * s_phi) * thrust, c_theta * c_phi * thrust};
+}
+
+AttitudeSetpoint attitude_setpoint(const PositionControl& u_p, double psi) noexcept {
+  const double thrust = std::hypot(u_p.ux, u_p.uy, u_p.uz);
+  if (thrust == 0.0) return {0.0, psi, 0.0, 0.0};
+  const double c_psi = std::cos(psi), s_psi = std::sin(psi);
+  const double along = c_psi * u_p.ux + s_psi * u_p.uy;              // s_theta c_phi F
+  const double across = s_psi * u_p.ux - c_psi * u_p.uy;             // s_phi F
+  const double phi = std::atan2(across, std::hypot(along, u_p.uz));  // = asin(across / F)
+  const double theta = std::atan2(along, u_p.uz);                    // atan2(0, 0) = 0
+  return {thrust, psi, theta, phi};
+}
+
+Quadrotor::Quadrotor(const QuadrotorParams& params) : params_(params), k_over_b_(0.0) {
+  std::string why;
+  if (!params_.is_valid(&why)) throw std::invalid_argument("quadrotor parameters: " + why);
+  k_over_b_ = params_.k / params_.b;
+}
+
+RotorForces Quadrotor::clamp(const RotorForces& forces) const noexcept {
+  const double hi = params_.f_max;
+  return {std::clamp(forces.f1, 0.0, hi), std::clamp(forces.f2, 0.0, hi),
+          std::clamp(forces.f3, 0.0, hi), std::clamp(forces.f4, 0.0, hi)};
+}
+
+AttitudeControl Quadrotor::attitude_control(const RotorForces& forces) const noexcept {
+  return {k_over_b_ * (forces.f1 - forces.f2 + forces.f3 - forces.f4),
+          (forces.f3 - forces.f1) * params_.l, (forces.f2 - forces.f4) * params_.l};
+}
+
+MixerResult Quadrotor::mix(double thrust, const AttitudeControl& u_a) const noexcept {
+  // F_1 + F_3 and F_2 + F_4 from the thrust and the yaw torque, then each pair split by its
+  // torque: F_3 - F_1 = u_theta / l, F_2 - F_4 = u_phi / l.
+  const double alternating = u_a.u_psi / k_over_b_;  // F_1 - F_2 + F_3 - F_4 (N)
+  const double pair13 = 0.5 * (thrust + alternating);
+  const double pair24 = 0.5 * (thrust - alternating);
+  const double diff31 = u_a.u_theta / params_.l;
+  const double diff24 = u_a.u_phi / params_.l;
+  MixerResult r;
+  r.unclamped = {0.5 * (pair13 - diff31), 0.5 * (pair24 + diff24), 0.5 * (pair13 + diff31),
+                 0.5 * (pair24 - diff24)};
+  r.forces = clamp(r.unclamped);
+  r.saturated = !(r.forces == r.unclamped);
+  return r;
+}
+
+Quadrotor::Inputs Quadrotor::inputs(const RotorForces& forces) const noexcept {
+  const RotorForces f = clamp(forces);
+  return {f.f1 + f.f2 + f.f3 + f.f4, attitude_control(f)};
+}
+
+QuadrotorState Quadrotor::rates(const QuadrotorState& s, const Inputs& in,
+                                const QuadrotorDelta& delta) const noexcept {
+  const QuadrotorParams& p = params_;
+  const PositionControl u_p = position_control(in.thrust, s.psi, s.theta, s.phi);
+  QuadrotorState d;
+  d.x = s.vx;
+  d.y = s.vy;
+  d.z = s.vz;
+  d.vx = u_p.ux / p.m + (-p.k_x * s.vx + delta.x) / p.m;
+  d.vy = u_p.uy / p.m + (-p.k_y * s.vy + delta.y) / p.m;
+  d.vz = u_p.uz / p.m - p.g + (-p.k_z * s.vz + delta.z) / p.m;
+  d.psi = s.psi_dot;
+  d.theta = s.theta_dot;
+  d.phi = s.phi_dot;
+  d.psi_dot = in.torques.u_psi / p.j_psi + (-p.k_psi * s.psi_dot + delta.psi) / p.j_psi;
+  d.theta_dot =
+      in.torques.u_theta / p.j_theta + (-p.l * p.k_theta * s.theta_dot + delta.theta) / p.j_theta;
+  d.phi_dot = in.torques.u_phi / p.j_phi + (-p.l * p.k_phi * s.phi_dot + delta.phi) / p.j_phi;
+  return d;
+}
+
+QuadrotorState Quadrotor::derivative(const QuadrotorState& s, const RotorForces& forces,
+                                     const QuadrotorDelta& delta) const noexcept {
+  return rates(s, inputs(forces), delta);
+}
+
+namespace {
+
+// s + h d, field by field.
+QuadrotorState add_scaled(const QuadrotorState& s, double h, const QuadrotorState& d) noexcept {
+  return {s.x + h * d.x,
+          s.y + h * d.y,
+          s.z + h * d.z,
+          s.vx + h * d.vx,
+          s.vy + h * d.vy,
+          s.vz + h * d.vz,
+          s.psi + h * d.psi,
+          s.theta + h * d.theta,
+          s.phi + h * d.phi,
+          s.psi_dot + h * d.psi_dot,
+          s.theta_dot + h * d.theta_dot,
+          s.phi_dot + h * d.phi_dot};
+}
+
+// (k1 + 2 k2 + 2 k3 + k4) / 6, field by field.
+QuadrotorState rk4_mean(const QuadrotorState& k1, const QuadrotorState& k2,
+                        const QuadrotorState& k3, const QuadrotorState& k4) noexcept {
+  const auto m = [](double a, double b, double c, double d) {
+    return (a + 2.0 * b + 2.0 * c + d) / 6.0;
+  };
+  return {m(k1.x, k2.x, k3.x, k4.x),
+          m(k1.y, k2.y, k3.y, k4.y),
+          m(k1.z, k2.z, k3.z, k4.z),
+          m(k1.vx, k2.vx, k3.vx, k4.vx),
+          m(k1.vy, k2.vy, k3.vy, k4.vy),
+          m(k1.vz, k2.vz, k3.vz, k4.vz),
+          m(k1.psi, k2.psi, k3.psi, k4.psi),
+          m(k1.theta, k2.theta, k3.theta, k4.theta),
+          m(k1.phi, k2.phi, k3.phi, k4.phi),
+          m(k1.psi_dot, k2.psi_dot, k3.psi_dot, k4.psi_dot),
+          m(k1.theta_dot, k2.theta_dot, k3.theta_dot, k4.theta_dot),
+          m(k1.phi_dot, k2.phi_dot, k3.phi_dot, k4.phi_dot)};
+}
+
+}  // namespace
+
+void Quadrotor::step(QuadrotorState& s, const RotorForces& forces, const QuadrotorDelta& delta,
+                     double dt) const noexcept {
+  const Inputs in = inputs(forces);
+  const QuadrotorState k1 = rates(s, in, delta);
+  const QuadrotorState k2 = rates(add_scaled(s, 0.5 * dt, k1), in, delta);
+  const QuadrotorState k3 = rates(add_scaled(s, 0.5 * dt, k2), in, delta);
+  const QuadrotorState k4 = rates(add_scaled(s, dt, k3), in, delta);
+  s = add_scaled(s, dt, rk4_mean(k1, k2, k3, k4));
+}
+
+}  // namespace decotune
