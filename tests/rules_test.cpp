@@ -10,6 +10,8 @@
 
 #include "decotune/analysis/discrete.hpp"
 #include "decotune/analysis/quasi_linear.hpp"
+#include "decotune/engine/simulator.hpp"
+#include "decotune/presets/presets.hpp"
 
 namespace decotune::analysis {
 namespace {
@@ -75,7 +77,7 @@ TEST(Rules, NoOscillationIsTheInequalityOfSection43) {
   const Rule& r = find(rules_of(e), "corrector.no_oscillation");
   EXPECT_FALSE(r.passed);
   EXPECT_EQ(r.severity, Severity::kWarning);
-  EXPECT_NEAR(r.threshold, 4 * std::pow(0.8, 2.0) * 1.0, 1e-12);
+  EXPECT_NEAR(r.threshold, 2 * std::pow(0.8, 1.0) * std::sqrt(1.0), 1e-12);
   // k4^2 >= 4 k3: the paper's own observer (k3 = 20, k4 = 4) fails it.
   e = good();
   e.observer.k3 = 20.0;
@@ -123,6 +125,50 @@ TEST(Rules, ExistenceExponentsOfTheorem41) {
   EXPECT_DOUBLE_EQ(x.gamma_c_lower_bound, (6 - 3 * 0.5) / 0.5);
   EXPECT_EQ(x.gamma_o_lower_bound, 1.0);
   EXPECT_EQ(x.channel, Channel::kZ);
+}
+
+// Regression (review of the analysis work): k2^2 overflowed for huge gains and failed the rule,
+// a1 a0 overflowed for tiny eps and passed the filtering rule.
+TEST(Rules, HugeAndTinyValuesDoNotOverflowIntoWrongVerdicts) {
+  ChannelEstimators e = good();
+  e.corrector.k2 = 1e300;
+  EXPECT_TRUE(find(rules_of(e), "corrector.no_oscillation").passed);
+  e = good();
+  e.corrector.eps_c = 3e-102;
+  const Rule& f = find(rules_of(e), "corrector.filtering");
+  EXPECT_FALSE(f.passed);
+  EXPECT_GT(f.value, 1e10);
+}
+
+// The noise density follows the rate the estimators read a sensor at: a sensor faster than
+// 1/Ts passes as much noise as one at 1/Ts (its samples in between are never read).
+TEST(Rules, FilteringUsesTheRateTheEstimatorReadsAt) {
+  RuleContext fast = quiet();
+  fast.velocity_rate_hz = 1000.0;
+  RuleContext at_ts = quiet();
+  at_ts.velocity_rate_hz = 100.0;  // = 1 / Ts
+  const auto a = check_channel(good(), Channel::kX, Discretisation::kSemiImplicit, 0.01, {}, fast);
+  const auto b = check_channel(good(), Channel::kX, Discretisation::kSemiImplicit, 0.01, {}, at_ts);
+  EXPECT_DOUBLE_EQ(find(a, "observer.filtering").value, find(b, "observer.filtering").value);
+}
+
+// The observer.filtering prediction against simulation: on gps-large-error the radar noise
+// dominates the paper observer's uncertainty error, so the simulated RMS error should be the
+// predicted passed noise. Measured (seed 1): prediction 0.1227 / 0.0867 / 0.0867 against
+// simulation 0.1191 / 0.0847 / 0.0876 for radar rates of 50 / 100 / 1000 Hz at Ts = 10 ms.
+TEST(Rules, ObserverFilteringPredictsTheSimulatedUncertaintyError) {
+  const presets::Preset paper = presets::load_preset("paper");
+  for (double rate : {50.0, 100.0, 1000.0}) {
+    DoubleIntegratorScenario s = presets::load_scenario("gps-large-error");
+    s.velocity_sensor.rate_hz = rate;
+    const auto rules =
+        check_channel(paper.estimators[Channel::kX], Channel::kX, paper.estimators.discretisation,
+                      paper.estimators.sample_period_s, paper.tolerances, rule_context(s));
+    const double predicted = find(rules, "observer.filtering").value;
+    const double simulated =
+        simulate(s, paper.estimators, {.seed = 1}).metrics.uncertainty_error.rms();
+    EXPECT_NEAR(simulated / predicted, 1.0, 0.05) << "radar at " << rate << " Hz";
+  }
 }
 
 TEST(Rules, EveryChannelIsChecked) {
@@ -196,14 +242,14 @@ TEST(Chatter, QuasiLinearBoundaryAgainstTheDiscreteCorrector) {
 
 // The observer's 2x2 quasi-linear step against the discrete observer, over alpha_o in {0.3,
 // 0.6} and Ts in {10, 20, 50} ms (k3 = 20, k4 = 4, eps_o = 1/1.1). Measured band / (2 A*):
-// forward Euler 1.489 (alpha_o = 0.3), 1.028 (0.6); RK4 0.167, 0.472; the same at every Ts.
+// forward Euler 0.740 (alpha_o = 0.3), 1.028 (0.6); RK4 0.167, 0.472; the same at every Ts.
 // The semi-implicit step is stable at every amplitude and its band is zero.
 TEST(Chatter, ObserverQuasiLinearBoundaryAgainstTheDiscreteObserver) {
   const struct {
     double alpha;
     Discretisation scheme;
     double lo, hi;
-  } cases[] = {{0.3, Discretisation::kForwardEuler, 1.4, 1.6},
+  } cases[] = {{0.3, Discretisation::kForwardEuler, 0.7, 0.78},
                {0.6, Discretisation::kForwardEuler, 0.95, 1.1},
                {0.3, Discretisation::kRk4, 0.12, 0.22},
                {0.6, Discretisation::kRk4, 0.4, 0.55}};
@@ -223,6 +269,21 @@ TEST(Chatter, ObserverQuasiLinearBoundaryAgainstTheDiscreteObserver) {
   EXPECT_EQ(observer_quasi_linear_boundary(paper, Discretisation::kSemiImplicit, 0.05), 0.0);
   EXPECT_EQ(observer_chatter(paper, Discretisation::kSemiImplicit, 0.05), 0.0);
   EXPECT_LT(observer_spectral_radius(paper, Discretisation::kSemiImplicit, 0.05, 1e-9), 1.0);
+}
+
+// Regression (review of the analysis work): started at a fixed 1 m/s, the estimators had not
+// settled after the fixed step count at short Ts, and the rule reported the transient as
+// chatter of the semi-implicit scheme. Started at a multiple of the natural amplitude they
+// settle in a Ts-independent number of steps.
+TEST(Chatter, ShortSamplePeriodsMeasureTheSettledBand) {
+  const CorrectorParams c{1.0, 30.0, 0.1, 1 / 1.2};
+  const ObserverParams o{20.0, 4.0, 0.6, 1 / 1.1};
+  for (double ts : {2e-6, 1e-4}) {
+    EXPECT_LT(corrector_chatter(c, Discretisation::kSemiImplicit, ts).simulated, 1e-12) << ts;
+    EXPECT_LT(observer_chatter(o, Discretisation::kSemiImplicit, ts), 1e-12) << ts;
+    const ChatterBand euler = corrector_chatter(c, Discretisation::kForwardEuler, ts);
+    EXPECT_NEAR(euler.simulated / *euler.predicted, 0.9702, 1e-3) << ts;
+  }
 }
 
 TEST(Chatter, SemiImplicitHasNoBandAndRk4IsFarBelowEuler) {

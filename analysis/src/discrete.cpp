@@ -145,7 +145,9 @@ double observer_spectral_radius(const ObserverParams& o, Discretisation scheme, 
 double observer_quasi_linear_boundary(const ObserverParams& o, Discretisation scheme, double ts) {
   // The gains grow as the amplitude falls, so scan downwards for the first unstable amplitude.
   double stable = 1e3;
-  if (observer_spectral_radius(o, scheme, ts, stable) > 1.0) return stable;
+  if (observer_spectral_radius(o, scheme, ts, stable) > 1.0) {
+    return std::numeric_limits<double>::infinity();  // unstable at every amplitude tried
+  }
   for (double a = stable / 2; a > 1e-12; a /= 2) {
     if (observer_spectral_radius(o, scheme, ts, a) > 1.0) {
       double lo = a, hi = stable;  // unstable at lo, stable at hi
@@ -160,21 +162,41 @@ double observer_quasi_linear_boundary(const ObserverParams& o, Discretisation sc
   return 0.0;
 }
 
-double observer_chatter(const ObserverParams& o, Discretisation scheme, double ts) {
-  const UncertaintyObserver observer(o);
-  ObserverState s{1.0, 0.0};
+namespace {
+
+// Peak-to-peak of value() over the last `tail` of `steps` calls of step(); +inf if it stops
+// being finite.
+template <class Step, class Value>
+double settled_band(Step step, Value value, int steps, int tail) {
   double lo = 0.0, hi = 0.0;
-  constexpr int kSteps = 8000, kTail = 400;
-  for (int k = 0; k < kSteps; ++k) {
-    observer.step(s, 0.0, 0.0, ts, scheme);
-    if (!std::isfinite(s.x3)) return std::numeric_limits<double>::infinity();
-    if (k == kSteps - kTail) lo = hi = s.x3;
-    if (k > kSteps - kTail) {
-      lo = std::min(lo, s.x3);
-      hi = std::max(hi, s.x3);
+  for (int k = 0; k < steps; ++k) {
+    step();
+    const double v = value();
+    if (!std::isfinite(v)) return std::numeric_limits<double>::infinity();
+    if (k == steps - tail) lo = hi = v;
+    if (k > steps - tail) {
+      lo = std::min(lo, v);
+      hi = std::max(hi, v);
     }
   }
   return hi - lo;
+}
+
+// The natural amplitude of the term c sig(e, a) at Ts: (Ts c / 2)^(1/(1-a)). The estimators are
+// homogeneous, so started at a fixed multiple of it they settle in a number of steps that does
+// not depend on Ts (a start fixed in m/s would need ever more steps as Ts shrinks).
+double natural_amplitude(double c, double a, double ts) {
+  if (!(a < 1.0)) return 1.0;
+  return std::max(std::pow(ts * c / 2.0, 1.0 / (1.0 - a)), 1e-250);
+}
+
+}  // namespace
+
+double observer_chatter(const ObserverParams& o, Discretisation scheme, double ts) {
+  const UncertaintyObserver observer(o);
+  ObserverState s{10.0 * natural_amplitude(observer.d4(), 0.5 * (1.0 + o.alpha_o), ts), 0.0};
+  return settled_band([&] { observer.step(s, 0.0, 0.0, ts, scheme); }, [&] { return s.x3; },
+                      8000, 400);
 }
 
 ChatterBand corrector_chatter(const CorrectorParams& c, Discretisation scheme, double ts) {
@@ -184,22 +206,9 @@ ChatterBand corrector_chatter(const CorrectorParams& c, Discretisation scheme, d
   if (c.alpha_c < 1.0 && period_two_step(scheme, c.alpha_c)) {
     band.predicted = 2.0 * chatter_amplitude(scheme, corrector.c2(), c.alpha_c, ts);
   }
-  CorrectorState s{0.0, 1.0};
-  double lo = 0.0, hi = 0.0;
-  constexpr int kSteps = 4000, kTail = 400;
-  for (int k = 0; k < kSteps; ++k) {
-    corrector.step(s, 0.0, 0.0, ts, scheme);
-    if (!std::isfinite(s.x2)) {
-      band.simulated = std::numeric_limits<double>::infinity();
-      return band;
-    }
-    if (k == kSteps - kTail) lo = hi = s.x2;
-    if (k > kSteps - kTail) {
-      lo = std::min(lo, s.x2);
-      hi = std::max(hi, s.x2);
-    }
-  }
-  band.simulated = hi - lo;
+  CorrectorState s{0.0, 10.0 * natural_amplitude(corrector.c2(), c.alpha_c, ts)};
+  band.simulated = settled_band([&] { corrector.step(s, 0.0, 0.0, ts, scheme); },
+                                [&] { return s.x2; }, 4000, 400);
   return band;
 }
 

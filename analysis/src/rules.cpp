@@ -30,13 +30,13 @@ double passed_noise_low_pass(double a0, double a1, double std, double rate_hz) {
 
 double passed_noise_scaled(double c, double a0, double a1, double std, double rate_hz) {
   // One-sided density 2 std^2 / rate (per Hz) times int_0^inf |c / ((jw)^2 + a1 jw + a0)|^2 df
-  // = c^2 / (4 a1 a0).
-  return std * std::fabs(c) * std::sqrt(1.0 / (2.0 * a1 * a0 * rate_hz));
+  // = c^2 / (4 a1 a0). Square roots taken apart so a1 a0 cannot overflow to a false zero.
+  return std * std::fabs(c) / std::sqrt(2.0 * a1 * rate_hz) / std::sqrt(a0);
 }
 
 double passed_noise_band_pass(double b0, double b1, double std, double rate_hz) {
   // int_0^inf |b0 jw / ((jw)^2 + b1 jw + b0)|^2 df = b0^2 / (4 b1).
-  return std * b0 * std::sqrt(1.0 / (2.0 * b1 * rate_hz));
+  return std * b0 / std::sqrt(2.0 * b1 * rate_hz);
 }
 
 namespace {
@@ -89,13 +89,16 @@ std::vector<Rule> check_channel(const ChannelEstimators& e, Channel channel, Dis
   r.add("corrector.hurwitz", std::min(c.k1, c.k2 / std::pow(c.eps_c, 2.0 * c.alpha_c)), ">", 0.0,
         "section 4.3: s^2 + (k2/eps_c^(2 alpha_c)) s + k1", Severity::kError,
         "make k1 and k2 positive");
-  r.add("corrector.no_oscillation", c.k2 * c.k2,
-        ">=", 4.0 * std::pow(c.eps_c, 4.0 * c.alpha_c) * c.k1,
-        "section 4.3: k2^2 >= 4 eps_c^(4 alpha_c) k1", Severity::kWarning, "raise k2 or lower k1");
+  // k2^2 >= 4 eps_c^(4 alpha_c) k1, compared as its square root so huge gains cannot overflow.
+  r.add("corrector.no_oscillation", c.k2,
+        ">=", 2.0 * std::pow(c.eps_c, 2.0 * c.alpha_c) * std::sqrt(c.k1),
+        "section 4.3: k2^2 >= 4 eps_c^(4 alpha_c) k1, as k2 >= 2 eps_c^(2 alpha_c) sqrt(k1)",
+        Severity::kWarning, "raise k2 or lower k1");
   r.add("observer.hurwitz", std::min(o.k3, o.k4), ">", 0.0, "section 4.3: s^2 + k4 s + k3",
         Severity::kError, "make k3 and k4 positive");
-  r.add("observer.no_oscillation", o.k4 * o.k4, ">=", 4.0 * o.k3, "section 4.3: k4^2 >= 4 k3",
-        Severity::kWarning, "raise k4 or lower k3");
+  r.add("observer.no_oscillation", o.k4, ">=", 2.0 * std::sqrt(o.k3),
+        "section 4.3: k4^2 >= 4 k3, as k4 >= 2 sqrt(k3)", Severity::kWarning,
+        "raise k4 or lower k3");
 
   const double rho = c.rho();
   const double delta_c = std::pow(2.0, 1.0 - rho) * c.k1 * std::pow(ctx.l_d, rho) + ctx.l_p;
@@ -104,12 +107,16 @@ std::vector<Rule> check_channel(const ChannelEstimators& e, Channel channel, Dis
         "lower k1 or alpha_c (or raise tolerances.sensing_error_max)");
 
   // Filtering: the quasi-linear models at the design amplitudes, against the scenario's noise.
+  // The estimators see each sensor at the slower of its own rate (held readings) and 1/Ts (a
+  // faster sensor's samples in between are never read): that rate sets the noise density.
+  const double position_rate = std::min(ctx.position_rate_hz, 1.0 / ts);
+  const double velocity_rate = std::min(ctx.velocity_rate_hz, 1.0 / ts);
   if (c.k1 > 0 && c.k2 > 0 && c.eps_c > 0) {
     const SecondOrder m = corrector_at_amplitude(c, tol.corrector_amplitude);
     const double from_position =
-        passed_noise_low_pass(m.a0, m.a1, ctx.position_noise_std, ctx.position_rate_hz);
+        passed_noise_low_pass(m.a0, m.a1, ctx.position_noise_std, position_rate);
     const double from_velocity =
-        passed_noise_scaled(m.a1, m.a0, m.a1, ctx.velocity_noise_std, ctx.velocity_rate_hz);
+        passed_noise_scaled(m.a1, m.a0, m.a1, ctx.velocity_noise_std, velocity_rate);
     r.add("corrector.filtering", std::hypot(from_position, from_velocity),
           "<=", tol.position_noise_max,
           "section 4.2: noise through a0/(s^2+a1 s+a0) and a1/(s^2+a1 s+a0) at A_c1",
@@ -118,7 +125,7 @@ std::vector<Rule> check_channel(const ChannelEstimators& e, Channel channel, Dis
   if (o.k3 > 0 && o.k4 > 0 && o.eps_o > 0) {
     const SecondOrder m = observer_quasi_linear(o, tol.observer_amplitude);
     r.add("observer.filtering",
-          passed_noise_band_pass(m.a0, m.a1, ctx.velocity_noise_std, ctx.velocity_rate_hz),
+          passed_noise_band_pass(m.a0, m.a1, ctx.velocity_noise_std, velocity_rate),
           "<=", tol.uncertainty_noise_max,
           "section 4.2: noise n2 through b0 s/(s^2+b1 s+b0) at A_o", Severity::kWarning,
           "raise eps_o or alpha_o to narrow the band (section 4.3, filtering)");

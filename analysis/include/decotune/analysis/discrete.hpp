@@ -42,11 +42,13 @@ double quasi_linear_boundary(Discretisation scheme, double c, double a, double t
 double observer_spectral_radius(const ObserverParams& o, Discretisation scheme, double ts,
                                 double amplitude);
 /// The amplitude A_o below which that spectral radius exceeds 1 (found on a log grid from 1e3
-/// down to 1e-12 and refined by bisection), or 0 when it never does.
+/// down to 1e-12 and refined by bisection), 0 when it never does, +inf when it does at 1e3.
 double observer_quasi_linear_boundary(const ObserverParams& o, Discretisation scheme, double ts);
 
 /// The observer's chatter band at Ts: peak-to-peak of xh3 - y2 (m/s) of the discrete observer
-/// with constant y2 and h = 0, started at xh3 - y2 = 1 m/s, after 8000 steps (last 400).
+/// with constant y2 and h = 0 over the last 400 of 8000 steps, started at ten times the natural
+/// amplitude (Ts d4 / 2)^(1/(1-p)), p = (1 + alpha_o)/2, so that the count of steps it needs to
+/// settle does not depend on Ts (the observer is homogeneous).
 double observer_chatter(const ObserverParams& o, Discretisation scheme, double ts);
 
 /// The corrector's chatter band at Ts: peak-to-peak of its velocity error xh2 - y2 (m/s) once
@@ -59,8 +61,10 @@ struct ChatterBand {
   /// scheme never loses stability). It overestimates forward Euler's band by about a quarter
   /// and predicts an RK4 band the discrete corrector does not show (docs/theory.md 4.3).
   double quasi_linear;
-  /// Measured on the discrete corrector itself: started with a 1 m/s velocity error, stepped
-  /// 4000 times at Ts, peak-to-peak over the last 400 steps. Any scheme.
+  /// Measured on the discrete corrector itself: started with a velocity error of ten times the
+  /// natural amplitude (Ts c2 / 2)^(1/(1-alpha_c)) (the corrector is homogeneous, so the steps it
+  /// needs to settle do not depend on Ts), stepped 4000 times at Ts, peak-to-peak over the last
+  /// 400 steps. Any scheme.
   double simulated;
 };
 ChatterBand corrector_chatter(const CorrectorParams& c, Discretisation scheme, double ts);
