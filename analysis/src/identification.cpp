@@ -1,8 +1,11 @@
 #include "decotune/analysis/identification.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <stdexcept>
+#include <utility>
+#include <vector>
 
 #include "decotune/analysis/quasi_linear.hpp"
 
@@ -25,15 +28,39 @@ struct Fundamental {
   [[nodiscard]] cd value() const { return 2.0 * sum / static_cast<double>(n); }
 };
 
+// Calls step(t, ts, measuring) at t = k ts over settle + measured periods; ts is rounded down to
+// a whole fraction of the period so the measured window is exactly `periods` periods.
 template <class Step>
 void drive(double w, double ts, int settle_periods, int periods, Step step) {
   if (!(w > 0.0 && ts > 0.0 && settle_periods >= 0 && periods >= 1)) {
     throw std::domain_error("identification: expected w > 0, ts > 0 and at least one period");
   }
   const double period = 2.0 * std::numbers::pi / w;
-  const auto settle = static_cast<long>(std::llround(settle_periods * period / ts));
-  const auto measure = static_cast<long>(std::llround(periods * period / ts));
-  for (long k = 0; k < settle + measure; ++k) step(static_cast<double>(k) * ts, k >= settle);
+  const auto per_period = static_cast<long>(std::ceil(period / ts));
+  const double h = period / static_cast<double>(per_period);
+  const long settle = settle_periods * per_period;
+  const long measure = periods * per_period;
+  for (long k = 0; k < settle + measure; ++k) step(static_cast<double>(k) * h, h, k >= settle);
+}
+
+// Solves x = g(x) in log amplitudes by relaxed fixed-point iteration, halving the relaxation
+// whenever a step fails to shrink the change; returns whether it converged.
+template <class Map>
+bool balance(std::vector<double>& x, Map g) {
+  double relax = 0.5, last_change = 1e300;
+  for (int it = 0; it < 5000; ++it) {
+    const std::vector<double> next = g(x);
+    double change = 0.0;
+    for (std::size_t i = 0; i < x.size(); ++i) change += std::fabs(std::log(next[i] / x[i]));
+    if (!std::isfinite(change)) return false;
+    if (change < 1e-12) return true;
+    if (change >= last_change) relax = std::max(relax * 0.5, 1e-3);
+    last_change = change;
+    for (std::size_t i = 0; i < x.size(); ++i) {
+      x[i] = std::exp((1.0 - relax) * std::log(x[i]) + relax * std::log(next[i]));
+    }
+  }
+  return false;
 }
 
 }  // namespace
@@ -43,14 +70,14 @@ SineResponse identify_corrector(const CorrectorParams& p, double amplitude, doub
   const SignalCorrector c(p);
   CorrectorState s;
   Fundamental in{w, 0.0}, out{w, 0.0}, err{w, 0.0};
-  drive(w, ts, settle_periods, periods, [&](double t, bool measuring) {
+  drive(w, ts, settle_periods, periods, [&](double t, double h, bool measuring) {
     const double y1 = amplitude * std::sin(w * t);
     if (measuring) {
       in.add(t, y1);
       out.add(t, s.x1);
       err.add(t, s.x1 - y1);
     }
-    c.step_rk4(s, y1, 0.0, ts);
+    c.step_rk4(s, amplitude * std::sin(w * (t + 0.5 * h)), 0.0, h);
   });
   return {out.value() / in.value(), std::abs(err.value())};
 }
@@ -60,14 +87,14 @@ SineResponse identify_observer(const ObserverParams& p, double amplitude, double
   const UncertaintyObserver o(p);
   ObserverState s;
   Fundamental in{w, 0.0}, out{w, 0.0}, err{w, 0.0};
-  drive(w, ts, settle_periods, periods, [&](double t, bool measuring) {
+  drive(w, ts, settle_periods, periods, [&](double t, double h, bool measuring) {
     const double y2 = amplitude * std::sin(w * t);
     if (measuring) {
       in.add(t, y2);
       out.add(t, s.x4);
       err.add(t, s.x3 - y2);
     }
-    o.step_rk4(s, y2, 0.0, ts);
+    o.step_rk4(s, amplitude * std::sin(w * (t + 0.5 * h)), 0.0, h);
   });
   return {out.value() / in.value(), std::abs(err.value())};
 }
@@ -75,37 +102,31 @@ SineResponse identify_observer(const ObserverParams& p, double amplitude, double
 SineResponse predict_corrector(const CorrectorParams& p, double amplitude, double w,
                                double eps_exponent_shift) {
   const cd s(0.0, w);
-  double a_c1 = amplitude, a_c2 = w * amplitude;
-  cd h;
-  for (int it = 0; it < 200; ++it) {
-    SecondOrder m = corrector_quasi_linear(p, a_c1, a_c2);
+  auto response = [&](const std::vector<double>& a) {
+    SecondOrder m = corrector_quasi_linear(p, a[0], a[1]);
     m.a0 *= std::pow(p.eps_c, eps_exponent_shift);
-    h = m.a0 / (s * s + m.a1 * s + m.a0);
-    // Damped in the logarithm: the amplitudes enter the gains through powers.
-    const double next1 = std::abs(h - 1.0) * amplitude;
-    const double next2 = w * std::abs(h) * amplitude;
-    const double change = std::fabs(std::log(next1 / a_c1)) + std::fabs(std::log(next2 / a_c2));
-    a_c1 = std::sqrt(a_c1 * next1);
-    a_c2 = std::sqrt(a_c2 * next2);
-    if (change < 1e-12) break;
-  }
-  return {h, a_c1};
+    return m.a0 / (s * s + m.a1 * s + m.a0);
+  };
+  std::vector<double> a{amplitude, w * amplitude};  // A_c1, A_c2
+  const bool ok = balance(a, [&](const std::vector<double>& x) {
+    const cd h = response(x);
+    return std::vector<double>{std::abs(h - 1.0) * amplitude, w * std::abs(h) * amplitude};
+  });
+  return {response(a), a[0], ok};
 }
 
 SineResponse predict_observer(const ObserverParams& p, double amplitude, double w) {
   const cd s(0.0, w);
-  double a_o = amplitude;
-  cd h;
-  for (int it = 0; it < 200; ++it) {
+  auto den = [&](double a_o) {
     const SecondOrder m = observer_quasi_linear(p, a_o);
-    const cd den = s * s + m.a1 * s + m.a0;
-    h = m.a0 * s / den;
-    const double next = std::abs(s * s / den) * amplitude;
-    const double change = std::fabs(std::log(next / a_o));
-    a_o = std::sqrt(a_o * next);
-    if (change < 1e-12) break;
-  }
-  return {h, a_o};
+    return std::pair{m.a0, s * s + m.a1 * s + m.a0};
+  };
+  std::vector<double> a{amplitude};  // A_o
+  const bool ok = balance(a, [&](const std::vector<double>& x) {
+    return std::vector<double>{std::abs(s * s / den(x[0]).second) * amplitude};
+  });
+  const auto [b0, d] = den(a[0]);
+  return {b0 * s / d, a[0], ok};
 }
 
 }  // namespace decotune::analysis

@@ -17,10 +17,16 @@ namespace decotune::analysis {
 struct SineResponse {
   std::complex<double> gain;  ///< output fundamental / input fundamental (complex)
   double error_amplitude;     ///< A_c1 (corrector) or A_o (observer) of the fundamental
+  /// Predictions: whether the harmonic balance reached a fixed point (change below 1e-12 in
+  /// the log amplitudes). Where the balance has several solutions (a jump resonance of a
+  /// lightly damped observer) the one reached from the input amplitude is returned.
+  bool converged{true};
 };
 
-/// Simulated: the discrete estimator at `ts` (RK4, inputs held) driven for `settle_periods`,
-/// then the fundamental over `periods` whole periods.
+/// Simulated: the discrete estimator (RK4) driven for `settle_periods`, then the fundamental
+/// over `periods` whole periods. The step is shortened to the nearest whole fraction of the
+/// period, and the input held over each step is its value at the step's midpoint, so the hold
+/// adds no half-step delay to the measured phase.
 SineResponse identify_corrector(const CorrectorParams& p, double amplitude, double w, double ts,
                                 int settle_periods = 30, int periods = 10);
 SineResponse identify_observer(const ObserverParams& p, double amplitude, double w, double ts,
