@@ -60,9 +60,31 @@ TEST(CliAnalyze, JsonHasThePinnedFieldsBodeAndMaps) {
   EXPECT_EQ(doc["maps"]["corrector_omega_n"][0].size(), 200u);
 }
 
+// The Bode grid reaches well below the slowest pole: the paper's corrector (zeta = 15.5) has
+// its GPS path's -3 dB point at 0.047 rad/s, far below its natural frequency.
+TEST(CliAnalyze, BodeGridSpansTheSlowestPole) {
+  const Result r = cli({"analyze", "--preset", "paper", "--json"});
+  ASSERT_EQ(r.code, kExitOk) << r.err;
+  const auto doc = nlohmann::json::parse(r.out);
+  const double bandwidth = doc["corrector"]["bandwidth_rad_s"];
+  EXPECT_LT(doc["bode"]["frequency_rad_s"][0].get<double>(), 0.1 * bandwidth);
+  EXPECT_GT(doc["bode"]["y1_to_xh1"]["magnitude_db"][0].get<double>(), -0.01);
+}
+
+TEST(CliDf, OverflowingGainIsBadInputNamingTheFlag) {
+  const Result r = cli({"df", "--alpha", "0", "--amplitude", "1e-320", "--json"});
+  EXPECT_EQ(r.code, kExitBadInput);
+  EXPECT_NE(r.err.find("--amplitude"), std::string::npos) << r.err;
+  EXPECT_TRUE(r.out.empty());
+}
+
 TEST(CliAnalyze, UnknownChannelAndBadAmplitudeAreUsageErrors) {
-  EXPECT_EQ(cli({"analyze", "--channel", "w"}).code, kExitBadInput);
-  EXPECT_EQ(cli({"analyze", "--amplitude", "-1"}).code, kExitBadInput);
+  const Result channel = cli({"analyze", "--channel", "w"});
+  EXPECT_EQ(channel.code, kExitBadInput);
+  EXPECT_NE(channel.err.find("--channel"), std::string::npos) << channel.err;
+  const Result amplitude = cli({"analyze", "--amplitude", "-1"});
+  EXPECT_EQ(amplitude.code, kExitBadInput);
+  EXPECT_NE(amplitude.err.find("--amplitude"), std::string::npos) << amplitude.err;
   EXPECT_EQ(cli({"analyze", "--preset", "nonexistent.yaml"}).code, kExitBadInput);
 }
 

@@ -56,14 +56,25 @@ TEST(QuasiLinear, ObserverDampingDependsOnNeitherAmplitudeNorEps) {
   }
 }
 
-// With A_c2 = w_c A_c1 the damping follows from a0 and the same amplitude.
-TEST(QuasiLinear, CorrectorAtAmplitudeUsesTheConsistentVelocityAmplitude) {
-  const CorrectorParams p{1.0, 3.0, 0.5, 0.8};
-  const double a = 0.2;
-  const SecondOrder m = corrector_at_amplitude(p, a);
-  const SecondOrder direct = corrector_quasi_linear(p, a, m.natural_frequency() * a);
-  EXPECT_DOUBLE_EQ(m.a0, direct.a0);
-  EXPECT_DOUBLE_EQ(m.a1, direct.a1);
+// With A_c2 = w_c A_c1 the corrector's damping has the closed form
+//   zeta_c = (1/2) k2 Omega(alpha) eps^-3 (k1 Omega(rho) eps^(rho-3))^(alpha/2 - 1)
+// (a0 ~ A^(rho-1) and a1 ~ (w_c A)^(alpha-1); the powers of A cancel because
+// (rho - 1)(alpha/2 - 1) + (alpha - 1) = 0 for rho = alpha/(2 - alpha)), so it does not depend
+// on the amplitude.
+TEST(QuasiLinear, CorrectorDampingIsAmplitudeFreeUnderTheConsistentConvention) {
+  for (double alpha : {0.1, 0.5, 0.9}) {
+    const CorrectorParams p{1.3, 3.0, alpha, 0.8};
+    const double rho = alpha / (2 - alpha);
+    const double closed = 0.5 * p.k2 * omega(alpha) * std::pow(p.eps_c, -3.0) *
+                          std::pow(p.k1 * omega(rho) * std::pow(p.eps_c, rho - 3), alpha / 2 - 1);
+    for (double a : {1e-4, 0.2, 30.0}) {
+      const SecondOrder m = corrector_at_amplitude(p, a);
+      EXPECT_NEAR(m.damping(), closed, 1e-11 * closed) << "alpha " << alpha << " A " << a;
+      // and A_c2 really is w_c A_c1
+      const SecondOrder direct = corrector_quasi_linear(p, a, m.natural_frequency() * a);
+      EXPECT_DOUBLE_EQ(m.a1, direct.a1);
+    }
+  }
 }
 
 // The corrector is a complementary filter: with consistent measurements (y2 = d/dt y1), the

@@ -1,6 +1,7 @@
 #include "decotune/analysis/channel_analysis.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <stdexcept>
 
 namespace decotune::analysis {
@@ -20,10 +21,21 @@ ChannelAnalysis analyze_channel(const ChannelEstimators& e, Channel channel, Dis
   a.corrector_bandwidth = low_pass_bandwidth(a.corrector);
   a.observer_bandwidth = low_pass_bandwidth(a.observer);
 
-  const double w_lo =
-      1e-2 * std::min(a.corrector.natural_frequency(), a.observer.natural_frequency());
-  const double w_hi =
-      1e2 * std::max(a.corrector.natural_frequency(), a.observer.natural_frequency());
+  // The grid spans every pole and bandwidth of both models by a factor of 100 either side (a
+  // heavily damped corrector has a slow pole far below its natural frequency).
+  std::vector<double> corners{a.corrector_bandwidth, a.observer_bandwidth};
+  for (const SecondOrder& m : {a.corrector, a.observer}) {
+    const double disc = m.a1 * m.a1 - 4.0 * m.a0;
+    if (disc > 0.0) {
+      const double fast = 0.5 * (m.a1 + std::sqrt(disc));
+      corners.push_back(fast);
+      corners.push_back(m.a0 / fast);  // the slow pole, without cancellation
+    } else {
+      corners.push_back(m.natural_frequency());
+    }
+  }
+  const double w_lo = 1e-2 * *std::min_element(corners.begin(), corners.end());
+  const double w_hi = 1e2 * *std::max_element(corners.begin(), corners.end());
   a.frequency_rad_s = log_grid(w_lo, w_hi, grid.bode_points);
   a.y1_to_xh1 = bode(position_to_estimate(a.corrector), a.frequency_rad_s);
   a.y2_to_xh1 = bode(velocity_to_estimate(a.corrector), a.frequency_rad_s);

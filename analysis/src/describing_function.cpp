@@ -36,7 +36,7 @@ double integrate_tanh_sinh(const std::function<double(double)>& f, double a, dou
     if (weight == 0.0 || x <= a || x >= b) return 0.0;
     return weight * f(x);
   };
-  constexpr double kTMax = 4.0;  // weights below 1e-300 beyond
+  constexpr double kTMax = 4.0;  // weights below 1e-35 of the width beyond
   double h = 0.5;
   double sum = term(0.0);
   for (double t = h; t <= kTMax; t += h) sum += term(t) + term(-t);

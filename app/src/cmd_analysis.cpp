@@ -35,14 +35,19 @@ json bode_json(const an::Bode& b) {
 }  // namespace
 
 int run_df(const DfArgs& args, std::ostream& out) {
-  if (!args.alpha || !(std::isfinite(*args.alpha) && *args.alpha >= 0.0 && *args.alpha <= 1.0)) {
-    throw UsageError("--alpha: expected a number in [0, 1]" +
-                     (args.alpha ? ", got " + text(*args.alpha) : std::string()));
+  // Both flags are required by the parser, so they are set here.
+  if (!(std::isfinite(*args.alpha) && *args.alpha >= 0.0 && *args.alpha <= 1.0)) {
+    throw UsageError("--alpha: expected a number in [0, 1], got " + text(*args.alpha));
   }
   require_positive(args.amplitude, "--amplitude", "a finite number > 0");
-  if (!args.amplitude) throw UsageError("--amplitude: expected a finite number > 0");
   const double omega = an::omega(*args.alpha);
   const double gain = an::describing_function_gain(*args.alpha, *args.amplitude);
+  if (!std::isfinite(gain)) {
+    throw UsageError(
+        "--amplitude: expected an amplitude at which Omega A^(alpha-1) is a finite "
+        "number, got " +
+        text(*args.amplitude) + " (the gain overflows)");
+  }
   if (args.json) {
     out << json{{"alpha", *args.alpha},
                 {"amplitude", *args.amplitude},
@@ -92,10 +97,26 @@ int run_analyze(const AnalyzeArgs& args, std::ostream& out) {
   }
   const double ts = preset.estimators.sample_period_s;
   const Discretisation scheme = preset.estimators.discretisation;
-  const an::ChannelAnalysis a = an::analyze_channel(
-      e, channel, scheme, ts, preset.tolerances, an::rule_context(preset.scenario),
-      args.amplitude.value_or(preset.tolerances.corrector_amplitude),
-      args.amplitude.value_or(preset.tolerances.observer_amplitude));
+  const double a_c1 = args.amplitude.value_or(preset.tolerances.corrector_amplitude);
+  const double a_o = args.amplitude.value_or(preset.tolerances.observer_amplitude);
+  {
+    // The models' gains must be numbers at these amplitudes (a tiny amplitude with a tiny eps
+    // overflows them).
+    const an::SecondOrder c = an::corrector_quasi_linear(e.corrector, a_c1, 1.0);
+    const an::SecondOrder o = an::observer_quasi_linear(e.observer, a_o);
+    const double a_c2 = c.natural_frequency() * a_c1;
+    if (!(std::isfinite(c.a0) && std::isfinite(o.a0) && std::isfinite(o.a1) && a_c2 > 0.0 &&
+          std::isfinite(a_c2) &&
+          std::isfinite(an::corrector_quasi_linear(e.corrector, a_c1, a_c2).a1))) {
+      throw UsageError(
+          "--amplitude: expected an amplitude at which the quasi-linear gains of "
+          "channel " +
+          args.channel + " are finite numbers, got " + text(a_c1) +
+          (a_c1 == a_o ? "" : " / " + text(a_o)));
+    }
+  }
+  const an::ChannelAnalysis a = an::analyze_channel(e, channel, scheme, ts, preset.tolerances,
+                                                    an::rule_context(preset.scenario), a_c1, a_o);
 
   if (!args.json) {
     out << "decotune analyze: preset '" << preset.name << "', channel " << args.channel << "\n"

@@ -17,8 +17,11 @@ double omega(double a);
 double describing_function_gain(double a, double amplitude);
 
 /// Integral of f over [a, b] by tanh-sinh (double-exponential) quadrature, refined until two
-/// levels agree to `rel_tol`. Copes with integrable endpoint singularities (|x|^a at 0) at full
-/// accuracy; split the interval at interior kinks.
+/// levels agree to `rel_tol` (at most 10 refinements; it does not report non-convergence).
+/// Full accuracy for smooth integrands and for endpoint behaviour like |x - a|^p with p >= 0
+/// (the describing-function integrands: bounded, with a kink or jump at the end); integrable
+/// singularities p < 0 lose accuracy (1.9e-4 for p = -0.9), because the abscissae near a
+/// non-zero end are formed as x, not as the distance to the end. Split at interior kinks.
 double integrate_tanh_sinh(const std::function<double(double)>& f, double a, double b,
                            double rel_tol = 1e-14);
 
