@@ -286,6 +286,18 @@ TEST(Chatter, ShortSamplePeriodsMeasureTheSettledBand) {
   }
 }
 
+// The corrector's 2x2 quasi-linear step: the semi-implicit one contracts at every amplitude;
+// forward Euler's, whose velocity gain grows without bound as the amplitude falls, does not at
+// small amplitudes (its spectral radius passes 1 on the way down).
+TEST(Chatter, CorrectorStepSpectralRadiusAgainstAmplitude) {
+  const CorrectorParams p{1.0, 30.0, 0.1, 1 / 1.2};
+  for (double a : {1e-8, 1e-4, 1.0, 10.0}) {
+    EXPECT_LT(corrector_spectral_radius(p, Discretisation::kSemiImplicit, 0.01, a), 1.0) << a;
+  }
+  EXPECT_GT(corrector_spectral_radius(p, Discretisation::kForwardEuler, 0.01, 1e-8), 1.0);
+  EXPECT_LT(corrector_spectral_radius(p, Discretisation::kForwardEuler, 0.01, 10.0), 1.0);
+}
+
 TEST(Chatter, SemiImplicitHasNoBandAndRk4IsFarBelowEuler) {
   const CorrectorParams p{1.0, 30.0, 0.1, 1 / 1.2};
   const ChatterBand si = corrector_chatter(p, Discretisation::kSemiImplicit, 0.01);

@@ -104,24 +104,25 @@ double quasi_linear_boundary(Discretisation scheme, double c, double a, double t
   return std::pow(ts * c * omega(a) / tau_max, 1.0 / (1.0 - a));
 }
 
-double observer_spectral_radius(const ObserverParams& o, Discretisation scheme, double ts,
-                                double amplitude) {
-  using M = std::array<std::array<double, 2>, 2>;
-  const SecondOrder q = observer_quasi_linear(o, amplitude);
-  const M j{{{-ts * q.a1, ts}, {-ts * q.a0, 0.0}}};  // Ts J
-  auto mul = [](const M& a, const M& b) {
-    M c{};
+namespace {
+
+using Matrix2 = std::array<std::array<double, 2>, 2>;
+
+// Spectral radius of one step of x' = J x by the scheme, given Ts J.
+double step_spectral_radius(const Matrix2& j, Discretisation scheme) {
+  auto mul = [](const Matrix2& a, const Matrix2& b) {
+    Matrix2 c{};
     for (int r = 0; r < 2; ++r)
       for (int k = 0; k < 2; ++k) c[r][k] = a[r][0] * b[0][k] + a[r][1] * b[1][k];
     return c;
   };
-  M step{};
+  Matrix2 step{};
   switch (scheme) {
     case Discretisation::kForwardEuler:
       step = {{{1.0 + j[0][0], j[0][1]}, {j[1][0], 1.0 + j[1][1]}}};
       break;
     case Discretisation::kRk4: {
-      const M j2 = mul(j, j), j3 = mul(j2, j), j4 = mul(j3, j);
+      const Matrix2 j2 = mul(j, j), j3 = mul(j2, j), j4 = mul(j3, j);
       for (int r = 0; r < 2; ++r)
         for (int k = 0; k < 2; ++k)
           step[r][k] = (r == k) + j[r][k] + j2[r][k] / 2 + j3[r][k] / 6 + j4[r][k] / 24;
@@ -140,6 +141,20 @@ double observer_spectral_radius(const ObserverParams& o, Discretisation scheme, 
   const double det = step[0][0] * step[1][1] - step[0][1] * step[1][0];
   const std::complex<double> disc = std::sqrt(std::complex<double>(tr * tr / 4.0 - det, 0.0));
   return std::max(std::abs(tr / 2.0 + disc), std::abs(tr / 2.0 - disc));
+}
+
+}  // namespace
+
+double observer_spectral_radius(const ObserverParams& o, Discretisation scheme, double ts,
+                                double amplitude) {
+  const SecondOrder q = observer_quasi_linear(o, amplitude);
+  return step_spectral_radius({{{-ts * q.a1, ts}, {-ts * q.a0, 0.0}}}, scheme);
+}
+
+double corrector_spectral_radius(const CorrectorParams& c, Discretisation scheme, double ts,
+                                 double amplitude) {
+  const SecondOrder q = corrector_at_amplitude(c, amplitude);
+  return step_spectral_radius({{{0.0, ts}, {-ts * q.a0, -ts * q.a1}}}, scheme);
 }
 
 double observer_quasi_linear_boundary(const ObserverParams& o, Discretisation scheme, double ts) {
@@ -195,8 +210,8 @@ double natural_amplitude(double c, double a, double ts) {
 double observer_chatter(const ObserverParams& o, Discretisation scheme, double ts) {
   const UncertaintyObserver observer(o);
   ObserverState s{10.0 * natural_amplitude(observer.d4(), 0.5 * (1.0 + o.alpha_o), ts), 0.0};
-  return settled_band([&] { observer.step(s, 0.0, 0.0, ts, scheme); }, [&] { return s.x3; },
-                      8000, 400);
+  return settled_band([&] { observer.step(s, 0.0, 0.0, ts, scheme); }, [&] { return s.x3; }, 8000,
+                      400);
 }
 
 ChatterBand corrector_chatter(const CorrectorParams& c, Discretisation scheme, double ts) {

@@ -39,7 +39,8 @@ struct ChannelAnalysis {
   ChatterBand chatter;           ///< the corrector's
   double observer_chatter_band;  ///< simulated peak-to-peak of xh3 - y2 at Ts (m/s)
   double observer_boundary;      ///< quasi-linear A_o below which the step is unstable
-  std::vector<double> observer_spectral_radius;  ///< of the step, on map_amplitude
+  std::vector<double> observer_spectral_radius;   ///< of the step, on map_amplitude
+  std::vector<double> corrector_spectral_radius;  ///< of the step, on map_amplitude (A_c1)
   std::vector<Rule> rules;
 };
 
