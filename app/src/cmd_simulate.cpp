@@ -180,6 +180,10 @@ int run_simulate(const SimulateArgs& args, std::ostream& out, std::ostream& err)
     row("uncertainty error  xh4 - sigma", m.uncertainty_error, p + "/s^2");
     row("position measurement error y1 - x1", m.measurement_error, p);
     row("velocity measurement error y2 - x2", m.velocity_measurement_error, p + "/s");
+    if (m.baseline_position_error.count() > 0) {
+      row("Kalman baseline position error", m.baseline_position_error, p);
+      row("Kalman baseline velocity error", m.baseline_velocity_error, p + "/s");
+    }
     auto settle = [&](const char* name, const std::optional<double>& t, double tol,
                       const std::string& unit) {
       char buffer[160];

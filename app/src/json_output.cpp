@@ -16,7 +16,7 @@ nlohmann::json number(double v) {
 }  // namespace
 
 nlohmann::json to_json(const Metrics& m) {
-  return {
+  nlohmann::json doc = {
       {"position_error_rms", number(m.position_error.rms())},
       {"position_error_max", number(m.position_error.max_abs())},
       {"velocity_error_rms", number(m.velocity_error.rms())},
@@ -33,6 +33,13 @@ nlohmann::json to_json(const Metrics& m) {
       {"uncertainty_settling_time_s", optional_seconds(m.uncertainty_settling_time_s)},
       {"samples", m.position_error.count()},
   };
+  if (m.baseline_position_error.count() > 0) {
+    doc["baseline_position_error_rms"] = number(m.baseline_position_error.rms());
+    doc["baseline_position_error_max"] = number(m.baseline_position_error.max_abs());
+    doc["baseline_velocity_error_rms"] = number(m.baseline_velocity_error.rms());
+    doc["baseline_velocity_error_max"] = number(m.baseline_velocity_error.max_abs());
+  }
+  return doc;
 }
 
 }  // namespace decotune::cli

@@ -112,6 +112,7 @@ bool is_valid(const DoubleIntegratorScenario& s, std::string* why) {
                          " terms (sines count individually); at most " +
                          std::to_string(kMaxSignalTerms) + " are simulated");
   }
+  if (s.baseline && !s.baseline->is_valid(why)) return false;
   return valid_sensor(s.position_sensor, "position_sensor", why) &&
          valid_sensor(s.velocity_sensor, "velocity_sensor", why);
 }
@@ -164,6 +165,12 @@ SimulationResult simulate(const DoubleIntegratorScenario& scenario, const Estima
   SettlingTracker position_settling(scenario.position_tolerance_m);
   SettlingTracker uncertainty_settling(scenario.uncertainty_tolerance);
 
+  // The baseline fuses each fresh reading once (a reading held through an outage is not new).
+  std::optional<KalmanBaseline> baseline;
+  if (scenario.baseline) baseline.emplace(*scenario.baseline);
+  KalmanState kf;
+  bool fresh_position = false, fresh_velocity = false;
+
   PlantState x{scenario.x1_initial_m, scenario.x2_initial_m_per_s};
   CorrectorState c;
   ObserverState o;
@@ -210,16 +217,27 @@ SimulationResult simulate(const DoubleIntegratorScenario& scenario, const Estima
     if (t_pos <= t + tol) {
       d = large_error(t);
       y1 = position_sensor.sample(t, x.x1 + d);
+      fresh_position = fresh_position || !position_sensor.in_dropout();
       t_pos = static_cast<double>(++i_pos) * p_pos;
     }
     if (t_vel <= t + tol) {
       y2 = velocity_sensor.sample(t, x.x2);
+      fresh_velocity = fresh_velocity || !velocity_sensor.in_dropout();
       t_vel = static_cast<double>(++i_vel) * p_vel;
     }
     if (t_est <= t + tol) {
       if (k == 0 && scenario.estimator_start == EstimatorStart::kMeasurement) {
         c = {y1, y2};
         o = {y2, 0.0};
+      }
+      if (baseline) {
+        if (k == 0) {
+          kf = baseline->initial(y1, y2);
+        } else {
+          if (fresh_position) baseline->update_position(kf, y1);
+          if (fresh_velocity) baseline->update_velocity(kf, y2);
+        }
+        fresh_position = fresh_velocity = false;
       }
       const double sigma = sigma_now;
       const double e_pos = c.x1 - x.x1;
@@ -233,6 +251,10 @@ SimulationResult simulate(const DoubleIntegratorScenario& scenario, const Estima
         m.uncertainty_error.add(e_unc);
         m.measurement_error.add(y1 - x.x1);
         m.velocity_measurement_error.add(y2 - x.x2);
+        if (baseline) {
+          m.baseline_position_error.add(kf.x[0] - x.x1);
+          m.baseline_velocity_error.add(kf.x[1] - x.x2);
+        }
       }
       const double h = h_now;
       if (options.trace && k % options.trace_decimation == 0) {
@@ -240,6 +262,7 @@ SimulationResult simulate(const DoubleIntegratorScenario& scenario, const Estima
       }
       corrector.step(c, y1, y2, ts, method);
       observer.step(o, y2, h, ts, method);
+      if (baseline) baseline->predict(kf, h, ts);
       ++k;
       // NaN fails every comparison, so this also catches non-finite states.
       constexpr double kLimit = 1e12;

@@ -37,3 +37,9 @@ velocity_sensor:            # Doppler radar: y2 = x2 + bias + n2 (m/s)
   rate_hz: 50
   bias: 0.005
   noise: {type: laplace, std: 0.05}
+baseline:                   # a GPS/radar Kalman filter on the same readings, for comparison
+  position_std: 10          # assumed std of y1 - x1 (m): GPS noise and its large error
+  velocity_std: 0.05        # assumed std of the radar reading (m/s)
+  acceleration_std: 0.3     # unknown acceleration sigma as white noise (m/s^2)
+  estimate_velocity_bias: true
+  velocity_bias_walk: 0.001 # (m/s per sqrt(s))

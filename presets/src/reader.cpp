@@ -260,6 +260,22 @@ void apply_scenario(const Map& m, DoubleIntegratorScenario& s) {
   }
   if (auto v = m.find("position_sensor")) apply_sensor(*v, s.position_sensor);
   if (auto v = m.find("velocity_sensor")) apply_sensor(*v, s.velocity_sensor);
+  if (auto v = m.find("baseline"); v && v->is_null()) {
+    s.baseline.reset();  // `baseline: null` switches a base scenario's baseline off
+  } else if (v) {
+    const Map b(*v, "Kalman baseline fields", kBaselineKeys);
+    KalmanBaselineParams k = s.baseline.value_or(KalmanBaselineParams{});
+    if (auto x = b.find("position_std")) k.position_std = number(*x, Range::kPositive);
+    if (auto x = b.find("velocity_std")) k.velocity_std = number(*x, Range::kPositive);
+    if (auto x = b.find("acceleration_std")) k.acceleration_std = number(*x, Range::kPositive);
+    if (auto x = b.find("estimate_velocity_bias")) {
+      k.estimate_velocity_bias = choice(*x, "true or false", kYesNo) == 1;
+    }
+    if (auto x = b.find("velocity_bias_walk")) {
+      k.velocity_bias_walk = number(*x, Range::kNonNegative);
+    }
+    s.baseline = k;
+  }
 }
 
 /// The engine's own check of a scenario, reported at `at` (the scenario's map). The schema

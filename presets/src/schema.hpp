@@ -19,8 +19,8 @@ namespace decotune::presets::detail {
 inline constexpr std::string_view kDefaultScenario = "gps-large-error";
 inline constexpr std::string_view kPlantDoubleIntegrator = "double-integrator";
 
-inline constexpr std::array<std::string_view, 6> kPresetKeys{
-    "name", "description", "estimators", "control", "tolerances", "scenario"};
+inline constexpr std::array<std::string_view, 6> kPresetKeys{"name",    "description", "estimators",
+                                                             "control", "tolerances",  "scenario"};
 inline constexpr std::array<std::string_view, 5> kEstimatorKeys{
     "sample_period_s", "discretisation", "corrector", "observer", "channels"};
 inline constexpr std::array<std::string_view, 2> kChannelOverrideKeys{"corrector", "observer"};
@@ -30,18 +30,33 @@ inline constexpr std::array<std::string_view, 6> kToleranceKeys{
     "corrector_amplitude", "observer_amplitude",    "sensing_error_max",
     "position_noise_max",  "uncertainty_noise_max", "chatter_max"};
 inline constexpr std::array<double DesignTolerances::*, 6> kToleranceMembers{
-    &DesignTolerances::corrector_amplitude, &DesignTolerances::observer_amplitude,
-    &DesignTolerances::sensing_error_max,   &DesignTolerances::position_noise_max,
+    &DesignTolerances::corrector_amplitude,   &DesignTolerances::observer_amplitude,
+    &DesignTolerances::sensing_error_max,     &DesignTolerances::position_noise_max,
     &DesignTolerances::uncertainty_noise_max, &DesignTolerances::chatter_max};
 
 /// The keys of a scenario file, in the order the writer emits them.
-inline constexpr std::array<std::string_view, 16> kScenarioKeys{
-    "name",           "description",          "plant",
-    "channel",        "duration_s",           "plant_step_s",
-    "settle_after_s", "position_tolerance_m", "uncertainty_tolerance",
-    "initial_state",  "estimator_start",      "known_input",
-    "uncertainty",    "measurement_error",    "position_sensor",
-    "velocity_sensor"};
+inline constexpr std::array<std::string_view, 17> kScenarioKeys{"name",
+                                                                "description",
+                                                                "plant",
+                                                                "channel",
+                                                                "duration_s",
+                                                                "plant_step_s",
+                                                                "settle_after_s",
+                                                                "position_tolerance_m",
+                                                                "uncertainty_tolerance",
+                                                                "initial_state",
+                                                                "estimator_start",
+                                                                "known_input",
+                                                                "uncertainty",
+                                                                "measurement_error",
+                                                                "position_sensor",
+                                                                "velocity_sensor",
+                                                                "baseline"};
+/// The keys of a scenario's Kalman baseline.
+inline constexpr std::array<std::string_view, 5> kBaselineKeys{
+    "position_std", "velocity_std", "acceleration_std", "estimate_velocity_bias",
+    "velocity_bias_walk"};
+inline constexpr std::array<std::string_view, 2> kYesNo{"false", "true"};
 /// A preset's `scenario` block: a base plus any scenario key.
 inline constexpr auto kScenarioOverrideKeys = [] {
   std::array<std::string_view, kScenarioKeys.size() + 1> keys{"base"};

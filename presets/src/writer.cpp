@@ -41,6 +41,12 @@ class Writer {
     key(k);
     out_ << v;
   }
+  void null(std::string_view k, std::string_view note = {}) {
+    key(k);
+    out_ << YAML::Null;
+    if (!note.empty()) comment(note);
+  }
+
   void string(std::string_view k, const std::string& v, std::string_view note = {}) {
     key(k);
     out_ << v;  // the emitter quotes what would not read back as the same string
@@ -220,6 +226,18 @@ void write_scenario_fields(Writer& w, const DoubleIntegratorScenario& s) {
   w.end_map();
   write_sensor(w, "position_sensor", "y1 = x1 + bias + d + n1 (m)", "(m)", s.position_sensor);
   write_sensor(w, "velocity_sensor", "y2 = x2 + bias + n2 (m/s)", "(m/s)", s.velocity_sensor);
+  if (!s.baseline) {
+    w.null("baseline", "no Kalman baseline");
+  } else {
+    const KalmanBaselineParams& b = *s.baseline;
+    w.begin_map("baseline", "Kalman-filter GPS/radar fusion run beside the estimators");
+    w.number("position_std", b.position_std, "assumed std of y1 - x1 (m)");
+    w.number("velocity_std", b.velocity_std, "assumed std of the velocity reading (m/s)");
+    w.number("acceleration_std", b.acceleration_std, "unknown acceleration as white noise (m/s^2)");
+    w.string("estimate_velocity_bias", b.estimate_velocity_bias ? "true" : "false");
+    w.number("velocity_bias_walk", b.velocity_bias_walk, "(m/s per sqrt(s))");
+    w.end_map();
+  }
 }
 
 }  // namespace

@@ -57,6 +57,8 @@ struct Metrics {
   ErrorStats uncertainty_error;           ///< xh4 - sigma (m/s^2)
   ErrorStats measurement_error;           ///< y1 - x1, the raw position measurement error (m)
   ErrorStats velocity_measurement_error;  ///< y2 - x2 (m/s)
+  ErrorStats baseline_position_error;  ///< Kalman baseline: position - x1 (m), if it runs
+  ErrorStats baseline_velocity_error;  ///< Kalman baseline: velocity - x2 (m/s), if it runs
   std::optional<double> position_settling_time_s;
   std::optional<double> uncertainty_settling_time_s;
 };

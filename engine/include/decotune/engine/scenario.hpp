@@ -2,7 +2,10 @@
 // A scenario: what is simulated (plant, signals, sensors, duration) independently of the
 // estimator parameters that are being designed.
 
+#include <optional>
 #include <string>
+
+#include "decotune/engine/kalman.hpp"
 
 #include "decotune/engine/parameters.hpp"
 #include "decotune/engine/sensors.hpp"
@@ -37,6 +40,8 @@ struct DoubleIntegratorScenario {
   MeasurementErrorSpec measurement_error;  ///< d(t) (m)
   SensorSpec position_sensor;              ///< gives y1 (m)
   SensorSpec velocity_sensor;              ///< gives y2 (m/s)
+  /// The Kalman-filter baseline, run beside the estimators on the same readings when set.
+  std::optional<KalmanBaselineParams> baseline;
 
   friend bool operator==(const DoubleIntegratorScenario&,
                          const DoubleIntegratorScenario&) = default;
