@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "decotune/engine/sig.hpp"
+#include "validation.hpp"
 
 namespace decotune {
 
@@ -31,10 +32,7 @@ std::optional<Discretisation> parse_discretisation(std::string_view name) noexce
 
 namespace {
 
-bool fail(std::string* why, std::string text) {
-  if (why) *why = std::move(text);
-  return false;
-}
+using detail::fail;
 
 // Shared range checks of both parameter structs.
 bool check_estimator_params(std::string* why, const char* k_a_name, double k_a,

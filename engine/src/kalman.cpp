@@ -3,20 +3,20 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "validation.hpp"
+
 namespace decotune {
 
 bool KalmanBaselineParams::is_valid(std::string* why) const {
-  auto fail = [&](const char* text) {
-    if (why) *why = text;
-    return false;
-  };
   for (double v : {position_std, velocity_std, acceleration_std, velocity_bias_walk}) {
-    if (!std::isfinite(v)) return fail("the Kalman baseline's parameters must be finite");
+    if (!std::isfinite(v))
+      return detail::fail(why, "the Kalman baseline's parameters must be finite");
   }
-  if (!(position_std > 0.0)) return fail("baseline.position_std must be > 0");
-  if (!(velocity_std > 0.0)) return fail("baseline.velocity_std must be > 0");
-  if (!(acceleration_std > 0.0)) return fail("baseline.acceleration_std must be > 0");
-  if (velocity_bias_walk < 0.0) return fail("baseline.velocity_bias_walk must be >= 0");
+  if (!(position_std > 0.0)) return detail::fail(why, "baseline.position_std must be > 0");
+  if (!(velocity_std > 0.0)) return detail::fail(why, "baseline.velocity_std must be > 0");
+  if (!(acceleration_std > 0.0)) return detail::fail(why, "baseline.acceleration_std must be > 0");
+  if (velocity_bias_walk < 0.0)
+    return detail::fail(why, "baseline.velocity_bias_walk must be >= 0");
   return true;
 }
 

@@ -5,14 +5,13 @@
 #include <stdexcept>
 #include <utility>
 
+#include "validation.hpp"
+
 namespace decotune {
 
 namespace {
 
-bool fail(std::string* why, std::string text) {
-  if (why) *why = std::move(text);
-  return false;
-}
+using detail::fail;
 
 }  // namespace
 

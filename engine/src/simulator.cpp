@@ -5,14 +5,13 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "validation.hpp"
+
 namespace decotune {
 
 namespace {
 
-bool fail(std::string* why, std::string text) {
-  if (why) *why = std::move(text);
-  return false;
-}
+using detail::fail;
 
 bool positive_finite(double v) { return std::isfinite(v) && v > 0.0; }
 

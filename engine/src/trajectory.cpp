@@ -4,14 +4,13 @@
 #include <stdexcept>
 #include <utility>
 
+#include "validation.hpp"
+
 namespace decotune {
 
 namespace {
 
-bool fail(std::string* why, std::string text) {
-  if (why) *why = std::move(text);
-  return false;
-}
+using detail::fail;
 
 // The quintic s(tau) = 10 tau^3 - 15 tau^4 + 6 tau^5 on [0, 1], its integral from 0 and its first
 // two derivatives in tau.
