@@ -18,11 +18,11 @@ using cd = std::complex<double>;
 // Fundamental of a signal over whole periods: (2/N) sum x_k exp(-j w t_k), N samples per
 // `periods` periods (ts must divide the period closely; the caller picks the step count).
 struct Fundamental {
-  double w, t0;
+  double w;
   cd sum{0.0, 0.0};
   int n{0};
   void add(double t, double x) {
-    sum += x * std::exp(cd(0.0, -w * (t - t0)));
+    sum += x * std::exp(cd(0.0, -w * t));
     ++n;
   }
   [[nodiscard]] cd value() const { return 2.0 * sum / static_cast<double>(n); }
@@ -63,40 +63,45 @@ bool balance(std::vector<double>& x, Map g) {
   return false;
 }
 
+// Drives an estimator with A sin(w t) (held at each step's midpoint) and returns the gain of
+// output() against the input and the amplitude of error(y), both from their fundamentals over
+// the measured periods. step(y, h) advances the estimator by h with the input y held.
+template <class Step, class Output, class Error>
+SineResponse measure_response(double amplitude, double w, double ts, int settle_periods,
+                              int periods, Step step, Output output, Error error) {
+  Fundamental in{w}, out{w}, err{w};
+  drive(w, ts, settle_periods, periods, [&](double t, double h, bool measuring) {
+    const double y = amplitude * std::sin(w * t);
+    if (measuring) {
+      in.add(t, y);
+      out.add(t, output());
+      err.add(t, error(y));
+    }
+    step(amplitude * std::sin(w * (t + 0.5 * h)), h);
+  });
+  return {out.value() / in.value(), std::abs(err.value())};
+}
+
 }  // namespace
 
 SineResponse identify_corrector(const CorrectorParams& p, double amplitude, double w, double ts,
                                 int settle_periods, int periods) {
   const SignalCorrector c(p);
   CorrectorState s;
-  Fundamental in{w, 0.0}, out{w, 0.0}, err{w, 0.0};
-  drive(w, ts, settle_periods, periods, [&](double t, double h, bool measuring) {
-    const double y1 = amplitude * std::sin(w * t);
-    if (measuring) {
-      in.add(t, y1);
-      out.add(t, s.x1);
-      err.add(t, s.x1 - y1);
-    }
-    c.step_rk4(s, amplitude * std::sin(w * (t + 0.5 * h)), 0.0, h);
-  });
-  return {out.value() / in.value(), std::abs(err.value())};
+  return measure_response(
+      amplitude, w, ts, settle_periods, periods,
+      [&](double y1, double h) { c.step_rk4(s, y1, 0.0, h); }, [&] { return s.x1; },
+      [&](double y1) { return s.x1 - y1; });
 }
 
 SineResponse identify_observer(const ObserverParams& p, double amplitude, double w, double ts,
                                int settle_periods, int periods) {
   const UncertaintyObserver o(p);
   ObserverState s;
-  Fundamental in{w, 0.0}, out{w, 0.0}, err{w, 0.0};
-  drive(w, ts, settle_periods, periods, [&](double t, double h, bool measuring) {
-    const double y2 = amplitude * std::sin(w * t);
-    if (measuring) {
-      in.add(t, y2);
-      out.add(t, s.x4);
-      err.add(t, s.x3 - y2);
-    }
-    o.step_rk4(s, amplitude * std::sin(w * (t + 0.5 * h)), 0.0, h);
-  });
-  return {out.value() / in.value(), std::abs(err.value())};
+  return measure_response(
+      amplitude, w, ts, settle_periods, periods,
+      [&](double y2, double h) { o.step_rk4(s, y2, 0.0, h); }, [&] { return s.x4; },
+      [&](double y2) { return s.x3 - y2; });
 }
 
 SineResponse predict_corrector(const CorrectorParams& p, double amplitude, double w,
