@@ -5,6 +5,10 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
+#include <vector>
+
+#include "decotune/engine/jet.hpp"
 
 namespace decotune {
 namespace {
@@ -40,7 +44,7 @@ TEST(ControlLaws, AttitudeLawIsEquation29) {
 
 TEST(FlightController, HoversOnMgOverFour) {
   const QuadrotorParams q;
-  FlightController fc(q, {}, 0.01);
+  const FlightController fc(q, {});
   DesiredState d;
   d.z = 3.0;
   const std::array<ChannelFeedback, 6> at_rest{{{0, 0, 0}, {0, 0, 0}, {3.0, 0, 0}, {}, {}, {}}};
@@ -63,36 +67,44 @@ struct Tracking {
 Tracking fly(const QuadrotorParams& q, bool with_uncertainty, bool delta_hat_is_true) {
   const Quadrotor model(q);
   const TakeoffCircleTrajectory trajectory;
-  FlightController fc(q, {}, 0.01);
+  const FlightController fc(q, {});
   QuadrotorState s{};
   RotorForces forces{};
   QuadrotorDelta delta{};
   Tracking r{0.0, 0.0};
   for (int k = 0; k <= 60000; ++k) {
     const double t = k * 1e-3;
+    // Section 6: Delta_x = 0.3 sin t + 0.2 cos 0.5t, Delta_y = 0.2 sin 0.5t + 0.5 cos t,
+    // Delta_z = 0.4 sin 0.6t + 0.2 cos t (N), with the drag of q; and their two derivatives.
+    std::array<double, 3> rate{}, accel{};
     if (with_uncertainty) {
-      // Section 6: Delta_x = 0.3 sin t + 0.2 cos 0.5t, Delta_y = 0.2 sin 0.5t + 0.5 cos t,
-      // Delta_z = 0.4 sin 0.6t + 0.2 cos t (N), with the drag of q.
       delta = {0.3 * std::sin(t) + 0.2 * std::cos(0.5 * t),
                0.2 * std::sin(0.5 * t) + 0.5 * std::cos(t),
                0.4 * std::sin(0.6 * t) + 0.2 * std::cos(t),
                0.0,
                0.0,
                0.0};
+      rate = {0.3 * std::cos(t) - 0.1 * std::sin(0.5 * t), 0.1 * std::cos(0.5 * t) - 0.5 * std::sin(t),
+              0.24 * std::cos(0.6 * t) - 0.2 * std::sin(t)};
+      accel = {-0.3 * std::sin(t) - 0.05 * std::cos(0.5 * t),
+               -0.05 * std::sin(0.5 * t) - 0.5 * std::cos(t),
+               -0.144 * std::sin(0.6 * t) - 0.2 * std::cos(t)};
     }
     if (k % 10 == 0) {
       const DesiredState d = trajectory.at(t);
-      // delta_p of eq. (25): Delta - k v (and for the angles Delta - k rate, with l for theta,
-      // phi).
-      const double dx = delta_hat_is_true ? delta.x - q.k_x * s.vx : 0.0;
-      const double dy = delta_hat_is_true ? delta.y - q.k_y * s.vy : 0.0;
-      const double dz = delta_hat_is_true ? delta.z - q.k_z * s.vz : 0.0;
-      const std::array<ChannelFeedback, 6> fb{{{s.x, s.vx, dx},
-                                               {s.y, s.vy, dy},
-                                               {s.z, s.vz, dz},
-                                               {s.psi, s.psi_dot, 0.0},
-                                               {s.theta, s.theta_dot, 0.0},
-                                               {s.phi, s.phi_dot, 0.0}}};
+      // delta_p of eq. (25): Delta - k v; a perfect observer knows it and its derivatives (the
+      // drag's derivative -k a is left out: k = 0.01 makes it a 1e-3 N/s correction).
+      const bool known = delta_hat_is_true;
+      const std::array<ChannelFeedback, 6> fb{
+          {{s.x, s.vx, known ? delta.x - q.k_x * s.vx : 0.0, known ? rate[0] : 0.0,
+            known ? accel[0] : 0.0},
+           {s.y, s.vy, known ? delta.y - q.k_y * s.vy : 0.0, known ? rate[1] : 0.0,
+            known ? accel[1] : 0.0},
+           {s.z, s.vz, known ? delta.z - q.k_z * s.vz : 0.0, known ? rate[2] : 0.0,
+            known ? accel[2] : 0.0},
+           {s.psi, s.psi_dot, 0.0},
+           {s.theta, s.theta_dot, 0.0},
+           {s.phi, s.phi_dot, 0.0}}};
       forces = fc.step(fb, d).forces;
       const double e = std::hypot(s.x - d.x, s.y - d.y, s.z - d.z);
       r.max_error = std::max(r.max_error, e);
@@ -104,25 +116,102 @@ Tracking fly(const QuadrotorParams& q, bool with_uncertainty, bool delta_hat_is_
 }
 
 // With true states and no uncertainty the cascade tracks the circle to the residual of the
-// finite-difference attitude derivatives and the 100 Hz hold (measured 3.0e-5 m after 25 s,
-// 5.4e-4 m during the transitions); the bounds are 1e-3 and 5e-3 m.
+// 100 Hz zero-order hold of the rotor forces (measured 5.1e-6 m after 25 s, 5.4e-4 m during the
+// climb, where the snap jumps); the bounds are 1e-4 and 5e-3 m. (Finite differences of the
+// set-points instead of the model-based derivatives gave 3.0e-5 m.)
 TEST(FlightController, TracksTheSection6CircleWithTrueStates) {
   const Tracking r = fly(QuadrotorParams{}, false, false);
-  EXPECT_LT(r.max_error_after_25s, 1e-3);
+  EXPECT_LT(r.max_error_after_25s, 1e-4);
   EXPECT_LT(r.max_error, 5e-3);
 }
 
 // With the section 6 drag and Delta, the uncertainty term of the laws is what keeps the
-// tracking: fed the true delta_p the error after 25 s is 4.2e-4 m (measured), without it
-// 0.108 m.
+// tracking: fed the true delta_p and its first two derivatives the error after 25 s is
+// 1.5e-3 m (measured: what is left is the third derivative of Delta, missing from the
+// feed-forward, and the hold), without them 0.53 m.
 TEST(FlightController, TheUncertaintyEstimateIsWhatRejectsDelta) {
   QuadrotorParams q;
   q.k_x = q.k_y = q.k_z = 0.01;
   q.k_psi = q.k_theta = q.k_phi = 0.012;
   const Tracking with = fly(q, true, true);
   const Tracking without = fly(q, true, false);
-  EXPECT_LT(with.max_error_after_25s, 2e-3);
+  EXPECT_LT(with.max_error_after_25s, 5e-3);
   EXPECT_GT(without.max_error_after_25s, 10.0 * with.max_error_after_25s);
+}
+
+}  // namespace
+}  // namespace decotune
+
+namespace decotune {
+namespace {
+
+// Jets against closed forms: f(t) with f(0), f'(0), f''(0) known.
+TEST(Jet2, ArithmeticAndFunctionsGiveExactDerivatives) {
+  const Jet2 t{0.7, 1.0, 0.0};  // the time itself at t = 0.7
+  const double x = 0.7;
+  auto expect = [](const Jet2& j, double v, double d1, double d2) {
+    EXPECT_NEAR(j.v, v, 1e-14 * (1 + std::fabs(v)));
+    EXPECT_NEAR(j.d1, d1, 1e-13 * (1 + std::fabs(d1)));
+    EXPECT_NEAR(j.d2, d2, 1e-13 * (1 + std::fabs(d2)));
+  };
+  expect(t * t * t, x * x * x, 3 * x * x, 6 * x);
+  expect(Jet2::constant(1.0) / t, 1 / x, -1 / (x * x), 2 / (x * x * x));
+  expect(sqrt(t), std::sqrt(x), 0.5 / std::sqrt(x), -0.25 / (x * std::sqrt(x)));
+  expect(sin(3.0 * t), std::sin(3 * x), 3 * std::cos(3 * x), -9 * std::sin(3 * x));
+  expect(cos(t * t), std::cos(x * x), -2 * x * std::sin(x * x),
+         -2 * std::sin(x * x) - 4 * x * x * std::cos(x * x));
+  // atan2(sin t, cos t) = t and hypot(3t, 4t) = 5t.
+  expect(atan2(sin(t), cos(t)), x, 1.0, 0.0);
+  expect(hypot(3.0 * t, 4.0 * t), 5 * x, 5.0, 0.0);
+  expect(hypot(t, 2.0 * t, 2.0 * t), 3 * x, 3.0, 0.0);
+  expect(-t + t * 2.0 - t, 0.0, 0.0, 0.0);
+}
+
+// The controller's model-based derivatives of the set-points are their time derivatives along
+// the flight: with true states, no uncertainty and control at the plant rate (1 kHz, so the
+// hold between steps is short), the central differences of theta_d and phi_d recorded over the
+// flight match the reported rates and accelerations. The difference quotients are accurate to
+// O(h^2) of the set-points' smooth parts, and the 1 ms hold of the forces shifts the model's
+// predicted acceleration from the plant's by O(h F'/m); measured mismatch below 2e-5 rad/s and
+// 2e-3 rad/s^2 on set-point rates up to 0.05 rad/s and accelerations up to 0.05 rad/s^2 (away
+// from the phase boundaries, where the snap jumps); the bounds leave a margin of 5.
+TEST(FlightController, SetpointDerivativesAreTheirTimeDerivativesAlongTheFlight) {
+  const QuadrotorParams q;
+  const Quadrotor model(q);
+  const TakeoffCircleTrajectory trajectory;
+  const FlightController fc(q, {});
+  const double h = 1e-3;
+  QuadrotorState s{};
+  std::vector<FlightController::Output> out;
+  for (int k = 0; k <= 40000; ++k) {
+    const DesiredState d = trajectory.at(k * h);
+    const std::array<ChannelFeedback, 6> fb{{{s.x, s.vx, 0.0},
+                                             {s.y, s.vy, 0.0},
+                                             {s.z, s.vz, 0.0},
+                                             {s.psi, s.psi_dot, 0.0},
+                                             {s.theta, s.theta_dot, 0.0},
+                                             {s.phi, s.phi_dot, 0.0}}};
+    out.push_back(fc.step(fb, d));
+    model.step(s, out.back().forces, {}, h);
+  }
+  double worst_rate = 0.0, worst_accel = 0.0, largest_rate = 0.0, largest_accel = 0.0;
+  for (std::size_t k = 1; k + 1 < out.size(); ++k) {
+    const double t = static_cast<double>(k) * h;
+    if (std::fabs(t - std::round(t)) < 0.05) continue;  // phase boundaries are whole seconds
+    for (std::size_t i = 1; i < 3; ++i) {
+      const double rate = (out[k + 1].reference.angle[i] - out[k - 1].reference.angle[i]) / (2 * h);
+      const double accel =
+          (out[k + 1].reference.rate[i] - out[k - 1].reference.rate[i]) / (2 * h);
+      worst_rate = std::max(worst_rate, std::fabs(rate - out[k].reference.rate[i]));
+      worst_accel = std::max(worst_accel, std::fabs(accel - out[k].reference.acceleration[i]));
+      largest_rate = std::max(largest_rate, std::fabs(out[k].reference.rate[i]));
+      largest_accel = std::max(largest_accel, std::fabs(out[k].reference.acceleration[i]));
+    }
+  }
+  std::printf("DERIV %g %g %g %g\n", worst_rate, worst_accel, largest_rate, largest_accel);
+  EXPECT_GT(largest_rate, 1e-2);  // the check has something to check
+  EXPECT_LT(worst_rate, 1e-4);
+  EXPECT_LT(worst_accel, 1e-2);
 }
 
 }  // namespace

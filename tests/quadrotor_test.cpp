@@ -393,6 +393,9 @@ constexpr double kSpeedBound = 2.0;  // m/s
 constexpr double kAccelBound = 1.0;  // m/s^2
 constexpr double kJerkBound = 2.0;   // m/s^3
 constexpr double kSnapBound = 2.0;   // m/s^4
+// Fifth and sixth derivatives: climb 720 * 3/6^5 = 0.28 m/s^5 and 0; circle below 0.1.
+constexpr double kCrackleBound = 2.0;  // m/s^5
+constexpr double kPopBound = 2.0;      // m/s^6
 
 double distance(double ax, double ay, double az, double bx, double by, double bz) {
   return std::hypot(ax - bx, ay - by, az - bz);
@@ -493,8 +496,11 @@ TEST(Trajectory, DerivativesMatchCentralDifferences) {
   const double rounding = 10.0 * 4.0 * 2.2e-16 / h;
   const double tol_velocity = h * h / 6.0 * kJerkBound + rounding;
   const double tol_acceleration = h * h / 6.0 * kSnapBound + rounding;
+  const double tol_jerk = h * h / 6.0 * kCrackleBound + rounding;
+  const double tol_snap = h * h / 6.0 * kPopBound + rounding;
   // Grid points 0.05 s off the phase boundaries (integers here): the jerk jumps at the ends of
-  // the climb, so the velocity's difference quotient is only O(h) accurate within h of them.
+  // the climb and the snap at the ends of both ramps, so a difference quotient is only O(h)
+  // accurate within h of them.
   for (double t = 0.05; t < 80.0; t += 0.1) {
     const DesiredState m = tr.at(t - h), c = tr.at(t), p = tr.at(t + h);
     const double vx = (p.x - m.x) / (2.0 * h), vy = (p.y - m.y) / (2.0 * h),
@@ -507,6 +513,16 @@ TEST(Trajectory, DerivativesMatchCentralDifferences) {
     EXPECT_NEAR(ax, c.ax, tol_acceleration) << "t = " << t;
     EXPECT_NEAR(ay, c.ay, tol_acceleration) << "t = " << t;
     EXPECT_NEAR(az, c.az, tol_acceleration) << "t = " << t;
+    const double jx = (p.ax - m.ax) / (2.0 * h), jy = (p.ay - m.ay) / (2.0 * h),
+                 jz = (p.az - m.az) / (2.0 * h);
+    EXPECT_NEAR(jx, c.jx, tol_jerk) << "t = " << t;
+    EXPECT_NEAR(jy, c.jy, tol_jerk) << "t = " << t;
+    EXPECT_NEAR(jz, c.jz, tol_jerk) << "t = " << t;
+    const double sx = (p.jx - m.jx) / (2.0 * h), sy = (p.jy - m.jy) / (2.0 * h),
+                 sz = (p.jz - m.jz) / (2.0 * h);
+    EXPECT_NEAR(sx, c.sx, tol_snap) << "t = " << t;
+    EXPECT_NEAR(sy, c.sy, tol_snap) << "t = " << t;
+    EXPECT_NEAR(sz, c.sz, tol_snap) << "t = " << t;
   }
 }
 

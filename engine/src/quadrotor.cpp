@@ -5,6 +5,7 @@
 #include <stdexcept>
 #include <utility>
 
+#include "geometry.hpp"
 #include "validation.hpp"
 
 namespace decotune {
@@ -39,22 +40,13 @@ bool QuadrotorParams::is_valid(std::string* why) const {
 }
 
 PositionControl position_control(double thrust, double psi, double theta, double phi) noexcept {
-  const double c_psi = std::cos(psi), s_psi = std::sin(psi);
-  const double c_theta = std::cos(theta), s_theta = std::sin(theta);
-  const double c_phi = std::cos(phi), s_phi = std::sin(phi);
-  return {(c_psi * s_theta * c_phi + s_psi * s_phi) * thrust,
-          (s_psi * s_theta * c_phi - c_psi * s_phi) * thrust, c_theta * c_phi * thrust};
+  const auto u = detail::thrust_vector(thrust, psi, theta, phi);
+  return {u[0], u[1], u[2]};
 }
 
 AttitudeSetpoint attitude_setpoint(const PositionControl& u_p, double psi) noexcept {
-  const double thrust = std::hypot(u_p.ux, u_p.uy, u_p.uz);
-  if (thrust == 0.0) return {0.0, psi, 0.0, 0.0};
-  const double c_psi = std::cos(psi), s_psi = std::sin(psi);
-  const double along = c_psi * u_p.ux + s_psi * u_p.uy;              // s_theta c_phi F
-  const double across = s_psi * u_p.ux - c_psi * u_p.uy;             // s_phi F
-  const double phi = std::atan2(across, std::hypot(along, u_p.uz));  // = asin(across / F)
-  const double theta = std::atan2(along, u_p.uz);                    // atan2(0, 0) = 0
-  return {thrust, psi, theta, phi};
+  const auto sp = detail::setpoint(u_p.ux, u_p.uy, u_p.uz, psi);
+  return {sp.thrust, psi, sp.theta, sp.phi};
 }
 
 Quadrotor::Quadrotor(const QuadrotorParams& params) : params_(params), k_over_b_(0.0) {

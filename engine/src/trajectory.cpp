@@ -13,19 +13,25 @@ namespace {
 using detail::fail;
 
 // The quintic s(tau) = 10 tau^3 - 15 tau^4 + 6 tau^5 on [0, 1], its integral from 0 and its first
-// two derivatives in tau.
+// four derivatives in tau.
 struct Quintic {
   double integral;  // tau^4 (5/2 - 3 tau + tau^2); 1/2 at tau = 1
   double value;     // tau^3 (10 - 15 tau + 6 tau^2)
   double d1;        // 30 tau^2 (1 - tau)^2
   double d2;        // 60 tau (1 - tau) (1 - 2 tau)
+  double d3;        // 60 (1 - 6 tau + 6 tau^2)
+  double d4;        // 360 (2 tau - 1)
 };
 
 Quintic quintic(double tau) noexcept {
   const double t2 = tau * tau;
   const double u = 1.0 - tau;
-  return {t2 * t2 * (2.5 - 3.0 * tau + t2), t2 * tau * (10.0 - 15.0 * tau + 6.0 * t2),
-          30.0 * t2 * u * u, 60.0 * tau * u * (1.0 - 2.0 * tau)};
+  return {t2 * t2 * (2.5 - 3.0 * tau + t2),
+          t2 * tau * (10.0 - 15.0 * tau + 6.0 * t2),
+          30.0 * t2 * u * u,
+          60.0 * tau * u * (1.0 - 2.0 * tau),
+          60.0 * (1.0 - 6.0 * tau + 6.0 * t2),
+          360.0 * (2.0 * tau - 1.0)};
 }
 
 }  // namespace
@@ -106,7 +112,10 @@ DesiredState TakeoffCircleTrajectory::at(double t) const noexcept {
       const Quintic q = quintic((t - climb_start_) / p.climb_s);
       d.z = p.z0 + rise * q.value;
       d.vz = rise * q.d1 / p.climb_s;
-      d.az = rise * q.d2 / (p.climb_s * p.climb_s);
+      const double tc2 = p.climb_s * p.climb_s;
+      d.az = rise * q.d2 / tc2;
+      d.jz = rise * q.d3 / (tc2 * p.climb_s);
+      d.sz = rise * q.d4 / (tc2 * tc2);
       return d;
     }
     case TrajectoryPhase::kHover:
@@ -118,29 +127,45 @@ DesiredState TakeoffCircleTrajectory::at(double t) const noexcept {
       break;
   }
 
-  // On the circle: the angle a(t) from a0 and its first two derivatives.
+  // On the circle: the angle a(t) from a0 and its first four derivatives a1..a4.
   const double dir = p.clockwise ? -1.0 : 1.0;
-  double angle = 0.0, rate = 0.0, accel = 0.0;  // rad, rad/s, rad/s^2
+  double angle = 0.0, a1 = 0.0, a2 = 0.0, a3 = 0.0, a4 = 0.0;  // rad, rad/s, ..., rad/s^4
   if (ph == TrajectoryPhase::kSpinUp) {
-    const Quintic q = quintic((t - spin_up_start_) / p.spin_up_s);
-    angle = omega_ * p.spin_up_s * q.integral;
-    rate = omega_ * q.value;
-    accel = omega_ * q.d1 / p.spin_up_s;
+    const double ts = p.spin_up_s;
+    const Quintic q = quintic((t - spin_up_start_) / ts);
+    angle = omega_ * ts * q.integral;
+    a1 = omega_ * q.value;
+    a2 = omega_ * q.d1 / ts;
+    a3 = omega_ * q.d2 / (ts * ts);
+    a4 = omega_ * q.d3 / (ts * ts * ts);
   } else {
     angle = omega_ * (0.5 * p.spin_up_s + (t - circle_start_));
-    rate = omega_;
+    a1 = omega_;
   }
   angle = p.start_angle + dir * angle;
-  rate *= dir;
-  accel *= dir;
+  a1 *= dir;
+  a2 *= dir;
+  a3 *= dir;
+  a4 *= dir;
+  // With P = r e^(i a) the position in the complex plane (x + i y about the centre):
+  //   P'    = r (i a1) e^(ia)
+  //   P''   = r (i a2 - a1^2) e^(ia)
+  //   P'''  = r (i (a3 - a1^3) - 3 a1 a2) e^(ia)
+  //   P'''' = r (i (a4 - 6 a1^2 a2) + a1^4 - 4 a1 a3 - 3 a2^2) e^(ia)
   const double c = std::cos(angle), s = std::sin(angle);
   const double r = p.radius;
-  d.x = centre_x_ + r * c;
-  d.y = centre_y_ + r * s;
-  d.vx = -r * s * rate;
-  d.vy = r * c * rate;
-  d.ax = -r * (c * rate * rate + s * accel);
-  d.ay = r * (c * accel - s * rate * rate);
+  // (re + i im) e^(ia) = (re c - im s) + i (re s + im c)
+  auto rotate = [&](double re, double im, double& out_x, double& out_y) {
+    out_x = r * (re * c - im * s);
+    out_y = r * (re * s + im * c);
+  };
+  rotate(1.0, 0.0, d.x, d.y);
+  d.x += centre_x_;
+  d.y += centre_y_;
+  rotate(0.0, a1, d.vx, d.vy);
+  rotate(-a1 * a1, a2, d.ax, d.ay);
+  rotate(-3.0 * a1 * a2, a3 - a1 * a1 * a1, d.jx, d.jy);
+  rotate(a1 * a1 * a1 * a1 - 4.0 * a1 * a3 - 3.0 * a2 * a2, a4 - 6.0 * a1 * a1 * a2, d.sx, d.sy);
   return d;
 }
 

@@ -18,7 +18,7 @@
 //   circle   [T_g + T_c + T_h + T_s, inf): constant angular speed Omega, speed `speed`.
 // Times before 0 give the ground state. Position, velocity and acceleration are continuous at
 // every boundary; the jerk is continuous across the spin-up but jumps (bounded) at the ends of
-// the climb. Yaw is held at `yaw` throughout.
+// the climb, and the snap jumps (bounded) at the ends of both. Yaw is held at `yaw` throughout.
 //
 // The circle: centre (x_c, y_c) = (x0, y0) - radius (cos a0, sin a0) with a0 = start_angle, so
 // the take-off point is on it; position (x_c, y_c) + radius (cos a, sin a), a = a0 at the start of
@@ -56,12 +56,16 @@ struct TakeoffCircleParams {
   friend bool operator==(const TakeoffCircleParams&, const TakeoffCircleParams&) = default;
 };
 
-/// The desired state at one time: position, velocity and acceleration (x_d, y_d, z_d and their
-/// first two derivatives) and the yaw psi_d with its derivatives.
+/// The desired state at one time: position and its first four derivatives (velocity,
+/// acceleration, jerk, snap), and the yaw psi_d with its first two derivatives. The jerk and snap
+/// are what the attitude set-points' first two derivatives need (the set-points follow the
+/// acceleration).
 struct DesiredState {
   double x{0.0}, y{0.0}, z{0.0};     ///< position (m)
   double vx{0.0}, vy{0.0}, vz{0.0};  ///< velocity (m/s)
   double ax{0.0}, ay{0.0}, az{0.0};  ///< acceleration (m/s^2)
+  double jx{0.0}, jy{0.0}, jz{0.0};  ///< jerk (m/s^3), for the attitude feed-forward
+  double sx{0.0}, sy{0.0}, sz{0.0};  ///< snap (m/s^4), for the attitude feed-forward
   double psi{0.0};                   ///< yaw (rad)
   double psi_dot{0.0};               ///< yaw rate (rad/s)
   double psi_ddot{0.0};              ///< yaw acceleration (rad/s^2)
