@@ -5,7 +5,6 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <cstdio>
 #include <vector>
 
 #include "decotune/engine/jet.hpp"
@@ -170,11 +169,10 @@ TEST(Jet2, ArithmeticAndFunctionsGiveExactDerivatives) {
 // The controller's model-based derivatives of the set-points are their time derivatives along
 // the flight: with true states, no uncertainty and control at the plant rate (1 kHz, so the
 // hold between steps is short), the central differences of theta_d and phi_d recorded over the
-// flight match the reported rates and accelerations. The difference quotients are accurate to
-// O(h^2) of the set-points' smooth parts, and the 1 ms hold of the forces shifts the model's
-// predicted acceleration from the plant's by O(h F'/m); measured mismatch below 2e-5 rad/s and
-// 2e-3 rad/s^2 on set-point rates up to 0.05 rad/s and accelerations up to 0.05 rad/s^2 (away
-// from the phase boundaries, where the snap jumps); the bounds leave a margin of 5.
+// flight match the reported rates and accelerations. A central difference is accurate to
+// h^2/6 sup|f'''|, about 1e-8 here (set-point rates up to 0.01 rad/s, accelerations 0.006
+// rad/s^2, third derivatives below 0.05), away from the phase boundaries where the snap jumps;
+// measured mismatch 1.1e-9 rad/s and 2.2e-9 rad/s^2, bound 1e-7.
 TEST(FlightController, SetpointDerivativesAreTheirTimeDerivativesAlongTheFlight) {
   const QuadrotorParams q;
   const Quadrotor model(q);
@@ -208,10 +206,10 @@ TEST(FlightController, SetpointDerivativesAreTheirTimeDerivativesAlongTheFlight)
       largest_accel = std::max(largest_accel, std::fabs(out[k].reference.acceleration[i]));
     }
   }
-  std::printf("DERIV %g %g %g %g\n", worst_rate, worst_accel, largest_rate, largest_accel);
-  EXPECT_GT(largest_rate, 1e-2);  // the check has something to check
-  EXPECT_LT(worst_rate, 1e-4);
-  EXPECT_LT(worst_accel, 1e-2);
+  EXPECT_GT(largest_rate, 5e-3);  // the check has something to check
+  EXPECT_GT(largest_accel, 2e-3);
+  EXPECT_LT(worst_rate, 1e-7);
+  EXPECT_LT(worst_accel, 1e-7);
 }
 
 }  // namespace
