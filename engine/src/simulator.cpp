@@ -12,39 +12,11 @@ namespace decotune {
 namespace {
 
 using detail::fail;
-
-bool positive_finite(double v) { return std::isfinite(v) && v > 0.0; }
-
-std::string text(double v) {
-  std::ostringstream out;
-  out << v;
-  return out.str();
-}
-
-bool valid_sensor(const SensorSpec& s, const char* name, std::string* why) {
-  const std::string n(name);
-  if (!positive_finite(s.rate_hz)) return fail(why, n + ".rate_hz must be a finite number > 0");
-  if (!std::isfinite(s.bias)) return fail(why, n + ".bias must be a finite number");
-  const auto& z = s.noise;
-  for (double v : {z.std, z.scale, z.outlier_std}) {
-    if (!std::isfinite(v) || v < 0.0) {
-      return fail(why, n + ".noise: std, scale and outlier_std must be finite and >= 0");
-    }
-  }
-  if (z.kind == NoiseKind::kStudentT && !positive_finite(z.dof)) {
-    return fail(why, n + ".noise.dof must be a finite number > 0");
-  }
-  if (!(z.outlier_probability >= 0.0 && z.outlier_probability <= 1.0)) {
-    return fail(why, n + ".noise.outlier_probability must lie in [0, 1]");
-  }
-  if (!(s.dropout.probability >= 0.0 && s.dropout.probability <= 1.0)) {
-    return fail(why, n + ".dropout.probability must lie in [0, 1]");
-  }
-  if (!positive_finite(s.dropout.mean_duration_s)) {
-    return fail(why, n + ".dropout.mean_duration_s must be a finite number > 0");
-  }
-  return true;
-}
+using detail::positive_finite;
+using detail::text;
+using detail::valid_measurement_error;
+using detail::valid_sensor;
+using detail::valid_signals;
 
 // The double integrator's right-hand side depends on x2 and u(t) = h(t) + sigma(t) only, so an
 // RK4 step needs u at t, t + hs/2 and t + hs.
@@ -77,39 +49,9 @@ bool is_valid(const DoubleIntegratorScenario& s, std::string* why) {
   if (!std::isfinite(s.x1_initial_m) || !std::isfinite(s.x2_initial_m_per_s)) {
     return fail(why, "the initial state must be finite");
   }
-  if (!std::isfinite(s.measurement_error.bound_m) || s.measurement_error.bound_m < 0.0) {
-    return fail(why, "measurement_error.bound_m must be a finite number >= 0");
-  }
-  if (!s.measurement_error.components.empty() && s.measurement_error.bound_m == 0.0) {
-    return fail(why,
-                "measurement_error.bound_m must be > 0 when components are given (it is L_d, the "
-                "bound |d| is clamped to; 0 would clamp every error to zero)");
-  }
-  for (const auto& c : s.measurement_error.components) {
-    if (c.kind == ErrorComponent::Kind::kGaussMarkov && !positive_finite(c.tau_s)) {
-      return fail(why, "measurement_error: gauss-markov tau_s must be a finite number > 0");
-    }
-    if (c.kind == ErrorComponent::Kind::kJumps && (!std::isfinite(c.rate_hz) || c.rate_hz < 0.0)) {
-      return fail(why, "measurement_error: jumps rate_hz must be a finite number >= 0");
-    }
-  }
-  for (const SignalSpec* sig : {&s.known_input, &s.uncertainty}) {
-    for (const auto& c : sig->components) {
-      if (c.kind == SignalComponent::Kind::kRandom && (c.count < 1 || c.count > 4096)) {
-        return fail(why, "random signal count must lie in [1, 4096]");
-      }
-    }
-  }
-  std::size_t sines = 0;
-  for (const SignalSpec* sig : {&s.known_input, &s.uncertainty}) {
-    for (const auto& c : sig->components) {
-      sines += c.kind == SignalComponent::Kind::kRandom ? static_cast<std::size_t>(c.count) : 1;
-    }
-  }
-  if (sines > kMaxSignalTerms) {
-    return fail(why, "known_input and uncertainty have " + std::to_string(sines) +
-                         " terms (sines count individually); at most " +
-                         std::to_string(kMaxSignalTerms) + " are simulated");
+  if (!valid_measurement_error(s.measurement_error, "measurement_error", why)) return false;
+  if (!valid_signals({&s.known_input, &s.uncertainty}, "known_input and uncertainty", why)) {
+    return false;
   }
   if (s.baseline && !s.baseline->is_valid(why)) return false;
   return valid_sensor(s.position_sensor, "position_sensor", why) &&

@@ -1,7 +1,11 @@
 #pragma once
 // Shared by the engine's is_valid() checks.
+#include <initializer_list>
 #include <string>
 #include <utility>
+
+#include "decotune/engine/sensors.hpp"
+#include "decotune/engine/signals.hpp"
 
 namespace decotune::detail {
 
@@ -11,5 +15,19 @@ inline bool fail(std::string* why, std::string text) {
   if (why) *why = std::move(text);
   return false;
 }
+
+bool positive_finite(double v) noexcept;
+/// The shortest text that reads back as v (for messages).
+std::string text(double v);
+
+/// A sensor spec that can be sampled; messages name `name`.field.
+bool valid_sensor(const SensorSpec& s, const std::string& name, std::string* why);
+/// A large-error spec that can be evaluated; messages name `name`.field.
+bool valid_measurement_error(const MeasurementErrorSpec& e, const std::string& name,
+                             std::string* why);
+/// Signals that can be evaluated, with at most kMaxSignalTerms sines among them (`what` names
+/// them in the message).
+bool valid_signals(std::initializer_list<const SignalSpec*> signals, const std::string& what,
+                   std::string* why);
 
 }  // namespace decotune::detail

@@ -6,6 +6,7 @@
 // libraries) so a seed gives the same numbers with every compiler.
 
 #include <cmath>
+#include <cstddef>
 #include <cstdint>
 #include <numbers>
 
@@ -29,7 +30,26 @@ enum class Stream : std::uint64_t {
   kVelocityNoise = 5,
   kPositionDropout = 6,
   kVelocityDropout = 7,
+  // The quadrotor flight: one stream per channel, from channel_stream().
+  kGpsError = 16,
+  kGpsNoise = 17,
+  kGpsDropout = 18,
+  kRadarNoise = 19,
+  kRadarDropout = 20,
+  kImuError = 21,
+  kImuNoise = 22,
+  kImuDropout = 23,
+  kGyroNoise = 24,
+  kGyroDropout = 25,
+  kDelta = 26,
 };
+
+/// The stream of channel `channel` (0..15) of a per-channel process: distinct from every other
+/// process's and channel's stream (the base ids above 15 leave the low four bits free).
+constexpr Stream channel_stream(Stream base, std::size_t channel) noexcept {
+  return static_cast<Stream>((static_cast<std::uint64_t>(base) << 4) |
+                             (static_cast<std::uint64_t>(channel) & 15U));
+}
 
 /// xoshiro256** (Blackman and Vigna): fast, 256-bit state, period 2^256 - 1.
 class Rng {
