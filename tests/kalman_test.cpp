@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <variant>
 
 #include "decotune/engine/simulator.hpp"
 #include "decotune/presets/presets.hpp"
@@ -66,7 +67,7 @@ TEST(KalmanBaseline, RefusesParametersItCannotRun) {
 // while the corrector stays within 0.4 m.
 TEST(KalmanBaseline, OnTheGpsScenarioItFollowsTheGpsErrorWhereTheCorrectorDoesNot) {
   const presets::Preset paper = presets::load_preset("paper");
-  const DoubleIntegratorScenario s = presets::load_scenario("gps-large-error");
+  const auto s = std::get<DoubleIntegratorScenario>(presets::load_scenario("gps-large-error"));
   ASSERT_TRUE(s.baseline.has_value());
   const Metrics m = simulate(s, paper.estimators, {.seed = 1}).metrics;
   EXPECT_GT(m.baseline_position_error.rms(), 2.0);
@@ -83,11 +84,12 @@ TEST(KalmanBaseline, PresetsCarryItAndCanSwitchItOff) {
       "  observer: {k3: 20, k4: 4, alpha_o: 0.6, eps_o: 0.9}\n"
       "scenario: {base: gps-large-error, baseline: null}\n",
       "t.yaml");
-  EXPECT_FALSE(off.scenario.baseline.has_value());
+  EXPECT_FALSE(std::get<DoubleIntegratorScenario>(off.scenario).baseline.has_value());
   EXPECT_EQ(presets::parse_preset(presets::to_yaml(off), "again.yaml"), off);
   const presets::Preset on = presets::load_preset("paper");
-  ASSERT_TRUE(on.scenario.baseline.has_value());
-  EXPECT_EQ(on.scenario.baseline->position_std, 10.0);
+  const auto& on_scenario = std::get<DoubleIntegratorScenario>(on.scenario);
+  ASSERT_TRUE(on_scenario.baseline.has_value());
+  EXPECT_EQ(on_scenario.baseline->position_std, 10.0);
   EXPECT_EQ(presets::parse_preset(presets::to_yaml(on), "again.yaml"), on);
   EXPECT_THROW(presets::parse_scenario("name: x\nbaseline: {position_std: -1}\n", "b.yaml"),
                presets::PresetError);

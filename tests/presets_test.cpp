@@ -14,6 +14,7 @@
 #include <random>
 #include <sstream>
 #include <string>
+#include <variant>
 #include <vector>
 
 #include "decotune/engine/simulator.hpp"
@@ -111,21 +112,23 @@ TEST(Presets, PaperPresetHasThePaperValuesOnEveryChannel) {
 
 TEST(Presets, BuiltinNames) {
   EXPECT_EQ(builtin_preset_names(), std::vector<std::string>{"paper"});
-  EXPECT_EQ(builtin_scenario_names(), (std::vector<std::string>{"gps-large-error", "step"}));
+  EXPECT_EQ(builtin_scenario_names(),
+            (std::vector<std::string>{"gps-large-error", "paper-flight", "paper-uncertainty",
+                                      "step"}));
 }
 
 TEST(Presets, BuiltinScenariosLoadAndAreValid) {
   for (const std::string& name : builtin_scenario_names()) {
     SCOPED_TRACE(name);
-    const DoubleIntegratorScenario s = load_scenario(name);
-    EXPECT_EQ(s.name, name);
+    const Scenario s = load_scenario(name);
+    EXPECT_EQ(scenario_name(s), name);
     std::string why;
-    EXPECT_TRUE(is_valid(s, &why)) << why;
+    EXPECT_TRUE(std::visit([&why](const auto& x) { return is_valid(x, &why); }, s)) << why;
     // The compiled-in copy is the shipped file.
     const fs::path file = kSourceDir / "presets" / "scenarios" / (name + ".yaml");
     EXPECT_EQ(load_scenario(file.string()), s);
   }
-  const DoubleIntegratorScenario gps = load_scenario("gps-large-error");
+  const auto gps = std::get<DoubleIntegratorScenario>(load_scenario("gps-large-error"));
   EXPECT_EQ(gps.duration_s, 60.0);
   EXPECT_EQ(gps.x2_initial_m_per_s, 1.0);
   ASSERT_EQ(gps.uncertainty.components.size(), 3u);
@@ -139,7 +142,7 @@ TEST(Presets, BuiltinScenariosLoadAndAreValid) {
   EXPECT_EQ(gps.velocity_sensor.noise.kind, NoiseKind::kLaplace);
   EXPECT_EQ(gps.velocity_sensor.bias, 0.005);
 
-  const DoubleIntegratorScenario step = load_scenario("step");
+  const auto step = std::get<DoubleIntegratorScenario>(load_scenario("step"));
   ASSERT_EQ(step.uncertainty.components.size(), 2u);
   EXPECT_EQ(step.uncertainty.components[1].kind, SignalComponent::Kind::kStep);
   EXPECT_EQ(step.uncertainty.components[1].time_s, 6.0);
@@ -183,13 +186,13 @@ TEST(Presets, ScenarioOverrideReplacesListsAndMergesMaps) {
                                     "  position_sensor: {noise: {std: 0.2}}\n"
                                     "  velocity_sensor: {noise: {type: student-t, scale: 0.1}}\n",
                                 "test.yaml");
-  DoubleIntegratorScenario expected = load_scenario("step");
+  auto expected = std::get<DoubleIntegratorScenario>(load_scenario("step"));
   expected.duration_s = 5.0;
   expected.uncertainty.components = {
       SignalComponent{.kind = SignalComponent::Kind::kConstant, .value = 0.25}};
   expected.position_sensor.noise.std = 0.2;  // type (gaussian) and rate kept from the base
   expected.velocity_sensor.noise = NoiseModel{.kind = NoiseKind::kStudentT, .scale = 0.1};
-  EXPECT_EQ(p.scenario, expected);
+  EXPECT_EQ(p.scenario, Scenario(expected));
 }
 
 TEST(Presets, NoScenarioBlockMeansGpsLargeError) {
@@ -198,7 +201,7 @@ TEST(Presets, NoScenarioBlockMeansGpsLargeError) {
 
 TEST(Presets, ScenarioBaseFileIsFoundBesideThePreset) {
   TempDir dir;
-  DoubleIntegratorScenario s = load_scenario("step");
+  auto s = std::get<DoubleIntegratorScenario>(load_scenario("step"));
   s.name = "mine";
   s.duration_s = 3.0;
   write_file_atomic(dir.path() / "mine.yaml", to_yaml(s));
@@ -206,7 +209,7 @@ TEST(Presets, ScenarioBaseFileIsFoundBesideThePreset) {
                     std::string(kMinimal) + "scenario: {base: mine.yaml, settle_after_s: 0.5}\n");
   const Preset p = load_preset((dir.path() / "p.yaml").string());
   s.settle_after_s = 0.5;
-  EXPECT_EQ(p.scenario, s);
+  EXPECT_EQ(p.scenario, Scenario(s));
 
   // A problem inside the base file is reported in that file.
   write_file_atomic(dir.path() / "mine.yaml", "name: mine\nduration_s: -1\n");
@@ -320,7 +323,7 @@ TEST(Presets, PresetWithOverridesAndEveryKindRoundTrips) {
                                 .outlier_std = 6.0}};
   for (const NoiseModel& m : models) {
     SCOPED_TRACE(std::string(to_string(m.kind)));
-    p.scenario.velocity_sensor.noise = m;
+    std::get<DoubleIntegratorScenario>(p.scenario).velocity_sensor.noise = m;
     EXPECT_EQ(reparse(p), p);
     EXPECT_EQ(parse_scenario(to_yaml(p.scenario), "s.yaml"), p.scenario);
   }
@@ -328,11 +331,11 @@ TEST(Presets, PresetWithOverridesAndEveryKindRoundTrips) {
 
 TEST(Presets, ScenariosRoundTrip) {
   for (const std::string& name : builtin_scenario_names()) {
-    const DoubleIntegratorScenario s = load_scenario(name);
+    const Scenario s = load_scenario(name);
     EXPECT_EQ(parse_scenario(to_yaml(s), "written.yaml"), s) << name;
   }
   const DoubleIntegratorScenario s = every_kind_scenario();
-  EXPECT_EQ(parse_scenario(to_yaml(s), "written.yaml"), s);
+  EXPECT_EQ(parse_scenario(to_yaml(s), "written.yaml"), Scenario(s));
 }
 
 TEST(Presets, OnlyDifferingChannelsAreWritten) {
@@ -486,11 +489,19 @@ std::vector<BadInput> bad_inputs() {
        "scenario.uncertainty[0].count", "expected an integer in [1, 4096], got '2.5'", 9},
       {"unknown_estimator_start", kScenario + "  estimator_start: measurment\n",
        "scenario.estimator_start", "(did you mean 'measurement'?)", 9},
-      {"unknown_plant", kScenario + "  plant: quadrotor\n", "scenario.plant",
-       "expected a plant type (double-integrator), got 'quadrotor'", 9},
+      {"unknown_plant", kScenario + "  plant: rocket\n", "scenario.plant",
+       "expected a plant type (double-integrator, quadrotor), got 'rocket'", 9},
+      {"plant_other_than_the_base", kScenario + "  plant: quadrotor\n", "scenario.plant",
+       "expected double-integrator, the plant of the base scenario 'step', got 'quadrotor'", 9},
+      {"quadrotor_key_on_a_double_integrator_base", kScenario + "  vehicle: {m: 1}\n",
+       "scenario.vehicle",
+       "got 'vehicle', a field of a quadrotor scenario (this scenario's plant is "
+       "double-integrator)",
+       9},
       {"unknown_base", minimal_with("name: t\n", "name: t\nscenario: {base: stepp}\n"),
        "scenario.base",
-       "expected a built-in scenario name (gps-large-error, step) or a readable YAML file, got "
+       "expected a built-in scenario name (gps-large-error, paper-flight, paper-uncertainty, "
+       "step) or a readable YAML file, got "
        "'stepp', a file that cannot be opened",
        2},
       {"deep_flow_nesting", nested(5000), "", "expected YAML nested at most 64 levels deep", 1},
@@ -598,7 +609,8 @@ TEST(Presets, MissingFileAndDirectoryAreRefused) {
     (void)load_scenario("gps");
     ADD_FAILURE() << "accepted";
   } catch (const PresetError& e) {
-    EXPECT_NE(std::string(e.what()).find("a built-in scenario name (gps-large-error, step)"),
+    EXPECT_NE(std::string(e.what()).find("a built-in scenario name (gps-large-error, "
+                                         "paper-flight, paper-uncertainty, step)"),
               std::string::npos)
         << e.what();
   }

@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <string>
+#include <variant>
 
 #include "decotune/analysis/discrete.hpp"
 #include "decotune/analysis/quasi_linear.hpp"
@@ -159,7 +160,7 @@ TEST(Rules, FilteringUsesTheRateTheEstimatorReadsAt) {
 TEST(Rules, ObserverFilteringPredictsTheSimulatedUncertaintyError) {
   const presets::Preset paper = presets::load_preset("paper");
   for (double rate : {50.0, 100.0, 1000.0}) {
-    DoubleIntegratorScenario s = presets::load_scenario("gps-large-error");
+    auto s = std::get<DoubleIntegratorScenario>(presets::load_scenario("gps-large-error"));
     s.velocity_sensor.rate_hz = rate;
     const auto rules =
         check_channel(paper.estimators[Channel::kX], Channel::kX, paper.estimators.discretisation,

@@ -4,6 +4,7 @@
 #include <map>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <variant>
 #include <vector>
 
 #include "cli.hpp"
@@ -30,6 +31,18 @@ std::string fmt(const char* format, double v) {
 
 json bode_json(const an::Bode& b) {
   return {{"magnitude_db", b.magnitude_db}, {"phase_deg", b.phase_deg}};
+}
+
+/// The double-integrator scenario whose error bound, signals and sensors the rules read. The
+/// rules have no reading of a quadrotor flight: one is refused, naming `flag` (where it came
+/// from) and `what` (what the flag should have given).
+const DoubleIntegratorScenario& rule_scenario(const presets::Scenario& s, const char* flag,
+                                              const char* what) {
+  if (const auto* di = std::get_if<DoubleIntegratorScenario>(&s)) return *di;
+  throw UsageError(std::string(flag) + ": expected " + what +
+                   " (the rules read its error bound, signals and sensors), got the " +
+                   std::string(presets::plant_name(s)) + " scenario '" +
+                   presets::scenario_name(s) + "'");
 }
 
 }  // namespace
@@ -116,7 +129,11 @@ int run_analyze(const AnalyzeArgs& args, std::ostream& out) {
     }
   }
   const an::ChannelAnalysis a = an::analyze_channel(e, channel, scheme, ts, preset.tolerances,
-                                                    an::rule_context(preset.scenario), a_c1, a_o);
+                                                    an::rule_context(rule_scenario(
+                                                        preset.scenario, "--preset",
+                                                        "a preset whose scenario is a "
+                                                        "double-integrator one")),
+                                                    a_c1, a_o);
 
   if (!args.json) {
     out << "decotune analyze: preset '" << preset.name << "', channel " << args.channel << "\n"
@@ -199,8 +216,12 @@ int run_analyze(const AnalyzeArgs& args, std::ostream& out) {
 
 int run_check(const CheckArgs& args, std::ostream& out) {
   const presets::Preset preset = presets::load_preset(args.preset);
-  const DoubleIntegratorScenario scenario =
+  const presets::Scenario loaded =
       args.scenario.empty() ? preset.scenario : presets::load_scenario(args.scenario);
+  const DoubleIntegratorScenario& scenario =
+      args.scenario.empty()
+          ? rule_scenario(loaded, "--preset", "a preset whose scenario is a double-integrator one")
+          : rule_scenario(loaded, "--scenario", "a double-integrator scenario");
   const an::CheckReport report =
       an::check(preset.estimators, preset.tolerances, an::rule_context(scenario));
   const bool passed = args.strict ? report.passed_strict() : report.passed();

@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <memory>
 #include <string>
+#include <variant>
 
 #include "cli.hpp"
 #include "commands.hpp"
@@ -65,8 +66,16 @@ int run_simulate(const SimulateArgs& args, std::ostream& out, std::ostream& err)
   if (args.decimation < 1) throw UsageError("--decimation: expected an integer >= 1");
 
   presets::Preset preset = presets::load_preset(args.preset);
-  DoubleIntegratorScenario scenario =
+  const presets::Scenario loaded =
       args.scenario.empty() ? preset.scenario : presets::load_scenario(args.scenario);
+  const auto* di = std::get_if<DoubleIntegratorScenario>(&loaded);
+  if (di == nullptr) {
+    throw UsageError(
+        "--scenario: expected a double-integrator scenario (simulate does not fly quadrotor "
+        "scenarios yet), got the quadrotor scenario '" +
+        presets::scenario_name(loaded) + "'");
+  }
+  DoubleIntegratorScenario scenario = *di;
   EstimatorSet& estimators = preset.estimators;
   if (!args.discretisation.empty()) {
     const auto d = parse_discretisation(args.discretisation);

@@ -1,8 +1,10 @@
 // Reading presets and scenarios: parse, check every field against the schema, resolve the
 // scenario base, then run the engine's own checks.
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <string>
+#include <variant>
 #include <vector>
 
 #include "builtins.hpp"
@@ -46,9 +48,9 @@ std::vector<std::string_view> typed_keys(std::span<const Field> fields,
   return keys;
 }
 
-template <class T, class Field>
-void read_fields(const Map& m, std::span<const Field> fields, T& target) {
-  for (const Field& f : fields) {
+template <class T, class Fields>
+void read_fields(const Map& m, const Fields& fields, T& target) {
+  for (const auto& f : fields) {
     if (auto v = m.find(f.key)) target.*f.member = number(*v, f.range);
   }
 }
@@ -214,85 +216,192 @@ void apply_sensor(const Value& value, SensorSpec& sensor) {
   }
 }
 
-/// Applies the scenario fields of `m` (whose keys the caller has checked) onto `s`: scalars are
-/// replaced, lists replaced whole, maps merged field by field.
-void apply_scenario(const Map& m, DoubleIntegratorScenario& s) {
+void apply_measurement_error(const Value& value, MeasurementErrorSpec& error) {
+  const Map e(value, "measurement error fields", kMeasurementErrorKeys);
+  if (auto b = e.find("bound_m")) error.bound_m = number(*b, Range::kNonNegative);
+  if (auto c = e.find("components")) {
+    std::vector<ErrorComponent> components;
+    for (const Value& x : list(*c, "measurement error components")) {
+      components.push_back(read_error_component(x));
+    }
+    error.components = std::move(components);
+  }
+}
+
+void apply_baseline(const Value& value, std::optional<KalmanBaselineParams>& baseline) {
+  if (value.is_null()) {
+    baseline.reset();  // `baseline: null` switches a base scenario's baseline off
+    return;
+  }
+  const Map b(value, "Kalman baseline fields", kBaselineKeys);
+  KalmanBaselineParams k = baseline.value_or(KalmanBaselineParams{});
+  if (auto x = b.find("position_std")) k.position_std = number(*x, Range::kPositive);
+  if (auto x = b.find("velocity_std")) k.velocity_std = number(*x, Range::kPositive);
+  if (auto x = b.find("acceleration_std")) k.acceleration_std = number(*x, Range::kPositive);
+  if (auto x = b.find("estimate_velocity_bias")) {
+    k.estimate_velocity_bias = choice(*x, "true or false", kYesNo) == 1;
+  }
+  if (auto x = b.find("velocity_bias_walk")) {
+    k.velocity_bias_walk = number(*x, Range::kNonNegative);
+  }
+  baseline = k;
+}
+
+/// The fields both plants have (`plant` aside, which the caller reads), applied onto `s`.
+template <class S>
+void apply_common(const Map& m, S& s) {
   if (auto v = m.find("name")) s.name = text(*v);
   if (auto v = m.find("description")) s.description = text(*v);
-  if (auto v = m.find("plant")) choice(*v, "a plant type", kPlantNames);
-  if (auto v = m.find("channel")) s.channel = read_enum(*v, "a channel", kAllChannels);
   struct Scalar {
     std::string_view key;
-    double DoubleIntegratorScenario::*member;
+    double S::*member;
     Range range;
   };
-  constexpr Scalar scalars[] = {
-      {"duration_s", &DoubleIntegratorScenario::duration_s, Range::kPositive},
-      {"plant_step_s", &DoubleIntegratorScenario::plant_step_s, Range::kPositive},
-      {"settle_after_s", &DoubleIntegratorScenario::settle_after_s, Range::kNonNegative},
-      {"position_tolerance_m", &DoubleIntegratorScenario::position_tolerance_m,
-       Range::kNonNegative},
-      {"uncertainty_tolerance", &DoubleIntegratorScenario::uncertainty_tolerance,
-       Range::kNonNegative}};
+  const Scalar scalars[] = {{"duration_s", &S::duration_s, Range::kPositive},
+                            {"plant_step_s", &S::plant_step_s, Range::kPositive},
+                            {"settle_after_s", &S::settle_after_s, Range::kNonNegative},
+                            {"position_tolerance_m", &S::position_tolerance_m,
+                             Range::kNonNegative}};
   for (const Scalar& f : scalars) {
     if (auto v = m.find(f.key)) s.*f.member = number(*v, f.range);
+  }
+  if (auto v = m.find("estimator_start")) {
+    s.estimator_start = read_enum(*v, "an estimator start", kEstimatorStarts);
+  }
+  if (auto v = m.find("baseline")) apply_baseline(*v, s.baseline);
+}
+
+/// Applies the scenario fields of `m` (whose keys and plant the caller has checked) onto `s`:
+/// scalars are replaced, lists replaced whole, maps merged field by field.
+void apply_scenario(const Map& m, DoubleIntegratorScenario& s) {
+  apply_common(m, s);
+  if (auto v = m.find("channel")) s.channel = read_enum(*v, "a channel", kAllChannels);
+  if (auto v = m.find("uncertainty_tolerance")) {
+    s.uncertainty_tolerance = number(*v, Range::kNonNegative);
   }
   if (auto v = m.find("initial_state")) {
     const Map init(*v, "initial state fields", kInitialStateKeys);
     if (auto x = init.find("x1_m")) s.x1_initial_m = number(*x, Range::kAny);
     if (auto x = init.find("x2_m_per_s")) s.x2_initial_m_per_s = number(*x, Range::kAny);
   }
-  if (auto v = m.find("estimator_start")) {
-    s.estimator_start = read_enum(*v, "an estimator start", kEstimatorStarts);
-  }
   if (auto v = m.find("known_input")) s.known_input.components = read_signal(*v);
   if (auto v = m.find("uncertainty")) s.uncertainty.components = read_signal(*v);
-  if (auto v = m.find("measurement_error")) {
-    const Map e(*v, "measurement error fields", kMeasurementErrorKeys);
-    if (auto b = e.find("bound_m")) s.measurement_error.bound_m = number(*b, Range::kNonNegative);
-    if (auto c = e.find("components")) {
-      std::vector<ErrorComponent> components;
-      for (const Value& x : list(*c, "measurement error components")) {
-        components.push_back(read_error_component(x));
-      }
-      s.measurement_error.components = std::move(components);
-    }
-  }
+  if (auto v = m.find("measurement_error")) apply_measurement_error(*v, s.measurement_error);
   if (auto v = m.find("position_sensor")) apply_sensor(*v, s.position_sensor);
   if (auto v = m.find("velocity_sensor")) apply_sensor(*v, s.velocity_sensor);
-  if (auto v = m.find("baseline"); v && v->is_null()) {
-    s.baseline.reset();  // `baseline: null` switches a base scenario's baseline off
-  } else if (v) {
-    const Map b(*v, "Kalman baseline fields", kBaselineKeys);
-    KalmanBaselineParams k = s.baseline.value_or(KalmanBaselineParams{});
-    if (auto x = b.find("position_std")) k.position_std = number(*x, Range::kPositive);
-    if (auto x = b.find("velocity_std")) k.velocity_std = number(*x, Range::kPositive);
-    if (auto x = b.find("acceleration_std")) k.acceleration_std = number(*x, Range::kPositive);
-    if (auto x = b.find("estimate_velocity_bias")) {
-      k.estimate_velocity_bias = choice(*x, "true or false", kYesNo) == 1;
+}
+
+/// The same for a quadrotor flight; `delta` merges channel by channel (each channel's list is
+/// replaced whole), `vehicle`, `trajectory` and `sensors` field by field.
+void apply_scenario(const Map& m, QuadrotorScenario& s) {
+  apply_common(m, s);
+  if (auto v = m.find("vehicle")) {
+    const Map vehicle(*v, "vehicle fields", kVehicleKeys);
+    read_fields(vehicle, kVehicleFields, s.vehicle);
+  }
+  if (auto v = m.find("trajectory")) {
+    const Map trajectory(*v, "trajectory fields", kTrajectoryKeys);
+    read_fields(trajectory, kTrajectoryFields, s.trajectory);
+    if (auto x = trajectory.find(kClockwiseKey)) {
+      s.trajectory.clockwise = choice(*x, "true or false", kYesNo) == 1;
     }
-    if (auto x = b.find("velocity_bias_walk")) {
-      k.velocity_bias_walk = number(*x, Range::kNonNegative);
+  }
+  if (auto v = m.find("delta")) {
+    const Map delta(*v, "delta channels", enum_names(kAllChannels));
+    for (const Map::Entry& e : delta.entries()) {
+      const Channel c = *parse_channel(e.key);  // the key was checked above
+      s.delta[static_cast<std::size_t>(c)].components = read_signal(e.value);
     }
-    s.baseline = k;
+  }
+  if (auto v = m.find("sensors")) {
+    const Map sensors(*v, "flight sensor fields", kFlightSensorKeys);
+    FlightSensors& f = s.sensors;
+    if (auto x = sensors.find("gps")) apply_sensor(*x, f.gps);
+    if (auto x = sensors.find("gps_error")) apply_measurement_error(*x, f.gps_error);
+    if (auto x = sensors.find("radar")) apply_sensor(*x, f.radar);
+    if (auto x = sensors.find("imu")) apply_sensor(*x, f.imu);
+    if (auto x = sensors.find("imu_error")) apply_measurement_error(*x, f.imu_error);
+    if (auto x = sensors.find("imu_acceleration_coupling")) {
+      f.imu_acceleration_coupling = number(*x, Range::kUnit);
+    }
+    if (auto x = sensors.find("gyro")) apply_sensor(*x, f.gyro);
   }
 }
 
-/// The engine's own check of a scenario, reported at `at` (the scenario's map). The schema
-/// checks above refuse everything it refuses, so this is a guard against the two drifting
-/// apart: its message names the field as the engine does.
-void check_engine(const Value& at, std::string_view prefix, const DoubleIntegratorScenario& s) {
-  std::string why;
-  if (is_valid(s, &why)) return;
-  // The engine's messages start with the field ("duration_s must be ...").
+/// The keys of a scenario of the plant with index `plant` (in kPlantNames).
+std::span<const std::string_view> scenario_keys(std::size_t plant) noexcept {
+  if (plant == 1) return kQuadrotorScenarioKeys;
+  return kScenarioKeys;
+}
+
+/// The plant `m` names in `plant` (its index in kPlantNames); double-integrator when it names
+/// none, as every file did before there was a second plant.
+std::size_t read_plant(const Map& m) {
+  if (auto v = m.find("plant")) return choice(*v, "a plant type", kPlantNames);
+  return 0;
+}
+
+/// Refuses every key of `m` that a scenario of `plant` does not have (`base` is allowed when
+/// `with_base`): a key of the other plant with a message saying whose it is, any other key with
+/// a suggestion.
+void check_scenario_keys(const Map& m, std::size_t plant, bool with_base) {
+  std::vector<std::string_view> allowed;
+  if (with_base) allowed.push_back(kBaseKey);
+  const auto own = scenario_keys(plant);
+  allowed.insert(allowed.end(), own.begin(), own.end());
+  const std::string what = "the fields of a " + std::string(kPlantNames[plant]) + " scenario";
+  const std::size_t other = 1 - plant;
+  const auto theirs = scenario_keys(other);
+  for (const Map::Entry& e : m.entries()) {
+    if (std::find(allowed.begin(), allowed.end(), e.key) != allowed.end()) continue;
+    if (std::find(theirs.begin(), theirs.end(), e.key) == theirs.end()) continue;
+    Value(&m.self().source(), e.value.node(), e.value.path(), e.key_where)
+        .fail("one of " + what + " (" + join(allowed) + ")",
+              "'" + e.key + "', a field of a " + std::string(kPlantNames[other]) +
+                  " scenario (this scenario's plant is " + std::string(kPlantNames[plant]) + ")");
+  }
+  m.check_keys(allowed, what);
+}
+
+/// Refuses a scenario the engine's check refuses with `why`, at `at`. The engine's messages
+/// start with the field ("duration_s must be ...", "sensors.gps.rate_hz must be ..."); the
+/// field is reported under `prefix` when its first part is one of `keys`, else `prefix` alone.
+[[noreturn]] void refuse(const Value& at, std::string_view prefix,
+                         std::span<const std::string_view> keys, const std::string& why,
+                         std::string_view what) {
   std::string field(prefix);
   const std::string head = why.substr(0, why.find_first_of(" :"));
   const std::string top = head.substr(0, head.find('.'));
-  for (std::string_view k : kScenarioKeys) {
-    if (k == top) field = field.empty() ? head : field + "." + head;
+  if (std::find(keys.begin(), keys.end(), top) != keys.end()) {
+    field = field.empty() ? head : field + "." + head;
   }
   throw PresetError(at.source(), at.where().line, at.where().column, field,
-                    "expected a scenario the simulator accepts, got one it refuses (" + why + ")");
+                    "expected " + std::string(what) + " the simulator accepts, got " +
+                        (what.starts_with("a ") ? "one" : "ones") + " it refuses (" + why + ")");
+}
+
+/// The engine's own check of a scenario, reported at the scenario's map `m`. The schema checks
+/// above refuse everything it refuses, so this is a guard against the two drifting apart: its
+/// message names the field as the engine does.
+void check_engine(const Map& m, std::string_view prefix, const DoubleIntegratorScenario& s) {
+  std::string why;
+  if (!is_valid(s, &why)) refuse(m.self(), prefix, kScenarioKeys, why, "a scenario");
+}
+
+void check_engine(const Map& m, std::string_view prefix, const QuadrotorScenario& s) {
+  const std::string scope = prefix.empty() ? std::string() : std::string(prefix) + ".";
+  std::string why;
+  // The parts first, each reported at its own map when this one has it: altitude > z0 is the
+  // one rule the schema leaves to the engine.
+  const auto part = [&](std::string_view key, bool valid, std::span<const std::string_view> keys,
+                        std::string_view what) {
+    if (valid) return;
+    const std::optional<Value> at = m.find(key);
+    refuse(at ? *at : m.self(), scope + std::string(key), keys, why, what);
+  };
+  part("vehicle", s.vehicle.is_valid(&why), kVehicleKeys, "vehicle parameters");
+  part("trajectory", s.trajectory.is_valid(&why), kTrajectoryKeys, "a trajectory");
+  if (!is_valid(s, &why)) refuse(m.self(), prefix, kQuadrotorScenarioKeys, why, "a scenario");
 }
 
 template <class Params>
@@ -317,7 +426,7 @@ fs::path folder_of(std::string_view source) {
 }
 
 /// The scenario a preset's `base` names; problems finding it are reported at `at`.
-DoubleIntegratorScenario resolve_base(const Value& at, const std::string& base,
+Scenario resolve_base(const Value& at, const std::string& base,
                                       const fs::path& folder) {
   if (auto text = builtin_text(kScenarioKind, base)) {
     return parse_scenario(*text, std::string(kBuiltinPrefix) + base);
@@ -376,8 +485,8 @@ Preset read_preset(const std::string& source, std::string_view yaml) {
   std::optional<Map> overrides;
   std::optional<Value> base_value;
   if (block) {
-    overrides.emplace(*block, "scenario fields", kScenarioOverrideKeys);
-    base_value = overrides->find("base");
+    overrides.emplace(*block, "scenario fields (base, then any field of the base's plant)");
+    base_value = overrides->find(kBaseKey);
     if (base_value) {
       if (!base_value->node().IsScalar()) {
         base_value->fail(builtin_or_file(kScenarioKind, builtin_scenario_names()));
@@ -388,20 +497,42 @@ Preset read_preset(const std::string& source, std::string_view yaml) {
   const Value& at = base_value ? *base_value : block ? *block : root;
   p.scenario = resolve_base(at, base, folder_of(source));
   if (overrides) {
-    apply_scenario(*overrides, p.scenario);
-    check_engine(*block, "scenario", p.scenario);
+    // The overrides are of the base's plant: a preset cannot turn one plant into the other.
+    const std::size_t plant = p.scenario.index();
+    if (auto v = overrides->find("plant"); v && read_plant(*overrides) != plant) {
+      v->fail(std::string(kPlantNames[plant]) + ", the plant of the base scenario '" + base + "'");
+    }
+    check_scenario_keys(*overrides, plant, true);
+    std::visit(
+        [&](auto& s) {
+          apply_scenario(*overrides, s);
+          check_engine(*overrides, "scenario", s);
+        },
+        p.scenario);
   }
   return p;
 }
 
-DoubleIntegratorScenario read_scenario(const std::string& source, std::string_view yaml) {
+Scenario read_scenario(const std::string& source, std::string_view yaml) {
   const YAML::Node document = parse_document(yaml, source);
   const Value root = root_value(&source, document);
-  if (root.is_null()) empty_document(root, "scenario fields (" + join(kScenarioKeys) + ")");
-  const Map top(root, "scenario fields", kScenarioKeys);
+  const std::string fields = "scenario fields (for plant " + std::string(kPlantDoubleIntegrator) +
+                             ": " + join(kScenarioKeys) + "; for plant " +
+                             std::string(kPlantQuadrotor) + ": " + join(kQuadrotorScenarioKeys) +
+                             ")";
+  if (root.is_null()) empty_document(root, fields);
+  const Map top(root, fields);
+  const std::size_t plant = read_plant(top);
+  check_scenario_keys(top, plant, false);
+  if (plant == 1) {
+    QuadrotorScenario s;
+    apply_scenario(top, s);
+    check_engine(top, "", s);
+    return s;
+  }
   DoubleIntegratorScenario s;
   apply_scenario(top, s);
-  check_engine(root, "", s);
+  check_engine(top, "", s);
   return s;
 }
 
@@ -430,7 +561,7 @@ Preset parse_preset(std::string_view yaml, std::string_view source) {
   return guarded(name, [&] { return read_preset(name, yaml); });
 }
 
-DoubleIntegratorScenario parse_scenario(std::string_view yaml, std::string_view source) {
+Scenario parse_scenario(std::string_view yaml, std::string_view source) {
   const std::string name(source);
   return guarded(name, [&] { return read_scenario(name, yaml); });
 }
@@ -441,7 +572,7 @@ Preset load_preset(std::string_view name_or_path) {
       [](std::string_view text, std::string_view source) { return parse_preset(text, source); });
 }
 
-DoubleIntegratorScenario load_scenario(std::string_view name_or_path) {
+Scenario load_scenario(std::string_view name_or_path) {
   return load_named(
       kScenarioKind, name_or_path, builtin_scenario_names(),
       [](std::string_view text, std::string_view source) { return parse_scenario(text, source); });

@@ -8,6 +8,7 @@
 #include <span>
 #include <string_view>
 
+#include "decotune/engine/flight.hpp"
 #include "decotune/engine/noise.hpp"
 #include "decotune/engine/parameters.hpp"
 #include "decotune/engine/scenario.hpp"
@@ -17,7 +18,10 @@
 namespace decotune::presets::detail {
 
 inline constexpr std::string_view kDefaultScenario = "gps-large-error";
+/// The base a written preset names for a quadrotor scenario that is not a built-in.
+inline constexpr std::string_view kDefaultQuadrotorScenario = "paper-flight";
 inline constexpr std::string_view kPlantDoubleIntegrator = "double-integrator";
+inline constexpr std::string_view kPlantQuadrotor = "quadrotor";
 
 inline constexpr std::array<std::string_view, 6> kPresetKeys{"name",    "description", "estimators",
                                                              "control", "tolerances",  "scenario"};
@@ -34,7 +38,7 @@ inline constexpr std::array<double DesignTolerances::*, 6> kToleranceMembers{
     &DesignTolerances::sensing_error_max,     &DesignTolerances::position_noise_max,
     &DesignTolerances::uncertainty_noise_max, &DesignTolerances::chatter_max};
 
-/// The keys of a scenario file, in the order the writer emits them.
+/// The keys of a double-integrator scenario file, in the order the writer emits them.
 inline constexpr std::array<std::string_view, 17> kScenarioKeys{"name",
                                                                 "description",
                                                                 "plant",
@@ -52,22 +56,28 @@ inline constexpr std::array<std::string_view, 17> kScenarioKeys{"name",
                                                                 "position_sensor",
                                                                 "velocity_sensor",
                                                                 "baseline"};
+/// The keys of a quadrotor scenario file, in the order the writer emits them.
+inline constexpr std::array<std::string_view, 13> kQuadrotorScenarioKeys{
+    "name",         "description",          "plant",           "duration_s", "plant_step_s",
+    "settle_after_s", "position_tolerance_m", "estimator_start", "vehicle",    "trajectory",
+    "delta",        "sensors",              "baseline"};
+/// The keys of a quadrotor scenario's `sensors`, in the order of FlightSensors.
+inline constexpr std::array<std::string_view, 7> kFlightSensorKeys{
+    "gps", "gps_error", "radar", "imu", "imu_error", "imu_acceleration_coupling", "gyro"};
+/// The key of a preset's `scenario` block that names the scenario the other keys override.
+inline constexpr std::string_view kBaseKey = "base";
 /// The keys of a scenario's Kalman baseline.
 inline constexpr std::array<std::string_view, 5> kBaselineKeys{
     "position_std", "velocity_std", "acceleration_std", "estimate_velocity_bias",
     "velocity_bias_walk"};
 inline constexpr std::array<std::string_view, 2> kYesNo{"false", "true"};
-/// A preset's `scenario` block: a base plus any scenario key.
-inline constexpr auto kScenarioOverrideKeys = [] {
-  std::array<std::string_view, kScenarioKeys.size() + 1> keys{"base"};
-  for (std::size_t i = 0; i < kScenarioKeys.size(); ++i) keys[i + 1] = kScenarioKeys[i];
-  return keys;
-}();
 inline constexpr std::array<std::string_view, 2> kInitialStateKeys{"x1_m", "x2_m_per_s"};
 inline constexpr std::array<std::string_view, 2> kMeasurementErrorKeys{"bound_m", "components"};
 inline constexpr std::array<std::string_view, 4> kSensorKeys{"rate_hz", "bias", "noise", "dropout"};
 inline constexpr std::array<std::string_view, 2> kDropoutKeys{"probability", "mean_duration_s"};
-inline constexpr std::array<std::string_view, 1> kPlantNames{kPlantDoubleIntegrator};
+/// The plants, in the order of the alternatives of presets::Scenario.
+inline constexpr std::array<std::string_view, 2> kPlantNames{kPlantDoubleIntegrator,
+                                                             kPlantQuadrotor};
 
 /// The four numbers of an estimator (corrector or observer) and their keys.
 template <class Params>
@@ -96,6 +106,70 @@ struct NumberField {
   double T::*member;
   Range range;
 };
+
+/// A number field that the writer annotates with its meaning and unit.
+template <class T>
+struct NotedField {
+  std::string_view key;
+  double T::*member;
+  Range range;
+  std::string_view note;  ///< "mass (kg)"
+};
+
+/// The fields of a quadrotor scenario's `vehicle` (QuadrotorParams, Table I), in struct order.
+/// Ranges are those of QuadrotorParams::is_valid.
+inline constexpr std::array<NotedField<QuadrotorParams>, 15> kVehicleFields{{
+    {"m", &QuadrotorParams::m, Range::kPositive, "mass (kg)"},
+    {"g", &QuadrotorParams::g, Range::kNonNegative, "gravity acceleration (m/s^2)"},
+    {"l", &QuadrotorParams::l, Range::kPositive, "rotor to centre of gravity (m)"},
+    {"j_psi", &QuadrotorParams::j_psi, Range::kPositive, "moment of inertia, yaw (kg m^2)"},
+    {"j_theta", &QuadrotorParams::j_theta, Range::kPositive, "moment of inertia, pitch (kg m^2)"},
+    {"j_phi", &QuadrotorParams::j_phi, Range::kPositive, "moment of inertia, roll (kg m^2)"},
+    {"b", &QuadrotorParams::b, Range::kPositive, "rotor force F_i = b w_i^2 (N s^2/rad^2)"},
+    {"k", &QuadrotorParams::k, Range::kNonNegative, "rotor torque Q_i = k w_i^2 (N m s^2/rad^2)"},
+    {"f_max", &QuadrotorParams::f_max, Range::kPositive, "largest force of one rotor (N)"},
+    {"k_x", &QuadrotorParams::k_x, Range::kNonNegative, "drag along x (N s/m)"},
+    {"k_y", &QuadrotorParams::k_y, Range::kNonNegative, "drag along y (N s/m)"},
+    {"k_z", &QuadrotorParams::k_z, Range::kNonNegative, "drag along z (N s/m)"},
+    {"k_psi", &QuadrotorParams::k_psi, Range::kNonNegative, "yaw drag (N m s/rad)"},
+    {"k_theta", &QuadrotorParams::k_theta, Range::kNonNegative, "pitch drag, times l (N s/rad)"},
+    {"k_phi", &QuadrotorParams::k_phi, Range::kNonNegative, "roll drag, times l (N s/rad)"},
+}};
+
+/// The number fields of a quadrotor scenario's `trajectory` (TakeoffCircleParams), in struct
+/// order; `clockwise` (true or false) follows them. Ranges are those of
+/// TakeoffCircleParams::is_valid but for altitude > z0, which the engine's check reports.
+inline constexpr std::array<NotedField<TakeoffCircleParams>, 12> kTrajectoryFields{{
+    {"x0", &TakeoffCircleParams::x0, Range::kAny, "take-off point (m)"},
+    {"y0", &TakeoffCircleParams::y0, Range::kAny, "take-off point (m)"},
+    {"z0", &TakeoffCircleParams::z0, Range::kAny, "ground altitude at take-off (m)"},
+    {"altitude", &TakeoffCircleParams::altitude, Range::kAny, "circle altitude, > z0 (m)"},
+    {"radius", &TakeoffCircleParams::radius, Range::kPositive, "circle radius (m)"},
+    {"speed", &TakeoffCircleParams::speed, Range::kNonNegative, "speed on the circle (m/s)"},
+    {"start_angle", &TakeoffCircleParams::start_angle, Range::kAny,
+     "take-off point seen from the centre (rad)"},
+    {"yaw", &TakeoffCircleParams::yaw, Range::kAny, "psi_d, held (rad)"},
+    {"ground_s", &TakeoffCircleParams::ground_s, Range::kNonNegative, "at rest before lift-off (s)"},
+    {"climb_s", &TakeoffCircleParams::climb_s, Range::kPositive, "climb duration (s)"},
+    {"hover_s", &TakeoffCircleParams::hover_s, Range::kNonNegative,
+     "at rest at altitude before the circle (s)"},
+    {"spin_up_s", &TakeoffCircleParams::spin_up_s, Range::kPositive,
+     "speed-up onto the circle (s)"},
+}};
+inline constexpr std::string_view kClockwiseKey = "clockwise";
+/// The keys of `trajectory`.
+inline constexpr auto kTrajectoryKeys = [] {
+  std::array<std::string_view, kTrajectoryFields.size() + 1> keys{};
+  for (std::size_t i = 0; i < kTrajectoryFields.size(); ++i) keys[i] = kTrajectoryFields[i].key;
+  keys[kTrajectoryFields.size()] = kClockwiseKey;
+  return keys;
+}();
+/// The keys of `vehicle`.
+inline constexpr auto kVehicleKeys = [] {
+  std::array<std::string_view, kVehicleFields.size()> keys{};
+  for (std::size_t i = 0; i < kVehicleFields.size(); ++i) keys[i] = kVehicleFields[i].key;
+  return keys;
+}();
 
 using SignalField = NumberField<SignalComponent>;
 using ErrorField = NumberField<ErrorComponent>;

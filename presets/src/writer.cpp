@@ -3,8 +3,10 @@
 
 #include <charconv>
 #include <cmath>
+#include <optional>
 #include <stdexcept>
 #include <string>
+#include <variant>
 
 #include "builtins.hpp"
 #include "decotune/presets/presets.hpp"
@@ -193,7 +195,37 @@ void write_sensor(Writer& w, std::string_view key, std::string_view note, std::s
   w.end_map();
 }
 
-/// Every field of a scenario, in the order of the shipped files.
+void write_measurement_error(Writer& w, std::string_view key, std::string_view note,
+                             std::string_view bound_note, const MeasurementErrorSpec& e) {
+  w.begin_map(key, note);
+  w.number("bound_m", e.bound_m, bound_note);
+  w.begin_list("components", {}, e.components.empty());
+  for (const ErrorComponent& c : e.components) {
+    w.begin_flow_map();
+    w.string("type", std::string(to_string(c.kind)));
+    write_fields(w, error_fields(c.kind), c);
+    w.end_map();
+  }
+  w.end_list();
+  w.end_map();
+}
+
+void write_baseline(Writer& w, const std::optional<KalmanBaselineParams>& baseline) {
+  if (!baseline) {
+    w.null("baseline", "no Kalman baseline");
+    return;
+  }
+  const KalmanBaselineParams& b = *baseline;
+  w.begin_map("baseline", "Kalman-filter GPS/radar fusion run beside the estimators");
+  w.number("position_std", b.position_std, "assumed std of y1 - x1 (m)");
+  w.number("velocity_std", b.velocity_std, "assumed std of the velocity reading (m/s)");
+  w.number("acceleration_std", b.acceleration_std, "unknown acceleration as white noise (m/s^2)");
+  w.string("estimate_velocity_bias", b.estimate_velocity_bias ? "true" : "false");
+  w.number("velocity_bias_walk", b.velocity_bias_walk, "(m/s per sqrt(s))");
+  w.end_map();
+}
+
+/// Every field of a double-integrator scenario, in the order of the shipped files.
 void write_scenario_fields(Writer& w, const DoubleIntegratorScenario& s) {
   w.string("name", s.name);
   w.string("description", s.description);
@@ -213,31 +245,68 @@ void write_scenario_fields(Writer& w, const DoubleIntegratorScenario& s) {
   w.string("estimator_start", std::string(to_string(s.estimator_start)), "zero | measurement");
   write_signal(w, "known_input", "h(t) (m/s^2)", s.known_input);
   write_signal(w, "uncertainty", "sigma(t) (m/s^2)", s.uncertainty);
-  w.begin_map("measurement_error", "d(t) (m), clamped to +-bound_m (L_d)");
-  w.number("bound_m", s.measurement_error.bound_m, "(m)");
-  w.begin_list("components", {}, s.measurement_error.components.empty());
-  for (const ErrorComponent& c : s.measurement_error.components) {
-    w.begin_flow_map();
-    w.string("type", std::string(to_string(c.kind)));
-    write_fields(w, error_fields(c.kind), c);
-    w.end_map();
-  }
-  w.end_list();
-  w.end_map();
+  write_measurement_error(w, "measurement_error", "d(t) (m), clamped to +-bound_m (L_d)", "(m)",
+                          s.measurement_error);
   write_sensor(w, "position_sensor", "y1 = x1 + bias + d + n1 (m)", "(m)", s.position_sensor);
   write_sensor(w, "velocity_sensor", "y2 = x2 + bias + n2 (m/s)", "(m/s)", s.velocity_sensor);
-  if (!s.baseline) {
-    w.null("baseline", "no Kalman baseline");
-  } else {
-    const KalmanBaselineParams& b = *s.baseline;
-    w.begin_map("baseline", "Kalman-filter GPS/radar fusion run beside the estimators");
-    w.number("position_std", b.position_std, "assumed std of y1 - x1 (m)");
-    w.number("velocity_std", b.velocity_std, "assumed std of the velocity reading (m/s)");
-    w.number("acceleration_std", b.acceleration_std, "unknown acceleration as white noise (m/s^2)");
-    w.string("estimate_velocity_bias", b.estimate_velocity_bias ? "true" : "false");
-    w.number("velocity_bias_walk", b.velocity_bias_walk, "(m/s per sqrt(s))");
-    w.end_map();
+  write_baseline(w, s.baseline);
+}
+
+template <class T, std::size_t N>
+void write_noted(Writer& w, const std::array<NotedField<T>, N>& fields, const T& value) {
+  for (const NotedField<T>& f : fields) w.number(f.key, value.*f.member, f.note);
+}
+
+/// Every field of a quadrotor scenario, in the order of the shipped files.
+void write_scenario_fields(Writer& w, const QuadrotorScenario& s) {
+  w.string("name", s.name);
+  w.string("description", s.description);
+  w.string("plant", std::string(kPlantQuadrotor));
+  w.number("duration_s", s.duration_s, "(s)");
+  w.number("plant_step_s", s.plant_step_s, "RK4 step of the plant (s)");
+  w.number("settle_after_s", s.settle_after_s, "metrics cover t >= this (s)");
+  w.number("position_tolerance_m", s.position_tolerance_m,
+           "band of |p_hat - p| for the settling time (m)");
+  w.string("estimator_start", std::string(to_string(s.estimator_start)), "zero | measurement");
+  w.begin_map("vehicle", "the quadrotor of eqs. (19)-(20): Table I, rotor limit and drag");
+  write_noted(w, kVehicleFields, s.vehicle);
+  w.end_map();
+  w.begin_map("trajectory", "take-off, climb to altitude, circle");
+  write_noted(w, kTrajectoryFields, s.trajectory);
+  w.string(kClockwiseKey, s.trajectory.clockwise ? "true" : "false", "seen from above");
+  w.end_map();
+  w.begin_map("delta", "Delta of eq. (19): x, y, z (N); psi, theta, phi (N m)");
+  for (Channel c : kAllChannels) {
+    write_signal(w, to_string(c), {}, s.delta[static_cast<std::size_t>(c)]);
   }
+  w.end_map();
+  const FlightSensors& f = s.sensors;
+  w.begin_map("sensors", "each applies to every axis it covers, an independent draw per axis");
+  write_sensor(w, "gps", "GPS position, y1 of x, y, z (m)", "(m)", f.gps);
+  write_measurement_error(w, "gps_error", "the GPS's large error d(t) per axis (m)",
+                          "(m): d is clamped to +-bound_m", f.gps_error);
+  write_sensor(w, "radar", "Doppler radar velocity, y2 of x, y, z (m/s)", "(m/s)", f.radar);
+  write_sensor(w, "imu", "attitude, y1 of psi, theta, phi (rad)", "(rad)", f.imu);
+  write_measurement_error(w, "imu_error", "the attitude's large error per angle (rad)",
+                          "(rad, despite the name): clamped to +-bound_m", f.imu_error);
+  w.number("imu_acceleration_coupling", f.imu_acceleration_coupling,
+           "share of the acceleration the accelerometer tilt sees, in [0, 1]");
+  write_sensor(w, "gyro", "gyro rates, y2 of psi, theta, phi (rad/s)", "(rad/s)", f.gyro);
+  w.end_map();
+  write_baseline(w, s.baseline);
+}
+
+/// The built-in scenario a written preset names as its base: the scenario's own name when it
+/// is a built-in of the same plant, else the default of its plant. Every field is written
+/// under it, so only its plant matters.
+std::string base_for(const Scenario& scenario) {
+  const std::string& name = scenario_name(scenario);
+  if (auto text = builtin_text(kScenarioKind, name)) {
+    if (parse_scenario(*text, std::string(kBuiltinPrefix) + name).index() == scenario.index()) {
+      return name;
+    }
+  }
+  return std::string(scenario.index() == 1 ? kDefaultQuadrotorScenario : kDefaultScenario);
 }
 
 }  // namespace
@@ -254,11 +323,9 @@ std::string to_yaml(const Preset& preset) {
   write_control(w, preset.control);
   write_tolerances(w, preset.tolerances);
   // Every scenario field is written, so the preset means the same even if the base changes.
-  const bool builtin = builtin_text(kScenarioKind, preset.scenario.name).has_value();
   w.begin_map("scenario", "the default scenario, in full");
-  w.string("base", builtin ? preset.scenario.name : std::string(kDefaultScenario),
-           "the built-in scenario the fields below replace");
-  write_scenario_fields(w, preset.scenario);
+  w.string("base", base_for(preset.scenario), "the built-in scenario the fields below replace");
+  std::visit([&w](const auto& s) { write_scenario_fields(w, s); }, preset.scenario);
   w.end_map();
   w.end_map();
   return w.finish();
@@ -273,6 +340,29 @@ std::string to_yaml(const DoubleIntegratorScenario& scenario) {
   write_scenario_fields(w, scenario);
   w.end_map();
   return w.finish();
+}
+
+std::string to_yaml(const QuadrotorScenario& scenario) {
+  Writer w;
+  w.comment(
+      "decotune scenario, written by decotune: the quadrotor flight of section 6 (eqs. 19-20).\n"
+      "Units: positions in m, angles in rad, forces in N, torques in N m, time in s.");
+  w.begin_document_map();
+  write_scenario_fields(w, scenario);
+  w.end_map();
+  return w.finish();
+}
+
+std::string to_yaml(const Scenario& scenario) {
+  return std::visit([](const auto& s) { return to_yaml(s); }, scenario);
+}
+
+std::string_view plant_name(const Scenario& scenario) noexcept {
+  return kPlantNames[scenario.index()];
+}
+
+const std::string& scenario_name(const Scenario& scenario) noexcept {
+  return std::visit([](const auto& s) -> const std::string& { return s.name; }, scenario);
 }
 
 }  // namespace decotune::presets

@@ -13,12 +13,18 @@
 #include <stdexcept>
 #include <string>
 #include <string_view>
+#include <variant>
 #include <vector>
 
+#include "decotune/engine/flight.hpp"
 #include "decotune/engine/parameters.hpp"
 #include "decotune/engine/scenario.hpp"
 
 namespace decotune::presets {
+
+/// A scenario of either plant: a scenario file's `plant` says which (`double-integrator`, the
+/// default, or `quadrotor`); the alternatives are in that order.
+using Scenario = std::variant<DoubleIntegratorScenario, QuadrotorScenario>;
 
 /// A preset as the tools use it.
 struct Preset {
@@ -29,8 +35,9 @@ struct Preset {
   /// What `decotune check` holds the set to beside the paper's rules.
   DesignTolerances tolerances;
   /// The preset's default scenario, resolved: a built-in (or file) scenario with the preset's
-  /// overrides applied. `decotune simulate --scenario S` replaces it.
-  DoubleIntegratorScenario scenario;
+  /// overrides applied (they are of the base's plant). `decotune simulate --scenario S`
+  /// replaces it.
+  Scenario scenario;
   friend bool operator==(const Preset&, const Preset&) = default;
 };
 
@@ -58,16 +65,25 @@ Preset load_preset(std::string_view name_or_path);
 /// is the path a relative `scenario.base` is resolved against (its folder). Throws PresetError.
 Preset parse_preset(std::string_view yaml, std::string_view source);
 
-/// Loads a built-in scenario by name ("step", "gps-large-error") or a scenario file by path.
-DoubleIntegratorScenario load_scenario(std::string_view name_or_path);
-DoubleIntegratorScenario parse_scenario(std::string_view yaml, std::string_view source);
+/// Loads a built-in scenario by name ("step", "gps-large-error", "paper-flight",
+/// "paper-uncertainty") or a scenario file by path. Throws PresetError.
+Scenario load_scenario(std::string_view name_or_path);
+/// Parses scenario YAML text of either plant; `source` names it in messages. Throws PresetError.
+Scenario parse_scenario(std::string_view yaml, std::string_view source);
 
 /// YAML text that parse_preset() turns back into the same Preset (doubles written to round-trip).
 /// A component or noise model is written with the fields its type uses only: fields it does
 /// not use read back as their defaults, as they are in every parsed preset.
 std::string to_yaml(const Preset& preset);
-/// YAML text that parse_scenario() turns back into the same scenario.
+/// YAML text that parse_scenario() turns back into the same scenario (every field written).
 std::string to_yaml(const DoubleIntegratorScenario& scenario);
+std::string to_yaml(const QuadrotorScenario& scenario);
+std::string to_yaml(const Scenario& scenario);
+
+/// The plant of a scenario as its file names it: "double-integrator" or "quadrotor".
+std::string_view plant_name(const Scenario& scenario) noexcept;
+/// The name of a scenario of either plant.
+const std::string& scenario_name(const Scenario& scenario) noexcept;
 
 /// Writes `text` to `path` atomically: a temporary file in the same folder, then a rename, so a
 /// failure leaves no partial file. Throws std::runtime_error naming the path.
