@@ -157,8 +157,10 @@ QuadrotorScenario every_field_flight() {
       {.kind = SignalComponent::Kind::kRamp, .start_s = 1.0, .end_s = 2.0, .slope = -0.5}};
   s.sensors.gps.bias = -0.25;
   s.sensors.radar.noise = {.kind = NoiseKind::kStudentT, .scale = 0.04, .dof = 2.5};
-  s.sensors.imu.noise = {
-      .kind = NoiseKind::kOutlierMixture, .std = 0.01, .outlier_probability = 0.1, .outlier_std = 1};
+  s.sensors.imu.noise = {.kind = NoiseKind::kOutlierMixture,
+                         .std = 0.01,
+                         .outlier_probability = 0.1,
+                         .outlier_std = 1};
   s.sensors.imu.dropout = {.probability = 1.0, .mean_duration_s = 0.5};
   s.sensors.imu_error.components.push_back({.kind = EK::kDrift, .rate_per_s = 1e-3});
   s.sensors.imu_acceleration_coupling = 0.3;
@@ -235,7 +237,7 @@ TEST(FlightPresets, PresetOverridesOfAQuadrotorBaseMergeMaps) {
   expected.trajectory.radius = 4.0;
   expected.delta[1].components = {
       SignalComponent{.kind = SignalComponent::Kind::kConstant, .value = 0.1}};
-  expected.sensors.gps.noise.std = 3.0;  // type, rate and dropout kept from the base
+  expected.sensors.gps.noise.std = 3.0;      // type, rate and dropout kept from the base
   expected.sensors.imu_error.bound_m = 0.1;  // components kept
   expected.sensors.imu_acceleration_coupling = 0.0;
   expected.baseline.reset();
@@ -271,7 +273,7 @@ TEST(FlightPresets, QuadrotorScenarioFileIsABaseBesideThePreset) {
 
 struct BadInput {
   const char* name;
-  bool preset;              ///< parse_preset (else parse_scenario)
+  bool preset;  ///< parse_preset (else parse_scenario)
   std::string text;
   std::string field;        ///< e.field()
   std::string expectation;  ///< a part of what() after the field
@@ -294,8 +296,8 @@ std::vector<BadInput> bad_inputs() {
        "expected one of the vehicle fields (m, g, l, j_psi, j_theta, j_phi, b, k, f_max, k_x, "
        "k_y, k_z, k_psi, k_theta, k_phi), got 'j_ps' (did you mean 'j_psi'?)",
        3},
-      {"unknown_trajectory_key", false, kQuad + "trajectory:\n  altitud: 3\n",
-       "trajectory.altitud", "(did you mean 'altitude'?)", 4},
+      {"unknown_trajectory_key", false, kQuad + "trajectory:\n  altitud: 3\n", "trajectory.altitud",
+       "(did you mean 'altitude'?)", 4},
       {"unknown_sensor", false, kQuad + "sensors: {gpss: {rate_hz: 5}}\n", "sensors.gpss",
        "expected one of the flight sensor fields (gps, gps_error, radar, imu, imu_error, "
        "imu_acceleration_coupling, gyro), got 'gpss' (did you mean 'gps'?)",
@@ -324,8 +326,7 @@ std::vector<BadInput> bad_inputs() {
        3},
       {"double_integrator_sensor_key", false, kQuad + "position_sensor: {rate_hz: 5}\n",
        "position_sensor", "a field of a double-integrator scenario", 3},
-      {"quadrotor_key_without_plant", false, "name: d\nsensors: {gps: {rate_hz: 5}}\n",
-       "sensors",
+      {"quadrotor_key_without_plant", false, "name: d\nsensors: {gps: {rate_hz: 5}}\n", "sensors",
        "got 'sensors', a field of a quadrotor scenario (this scenario's plant is "
        "double-integrator)",
        2},
@@ -335,8 +336,8 @@ std::vector<BadInput> bad_inputs() {
        2},
       {"negative_rate", false, kQuad + "sensors:\n  gps: {rate_hz: -5}\n", "sensors.gps.rate_hz",
        "expected a finite number > 0, got '-5'", 4},
-      {"zero_gyro_rate", false, kQuad + "sensors: {gyro: {rate_hz: 0}}\n",
-       "sensors.gyro.rate_hz", "expected a finite number > 0, got '0'", 3},
+      {"zero_gyro_rate", false, kQuad + "sensors: {gyro: {rate_hz: 0}}\n", "sensors.gyro.rate_hz",
+       "expected a finite number > 0, got '0'", 3},
       {"coupling_above_one", false, kQuad + "sensors: {imu_acceleration_coupling: 1.5}\n",
        "sensors.imu_acceleration_coupling", "expected a number in [0, 1], got '1.5'", 3},
       {"coupling_below_zero", false, kQuad + "sensors: {imu_acceleration_coupling: -0.1}\n",
@@ -356,8 +357,7 @@ std::vector<BadInput> bad_inputs() {
        3},
       {"preset_double_integrator_key", true, kQuadPreset + "  uncertainty: []\n",
        "scenario.uncertainty",
-       "expected one of the fields of a quadrotor scenario (base, name, description, plant, ",
-       9},
+       "expected one of the fields of a quadrotor scenario (base, name, description, plant, ", 9},
       {"preset_unknown_key", true, kQuadPreset + "  sensor: {}\n", "scenario.sensor",
        "(did you mean 'sensors'?)", 9},
       {"preset_bad_vehicle", true, kQuadPreset + "  vehicle: {f_max: 0}\n",

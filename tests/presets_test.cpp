@@ -112,9 +112,8 @@ TEST(Presets, PaperPresetHasThePaperValuesOnEveryChannel) {
 
 TEST(Presets, BuiltinNames) {
   EXPECT_EQ(builtin_preset_names(), std::vector<std::string>{"paper"});
-  EXPECT_EQ(builtin_scenario_names(),
-            (std::vector<std::string>{"gps-large-error", "paper-flight", "paper-uncertainty",
-                                      "step"}));
+  EXPECT_EQ(builtin_scenario_names(), (std::vector<std::string>{"gps-large-error", "paper-flight",
+                                                                "paper-uncertainty", "step"}));
 }
 
 TEST(Presets, BuiltinScenariosLoadAndAreValid) {

@@ -41,8 +41,8 @@ const DoubleIntegratorScenario& rule_scenario(const presets::Scenario& s, const 
   if (const auto* di = std::get_if<DoubleIntegratorScenario>(&s)) return *di;
   throw UsageError(std::string(flag) + ": expected " + what +
                    " (the rules read its error bound, signals and sensors), got the " +
-                   std::string(presets::plant_name(s)) + " scenario '" +
-                   presets::scenario_name(s) + "'");
+                   std::string(presets::plant_name(s)) + " scenario '" + presets::scenario_name(s) +
+                   "'");
 }
 
 }  // namespace
@@ -128,12 +128,12 @@ int run_analyze(const AnalyzeArgs& args, std::ostream& out) {
           (a_c1 == a_o ? "" : " / " + text(a_o)));
     }
   }
-  const an::ChannelAnalysis a = an::analyze_channel(e, channel, scheme, ts, preset.tolerances,
-                                                    an::rule_context(rule_scenario(
-                                                        preset.scenario, "--preset",
-                                                        "a preset whose scenario is a "
-                                                        "double-integrator one")),
-                                                    a_c1, a_o);
+  const an::ChannelAnalysis a =
+      an::analyze_channel(e, channel, scheme, ts, preset.tolerances,
+                          an::rule_context(rule_scenario(preset.scenario, "--preset",
+                                                         "a preset whose scenario is a "
+                                                         "double-integrator one")),
+                          a_c1, a_o);
 
   if (!args.json) {
     out << "decotune analyze: preset '" << preset.name << "', channel " << args.channel << "\n"

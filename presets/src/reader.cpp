@@ -257,11 +257,11 @@ void apply_common(const Map& m, S& s) {
     double S::*member;
     Range range;
   };
-  const Scalar scalars[] = {{"duration_s", &S::duration_s, Range::kPositive},
-                            {"plant_step_s", &S::plant_step_s, Range::kPositive},
-                            {"settle_after_s", &S::settle_after_s, Range::kNonNegative},
-                            {"position_tolerance_m", &S::position_tolerance_m,
-                             Range::kNonNegative}};
+  const Scalar scalars[] = {
+      {"duration_s", &S::duration_s, Range::kPositive},
+      {"plant_step_s", &S::plant_step_s, Range::kPositive},
+      {"settle_after_s", &S::settle_after_s, Range::kNonNegative},
+      {"position_tolerance_m", &S::position_tolerance_m, Range::kNonNegative}};
   for (const Scalar& f : scalars) {
     if (auto v = m.find(f.key)) s.*f.member = number(*v, f.range);
   }
@@ -426,8 +426,7 @@ fs::path folder_of(std::string_view source) {
 }
 
 /// The scenario a preset's `base` names; problems finding it are reported at `at`.
-Scenario resolve_base(const Value& at, const std::string& base,
-                                      const fs::path& folder) {
+Scenario resolve_base(const Value& at, const std::string& base, const fs::path& folder) {
   if (auto text = builtin_text(kScenarioKind, base)) {
     return parse_scenario(*text, std::string(kBuiltinPrefix) + base);
   }

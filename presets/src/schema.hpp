@@ -57,10 +57,19 @@ inline constexpr std::array<std::string_view, 17> kScenarioKeys{"name",
                                                                 "velocity_sensor",
                                                                 "baseline"};
 /// The keys of a quadrotor scenario file, in the order the writer emits them.
-inline constexpr std::array<std::string_view, 13> kQuadrotorScenarioKeys{
-    "name",         "description",          "plant",           "duration_s", "plant_step_s",
-    "settle_after_s", "position_tolerance_m", "estimator_start", "vehicle",    "trajectory",
-    "delta",        "sensors",              "baseline"};
+inline constexpr std::array<std::string_view, 13> kQuadrotorScenarioKeys{"name",
+                                                                         "description",
+                                                                         "plant",
+                                                                         "duration_s",
+                                                                         "plant_step_s",
+                                                                         "settle_after_s",
+                                                                         "position_tolerance_m",
+                                                                         "estimator_start",
+                                                                         "vehicle",
+                                                                         "trajectory",
+                                                                         "delta",
+                                                                         "sensors",
+                                                                         "baseline"};
 /// The keys of a quadrotor scenario's `sensors`, in the order of FlightSensors.
 inline constexpr std::array<std::string_view, 7> kFlightSensorKeys{
     "gps", "gps_error", "radar", "imu", "imu_error", "imu_acceleration_coupling", "gyro"};
@@ -149,7 +158,8 @@ inline constexpr std::array<NotedField<TakeoffCircleParams>, 12> kTrajectoryFiel
     {"start_angle", &TakeoffCircleParams::start_angle, Range::kAny,
      "take-off point seen from the centre (rad)"},
     {"yaw", &TakeoffCircleParams::yaw, Range::kAny, "psi_d, held (rad)"},
-    {"ground_s", &TakeoffCircleParams::ground_s, Range::kNonNegative, "at rest before lift-off (s)"},
+    {"ground_s", &TakeoffCircleParams::ground_s, Range::kNonNegative,
+     "at rest before lift-off (s)"},
     {"climb_s", &TakeoffCircleParams::climb_s, Range::kPositive, "climb duration (s)"},
     {"hover_s", &TakeoffCircleParams::hover_s, Range::kNonNegative,
      "at rest at altitude before the circle (s)"},
