@@ -21,28 +21,34 @@ int run(int argc, const char* const* argv, std::ostream& out, std::ostream& err)
 
   SimulateArgs sim;
   CLI::App* simulate_cmd = app.add_subcommand(
-      "simulate", "Simulate a preset's estimators on a scenario and report error metrics");
+      "simulate",
+      "Simulate a preset's estimators on a scenario (one channel on the double integrator, or "
+      "the closed-loop quadrotor flight) and report error metrics");
   simulate_cmd->add_option("--preset", sim.preset, "Built-in preset name or preset file")
       ->capture_default_str();
   simulate_cmd->add_option("--scenario", sim.scenario,
-                           "Built-in scenario (step, gps-large-error) or scenario file; "
+                           "Built-in scenario (step, gps-large-error: double integrator; "
+                           "paper-flight, paper-uncertainty: quadrotor) or scenario file; "
                            "default: the preset's scenario");
   simulate_cmd->add_option("--seed", sim.seed, "Seed of every random process of the run")
       ->capture_default_str();
   simulate_cmd->add_option("--duration", sim.duration_s,
                            "Simulated time (s); default: the scenario's");
   simulate_cmd->add_option("--out", sim.out_dir,
-                           "Folder for trace.csv (one row per estimator sample, units in the "
-                           "header) and metrics.json");
+                           "Folder for trace.csv (one row per estimator sample or control step, "
+                           "units in the header), metrics.json and, for a flight, "
+                           "position_error.svg and uncertainty.svg");
   simulate_cmd
-      ->add_option("--decimation", sim.decimation, "Write every n-th estimator sample to the trace")
+      ->add_option("--decimation", sim.decimation,
+                   "Write every n-th estimator sample (control step) to the trace")
       ->capture_default_str();
   simulate_cmd->add_option("--discretisation", sim.discretisation,
                            "Override: forward-euler, rk4 or semi-implicit");
   simulate_cmd->add_option("--sample-period", sim.sample_period_s,
                            "Override the estimators' sample period Ts (s)");
   simulate_cmd->add_option("--channel", sim.channel,
-                           "Override the channel whose parameters run: x, y, z, psi, theta, phi");
+                           "Override the channel whose parameters run: x, y, z, psi, theta, phi "
+                           "(double-integrator scenarios only)");
   simulate_cmd->add_flag("--json", sim.json, "Print one JSON document on stdout");
 
   DfArgs df;

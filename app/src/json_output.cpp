@@ -42,4 +42,36 @@ nlohmann::json to_json(const Metrics& m) {
   return doc;
 }
 
+nlohmann::json to_json(const FlightMetrics& m) {
+  nlohmann::json channels = nlohmann::json::object();
+  for (Channel c : kAllChannels) {
+    const auto i = static_cast<std::size_t>(c);
+    nlohmann::json ch = {
+        {"estimate_error_rms", number(m.estimate_error[i].rms())},
+        {"estimate_error_max", number(m.estimate_error[i].max_abs())},
+        {"rate_error_rms", number(m.rate_error[i].rms())},
+        {"measurement_error_rms", number(m.measurement_error[i].rms())},
+        {"uncertainty_error_rms", number(m.uncertainty_error[i].rms())},
+    };
+    if (i < m.baseline_error.size()) ch["baseline_error_rms"] = number(m.baseline_error[i].rms());
+    channels[std::string(to_string(c))] = std::move(ch);
+  }
+  return {
+      {"position_error_rms", number(m.position_error.rms())},
+      {"position_error_max", number(m.position_error.max_abs())},
+      {"uncertainty_error_rms", number(m.uncertainty_norm_error.rms())},
+      {"uncertainty_error_max", number(m.uncertainty_norm_error.max_abs())},
+      {"baseline_position_error_rms", number(m.baseline_position_error.rms())},
+      {"baseline_position_error_max", number(m.baseline_position_error.max_abs())},
+      {"gps_error_rms", number(m.gps_error.rms())},
+      {"gps_error_max", number(m.gps_error.max_abs())},
+      {"tracking_error_rms", number(m.tracking_error.rms())},
+      {"tracking_error_max", number(m.tracking_error.max_abs())},
+      {"saturated_steps", m.saturated_steps},
+      {"position_settling_time_s", optional_seconds(m.position_settling_time_s)},
+      {"samples", m.position_error.count()},
+      {"channels", std::move(channels)},
+  };
+}
+
 }  // namespace decotune::cli
