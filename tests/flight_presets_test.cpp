@@ -5,6 +5,8 @@
 
 #include <cmath>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <numbers>
 #include <random>
 #include <string>
@@ -404,6 +406,40 @@ TEST(FlightPresets, MessageFormatIsExact) {
   } catch (const PresetError& e) {
     EXPECT_STREQ(e.what(),
                  "q.yaml:5:19: sensors.gyro.rate_hz: expected a finite number > 0, got '-1'");
+  }
+}
+
+TEST(FlightPresets, MutatedFlightFilesNeverEscapeAsOtherExceptions) {
+  // Deterministic byte-level mutations of paper-uncertainty: each must parse or be refused
+  // with a PresetError; nothing else may escape.
+  std::ifstream in(kSourceDir / "presets/scenarios/paper-uncertainty.yaml", std::ios::binary);
+  const std::string original((std::istreambuf_iterator<char>(in)), {});
+  ASSERT_FALSE(original.empty());
+  std::mt19937 rng(54321);
+  const std::string alphabet = "[]{}:,-#&*!|>'\"%@` \n\t.0123456789eE+~?abc\\";
+  for (int i = 0; i < 300; ++i) {
+    std::string text = original;
+    const int edits = 1 + static_cast<int>(rng() % 4);
+    for (int k = 0; k < edits; ++k) {
+      const std::size_t at = rng() % text.size();
+      switch (rng() % 3) {
+        case 0:
+          text[at] = alphabet[rng() % alphabet.size()];
+          break;
+        case 1:
+          text.insert(at, 1, alphabet[rng() % alphabet.size()]);
+          break;
+        default:
+          text.erase(at, 1 + rng() % 8);
+          break;
+      }
+    }
+    try {
+      (void)parse_scenario(text, "mutated.yaml");
+    } catch (const PresetError&) {
+    } catch (const std::exception& e) {
+      ADD_FAILURE() << "mutation " << i << " threw " << e.what();
+    }
   }
 }
 
