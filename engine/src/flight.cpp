@@ -164,7 +164,10 @@ FlightResult simulate_flight(const QuadrotorScenario& scenario, const EstimatorS
   std::array<CorrectorState, 6> c{};
   std::array<ObserverState, 6> o{};
   std::array<double, 6> y1{}, y2{};
-  RotorForces forces{};
+  // Before the first control step the vehicle rests as on the ground, its weight carried: the
+  // accelerometer then reads gravity, not the free fall that zero forces would give.
+  const double rest = model.hover_force();
+  RotorForces forces{rest, rest, rest, rest};
   QuadrotorDelta delta_now{};
 
   auto delta_at = [&](double t) {

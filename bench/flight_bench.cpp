@@ -1,0 +1,85 @@
+// The section 6 flight end to end: 1000 s of the built-in paper-flight scenario (plant RK4 at
+// 1 kHz, GPS 5 Hz, radar 50 Hz, IMU and gyro 100 Hz, twelve estimators, the controller and the
+// Kalman baseline at 100 Hz), and the pieces of one control period, to see where the time goes.
+#include <benchmark/benchmark.h>
+
+#include <variant>
+
+#include "decotune/engine/control.hpp"
+#include "decotune/engine/flight.hpp"
+#include "decotune/presets/presets.hpp"
+
+namespace {
+
+using namespace decotune;
+
+QuadrotorScenario builtin(const char* name) {
+  return std::get<QuadrotorScenario>(presets::load_scenario(name));
+}
+
+// Arg: the discretisation (0 forward Euler, 1 RK4, 2 semi-implicit).
+void BM_PaperFlight1000s(benchmark::State& state) {
+  const QuadrotorScenario scenario = builtin("paper-flight");
+  presets::Preset preset = presets::load_preset("paper");
+  preset.estimators.discretisation = static_cast<Discretisation>(state.range(0));
+  FlightOptions options;
+  options.duration_s = 1000.0;
+  std::int64_t steps = 0;
+  for (auto _ : state) {
+    const FlightResult r = simulate_flight(scenario, preset.estimators, preset.control, options);
+    benchmark::DoNotOptimize(r.metrics.position_error.rms());
+    steps += r.control_steps;
+  }
+  state.counters["control_steps/s"] =
+      benchmark::Counter(static_cast<double>(steps), benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_PaperFlight1000s)->Arg(2)->Arg(0)->Unit(benchmark::kMillisecond);
+
+// The same flight with the paper-uncertainty Delta (six sines evaluated at every plant step).
+void BM_PaperUncertainty1000s(benchmark::State& state) {
+  const QuadrotorScenario scenario = builtin("paper-uncertainty");
+  const presets::Preset preset = presets::load_preset("paper");
+  FlightOptions options;
+  options.duration_s = 1000.0;
+  for (auto _ : state) {
+    const FlightResult r = simulate_flight(scenario, preset.estimators, preset.control, options);
+    benchmark::DoNotOptimize(r.metrics.position_error.rms());
+  }
+}
+BENCHMARK(BM_PaperUncertainty1000s)->Unit(benchmark::kMillisecond);
+
+// One plant step (RK4, four evaluations of eqs. 19-20).
+void BM_QuadrotorRk4Step(benchmark::State& state) {
+  const Quadrotor model{QuadrotorParams{}};
+  QuadrotorState s{};
+  s.z = 3.0;
+  const double f = model.hover_force();
+  const RotorForces forces{f, f * 1.001, f, f * 0.999};
+  for (auto _ : state) {
+    model.step(s, forces, {}, 1e-3);
+    benchmark::DoNotOptimize(s);
+  }
+}
+BENCHMARK(BM_QuadrotorRk4Step);
+
+// One control step: laws (27) and (29), the set-points with their model-based derivatives, and
+// the mixer.
+void BM_FlightControllerStep(benchmark::State& state) {
+  const FlightController controller(QuadrotorParams{}, ControlGains{});
+  const TakeoffCircleTrajectory trajectory;
+  const DesiredState d = trajectory.at(30.0);
+  const std::array<ChannelFeedback, 6> fb{{{d.x + 0.01, d.vx, 0.1},
+                                           {d.y, d.vy - 0.01, -0.1},
+                                           {d.z, d.vz, 0.05},
+                                           {0.0, 0.0, 0.0},
+                                           {0.01, 0.001, 0.0},
+                                           {-0.02, 0.0, 0.0}}};
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(controller.step(fb, d));
+  }
+}
+BENCHMARK(BM_FlightControllerStep);
+
+}  // namespace
+
+BENCHMARK_MAIN();
