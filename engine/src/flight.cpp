@@ -262,7 +262,6 @@ FlightResult simulate_flight(const QuadrotorScenario& scenario, const EstimatorS
     const DesiredState desired = trajectory.at(t);
     const FlightController::Output command = controller.step(feedback, desired);
     forces = command.forces;
-    if (command.saturated) ++m.saturated_steps;
 
     // The known inputs h of eq. (14): what the commanded (clamped) forces give at the estimated
     // attitude, per unit of mass or inertia.
@@ -292,6 +291,7 @@ FlightResult simulate_flight(const QuadrotorScenario& scenario, const EstimatorS
         m.measurement_error[i].add(y1[i] - truth[i]);
         m.uncertainty_error[i].add(delta_hat[i] - delta_true[i]);
       }
+      if (command.saturated) ++m.saturated_steps;
       m.position_error.add(e_pos);
       m.gps_error.add(std::hypot(y1[0] - truth[0], y1[1] - truth[1], y1[2] - truth[2]));
       m.tracking_error.add(std::hypot(x.x - desired.x, x.y - desired.y, x.z - desired.z));
