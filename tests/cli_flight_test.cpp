@@ -201,7 +201,8 @@ TEST(CliFlight, OutWritesTraceMetricsAndPlotsWhole) {
   ASSERT_EQ(r.code, kExitOk) << r.err;
   // Exactly these: no temporary file is left beside them.
   EXPECT_EQ(files_in(out), (std::vector<std::string>{"metrics.json", "position_error.svg",
-                                                     "trace.csv", "uncertainty.svg"}));
+                                                     "trace.csv", "uncertainty_x.svg",
+                                                     "uncertainty_y.svg", "uncertainty_z.svg"}));
   std::ifstream csv(out / "trace.csv");
   std::string header;
   std::getline(csv, header);
@@ -229,13 +230,14 @@ TEST(CliFlight, OutWritesTraceMetricsAndPlotsWhole) {
   const auto metrics = nlohmann::json::parse(std::ifstream(out / "metrics.json"));
   EXPECT_EQ(metrics["plant"], "quadrotor");
   EXPECT_TRUE(metrics["metrics"]["position_error_rms"].is_number());
-  for (const char* plot : {"position_error.svg", "uncertainty.svg"}) {
+  for (const char* plot :
+       {"position_error.svg", "uncertainty_x.svg", "uncertainty_y.svg", "uncertainty_z.svg"}) {
     const std::string svg = read_all(out / plot);
     EXPECT_EQ(svg.rfind("<", 0), 0u) << plot;
     EXPECT_TRUE(svg.ends_with("</svg>\n")) << plot;
   }
   EXPECT_NE(read_all(out / "position_error.svg").find("Kalman"), std::string::npos);
-  EXPECT_NE(read_all(out / "uncertainty.svg").find("delta_hat_z"), std::string::npos);
+  EXPECT_NE(read_all(out / "uncertainty_z.svg").find("delta_hat_z"), std::string::npos);
 }
 
 // Unstable estimators at their Ts: the flight ran, its verdict is negative (exit 1).

@@ -37,7 +37,7 @@ int run(int argc, const char* const* argv, std::ostream& out, std::ostream& err)
   simulate_cmd->add_option("--out", sim.out_dir,
                            "Folder for trace.csv (one row per estimator sample or control step, "
                            "units in the header), metrics.json and, for a flight, "
-                           "position_error.svg and uncertainty.svg");
+                           "position_error.svg and uncertainty_x.svg, _y, _z");
   simulate_cmd
       ->add_option("--decimation", sim.decimation,
                    "Write every n-th estimator sample (control step) to the trace")

@@ -247,15 +247,17 @@ struct FlightPlotData {
     return spec;
   }
 
-  [[nodiscard]] PlotSpec uncertainty_plot() const {
-    PlotSpec spec{"Uncertainty: estimate and truth", "t (s)", "force (N)", {}, false};
-    constexpr const char* kAxes[] = {"x", "y", "z"};
-    for (std::size_t i = 0; i < 3; ++i) {
-      spec.series.push_back({std::string("delta_hat_") + kAxes[i], t, delta_hat[i]});
-      spec.series.push_back({std::string("delta_") + kAxes[i] + " (true)", t, delta[i]});
-    }
+  // One axis per plot: three noisy estimates over each other are unreadable. The truth is drawn
+  // last, on top of the estimate.
+  [[nodiscard]] PlotSpec uncertainty_plot(std::size_t axis) const {
+    const std::string name = kPlotAxes[axis];
+    PlotSpec spec{"Uncertainty force along " + name + ": estimate and truth", "t (s)",
+                  "force (N)", {}, false};
+    spec.series.push_back({"delta_hat_" + name + " = m xh4", t, delta_hat[axis]});
+    spec.series.push_back({"delta_" + name + " (true)", t, delta[axis]});
     return spec;
   }
+  static constexpr const char* kPlotAxes[] = {"x", "y", "z"};
 };
 
 void print_flight(std::ostream& out, const Run& run, const QuadrotorScenario& scenario,
@@ -311,7 +313,7 @@ void print_flight(std::ostream& out, const Run& run, const QuadrotorScenario& sc
   if (folder) {
     out << "  trace: " << (folder->path() / "trace.csv").string()
         << ", plots: " << (folder->path() / "position_error.svg").string() << ", "
-        << (folder->path() / "uncertainty.svg").string() << "\n";
+        << (folder->path() / "uncertainty_{x,y,z}.svg").string() << "\n";
   }
 }
 
@@ -366,8 +368,11 @@ int simulate_quadrotor(const Run& run, const QuadrotorScenario& scenario, std::o
     // Each file is written whole or not at all; the folder is kept once all are.
     presets::write_file_atomic(folder->path() / "position_error.svg",
                                render_svg(plots.position_plot(scenario.baseline.has_value())));
-    presets::write_file_atomic(folder->path() / "uncertainty.svg",
-                               render_svg(plots.uncertainty_plot()));
+    for (std::size_t axis = 0; axis < 3; ++axis) {
+      presets::write_file_atomic(
+          folder->path() / ("uncertainty_" + std::string(FlightPlotData::kPlotAxes[axis]) + ".svg"),
+          render_svg(plots.uncertainty_plot(axis)));
+    }
     trace_file->commit();
     write_metrics(folder->path(), doc);
     folder->keep();
