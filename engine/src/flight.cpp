@@ -14,7 +14,6 @@ namespace {
 
 using detail::fail;
 using detail::positive_finite;
-using detail::text;
 
 constexpr std::size_t kAxes = 3;
 
@@ -96,18 +95,10 @@ FlightResult simulate_flight(const QuadrotorScenario& scenario, const EstimatorS
   for (const double k : {gains.kp1, gains.kp2, gains.ka1, gains.ka2}) {
     if (!std::isfinite(k)) throw std::invalid_argument("control: every gain must be finite");
   }
-  const double duration = options.duration_s.value_or(scenario.duration_s);
-  if (!positive_finite(duration)) {
-    throw std::invalid_argument("duration_s must be a finite number > 0");
-  }
-  const double events = flight_events(scenario, set.sample_period_s, duration);
-  if (!(events <= kMaxSimulationEvents)) {
-    throw std::invalid_argument(
-        "duration_s, plant_step_s, the sensor rates and sample_period_s ask for " + text(events) +
-        " plant steps and samples; at most " + text(kMaxSimulationEvents) +
-        " are simulated (shorten the run or coarsen a rate)");
-  }
-  if (options.trace_decimation < 1) throw std::invalid_argument("trace decimation must be >= 1");
+  const double duration =
+      detail::checked_duration(options.duration_s.value_or(scenario.duration_s),
+                               flight_events(scenario, set.sample_period_s, 1.0),
+                               options.trace_decimation);
 
   const QuadrotorParams& q = scenario.vehicle;
   const Quadrotor model(q);

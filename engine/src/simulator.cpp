@@ -13,7 +13,6 @@ namespace {
 
 using detail::fail;
 using detail::positive_finite;
-using detail::text;
 using detail::valid_measurement_error;
 using detail::valid_sensor;
 using detail::valid_signals;
@@ -71,18 +70,10 @@ SimulationResult simulate(const DoubleIntegratorScenario& scenario, const Estima
   if (!positive_finite(set.sample_period_s)) {
     throw std::invalid_argument("estimators: sample_period_s must be a finite number > 0");
   }
-  const double duration = options.duration_s.value_or(scenario.duration_s);
-  if (!positive_finite(duration)) {
-    throw std::invalid_argument("duration_s must be a finite number > 0");
-  }
-  const double events = simulation_events(scenario, set.sample_period_s, duration);
-  if (!(events <= kMaxSimulationEvents)) {
-    throw std::invalid_argument(
-        "duration_s, plant_step_s, the sensor rates and sample_period_s ask for " + text(events) +
-        " plant steps and samples; at most " + text(kMaxSimulationEvents) +
-        " are simulated (shorten the run or coarsen a rate)");
-  }
-  if (options.trace_decimation < 1) throw std::invalid_argument("trace decimation must be >= 1");
+  const double duration =
+      detail::checked_duration(options.duration_s.value_or(scenario.duration_s),
+                               simulation_events(scenario, set.sample_period_s, 1.0),
+                               options.trace_decimation);
 
   const ChannelEstimators& params = set[scenario.channel];
   const SignalCorrector corrector(params.corrector);

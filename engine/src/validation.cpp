@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstddef>
 #include <sstream>
+#include <stdexcept>
 
 #include "decotune/engine/simulator.hpp"
 
@@ -78,6 +79,21 @@ bool valid_signals(std::initializer_list<const SignalSpec*> signals, const std::
                          std::to_string(kMaxSignalTerms) + " are simulated");
   }
   return true;
+}
+
+double checked_duration(double duration_s, double events_per_s, int trace_decimation) {
+  if (!positive_finite(duration_s)) {
+    throw std::invalid_argument("duration_s must be a finite number > 0");
+  }
+  const double events = duration_s * events_per_s;
+  if (!(events <= kMaxSimulationEvents)) {
+    throw std::invalid_argument(
+        "duration_s, plant_step_s, the sensor rates and sample_period_s ask for " + text(events) +
+        " plant steps and samples; at most " + text(kMaxSimulationEvents) +
+        " are simulated (shorten the run or coarsen a rate)");
+  }
+  if (trace_decimation < 1) throw std::invalid_argument("trace decimation must be >= 1");
+  return duration_s;
 }
 
 }  // namespace decotune::detail

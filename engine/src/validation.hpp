@@ -30,4 +30,9 @@ bool valid_measurement_error(const MeasurementErrorSpec& e, const std::string& n
 bool valid_signals(std::initializer_list<const SignalSpec*> signals, const std::string& what,
                    std::string* why);
 
+/// The duration of a run, checked, with the work it asks for (events_per_s of it, plant steps
+/// plus samples) checked against kMaxSimulationEvents and the trace decimation against 1.
+/// Throws std::invalid_argument naming the field.
+double checked_duration(double duration_s, double events_per_s, int trace_decimation);
+
 }  // namespace decotune::detail
