@@ -283,6 +283,7 @@ FlightResult simulate_flight(const QuadrotorScenario& scenario, const EstimatorS
         m.uncertainty_error[i].add(delta_hat[i] - delta_true[i]);
       }
       if (command.saturated) ++m.saturated_steps;
+      m.torque.add(std::hypot(command.u_a.u_psi, command.u_a.u_theta, command.u_a.u_phi));
       m.position_error.add(e_pos);
       m.gps_error.add(std::hypot(y1[0] - truth[0], y1[1] - truth[1], y1[2] - truth[2]));
       m.tracking_error.add(std::hypot(x.x - desired.x, x.y - desired.y, x.z - desired.z));

@@ -123,6 +123,7 @@ struct FlightMetrics {
   ErrorStats gps_error;                ///< |y1 - p| (m)
   ErrorStats tracking_error;           ///< |p - p_d| (m)
   ErrorStats uncertainty_norm_error;   ///< |delta_hat_p - delta_p| (N)
+  ErrorStats torque;                   ///< |u_a|, the attitude law's torques (N m): control effort
   std::int64_t saturated_steps{0};     ///< of those control steps, the ones the mixer clamped
   std::optional<double> position_settling_time_s;  ///< |p_hat - p| within the band to the end
 };
