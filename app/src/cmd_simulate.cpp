@@ -20,6 +20,7 @@
 #include "decotune/presets/atomic_file.hpp"
 #include "decotune/presets/presets.hpp"
 #include "json_output.hpp"
+#include "out_folder.hpp"
 #include "svg_plot.hpp"
 
 namespace decotune::cli {
@@ -64,39 +65,6 @@ std::string format(const char* fmt, double a, double b) {
   std::snprintf(buffer, sizeof buffer, fmt, a, b);
   return buffer;
 }
-
-/// The folder --out names, created if need be. A folder this run creates is removed again if the
-/// run fails before keep() (nothing half-written is left behind).
-class OutFolder {
- public:
-  explicit OutFolder(const std::string& out_dir) : dir_(out_dir) {
-    std::error_code ec;
-    // The outermost folder this run creates, so a failure can remove all it made.
-    for (fs::path p = fs::absolute(dir_, ec); !p.empty() && !fs::exists(p, ec);
-         p = p.parent_path()) {
-      created_ = p;
-      if (p == p.parent_path()) break;
-    }
-    fs::create_directories(dir_, ec);
-    if (ec || !fs::is_directory(dir_)) {
-      throw UsageError(out_dir + ": --out: expected a folder that can be created or written" +
-                       (ec ? ": " + ec.message() : std::string()));
-    }
-  }
-  OutFolder(const OutFolder&) = delete;
-  OutFolder& operator=(const OutFolder&) = delete;
-  ~OutFolder() {
-    std::error_code ignored;
-    if (!keep_ && !created_.empty()) fs::remove_all(created_, ignored);
-  }
-  [[nodiscard]] const fs::path& path() const noexcept { return dir_; }
-  void keep() noexcept { keep_ = true; }
-
- private:
-  fs::path dir_;
-  fs::path created_;
-  bool keep_ = false;
-};
 
 /// Writes `doc` to dir/metrics.json atomically.
 void write_metrics(const fs::path& dir, const nlohmann::json& doc) {
