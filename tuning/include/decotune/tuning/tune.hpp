@@ -1,0 +1,127 @@
+#pragma once
+// A tuning run: the problem of a preset's `tuning:` section on a scenario, evaluated over
+// Monte-Carlo seeds (in parallel, bit-identical for any thread count), searched by the NLopt
+// wrapper, validated on held-out seeds. No file formats and no printing here: the app writes the
+// preset, report and header from the result.
+
+#include <atomic>
+#include <cstdint>
+#include <functional>
+#include <optional>
+#include <string>
+#include <variant>
+#include <vector>
+
+#include "decotune/engine/flight.hpp"
+#include "decotune/engine/parameters.hpp"
+#include "decotune/engine/scenario.hpp"
+#include "decotune/tuning/optimizer.hpp"
+#include "decotune/tuning/problem.hpp"
+#include "decotune/tuning/seeds.hpp"
+
+namespace decotune::tuning {
+
+/// What a tuning job runs on (the same type as presets::Scenario).
+using Scenario = std::variant<DoubleIntegratorScenario, QuadrotorScenario>;
+
+/// A parameter set as tuning sees it.
+struct Candidate {
+  EstimatorSet estimators;
+  ControlGains control;
+  friend bool operator==(const Candidate&, const Candidate&) = default;
+};
+
+/// The metrics of one run (one seed), in the units of ObjectiveWeights.
+struct RunMetrics {
+  double position_rms{0.0};
+  double position_max{0.0};
+  double velocity_rms{0.0};
+  double settling_time{0.0};
+  double uncertainty_rms{0.0};
+  double tracking_rms{0.0};    ///< flights only (0 otherwise)
+  double control_effort{0.0};  ///< flights only (0 otherwise)
+  bool diverged{false};        ///< the run diverged or gave a non-finite metric
+};
+
+/// Which metrics a (sub-)problem counts: all of them, or, in decoupled tuning, the corrector's
+/// (position, velocity, settling, chatter) or the observer's (uncertainty).
+enum class Part { kAll, kCorrector, kObserver };
+std::string_view to_string(Part p) noexcept;
+
+/// The cost and constraints of a candidate on one seed set.
+struct CostReport {
+  double cost{0.0};                 ///< aggregated over the seeds (penalised for divergence)
+  std::vector<double> seed_costs;   ///< one per seed, in seed order
+  std::vector<RunMetrics> runs;     ///< one per seed, in seed order
+  std::vector<double> constraints;  ///< g_i <= 0 is feasible, in constraint_ids() order
+};
+
+/// Evaluates candidates on a scenario. For a double-integrator scenario each seed's truth and
+/// measurements are generated once, at construction, and replayed for every evaluation (the
+/// estimators do not act on the plant, so this is exact: the metrics equal simulate()'s); a
+/// flight is simulated for every evaluation. Seeds run on `threads` threads; each seed's result
+/// lands in its own slot and the aggregation runs in seed order, so the result does not depend
+/// on the thread count. Nothing per evaluation is kept: memory does not grow with evaluations.
+class Evaluator {
+ public:
+  /// Throws std::invalid_argument for an invalid spec or scenario (the message names the field).
+  Evaluator(Scenario scenario, Candidate base, DesignTolerances tolerances, TuningSpec spec,
+            int threads);
+  ~Evaluator();
+  Evaluator(const Evaluator&) = delete;
+  Evaluator& operator=(const Evaluator&) = delete;
+
+  [[nodiscard]] CostReport evaluate(const Candidate& c, SeedRole role, Part part) const;
+  /// The ids of the constraints evaluate() returns for `part`: rule ids with their channel
+  /// ("x:corrector.hurwitz") and the user constraints ("x:min_corrector_damping").
+  [[nodiscard]] std::vector<std::string> constraint_ids(Part part) const;
+  [[nodiscard]] bool open_loop() const noexcept;
+  [[nodiscard]] const std::vector<std::uint64_t>& seeds(SeedRole role) const noexcept;
+
+ private:
+  struct Impl;
+  Impl* impl_;
+};
+
+/// One optimisation of a tuning run.
+struct SubProblemResult {
+  Part part{Part::kAll};
+  std::vector<FreeParameter> parameters;  ///< the free parameters it searched
+  Summary summary;
+};
+
+struct TuneOptions {
+  int threads{0};  ///< 0: all cores
+  /// Overrides of the spec, from the command line, when set.
+  std::optional<Algorithm> algorithm;
+  std::optional<int> max_evaluations;
+  std::optional<int> training_seeds;
+  /// After each evaluation: the sub-problem, its progress. Returning false stops the run; the
+  /// best candidate so far is still returned.
+  std::function<bool(Part, const Progress&)> progress;
+};
+
+struct TuneResult {
+  Candidate initial;
+  Candidate tuned;
+  bool decoupled{false};  ///< whether corrector and observer were tuned separately
+  std::vector<SubProblemResult> sub_problems;
+  // Costs of the whole problem (Part::kAll) before and after, on both seed sets.
+  double initial_cost{0.0};  ///< training seeds
+  double final_cost{0.0};    ///< training seeds
+  double initial_validation_cost{0.0};
+  double final_validation_cost{0.0};
+  CostReport initial_training, final_training, initial_validation, final_validation;
+  std::vector<std::string> constraint_ids;  ///< of Part::kAll
+  int evaluations{0};                       ///< over all sub-problems
+  /// The termination of the run: the last sub-problem's, or kStopped if any was stopped.
+  Termination termination{Termination::kFailure};
+  double elapsed_s{0.0};
+};
+
+/// Tunes `start` on `scenario` as `spec` says. Throws std::invalid_argument for invalid input.
+TuneResult tune(const Scenario& scenario, const Candidate& start,
+                const DesignTolerances& tolerances, const TuningSpec& spec,
+                const TuneOptions& options = {});
+
+}  // namespace decotune::tuning
