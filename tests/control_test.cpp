@@ -62,8 +62,12 @@ struct Tracking {
 };
 
 // The section 6 flight with true states fed back: plant RK4 at 1 kHz, control at 100 Hz.
-// `delta_hat_is_true`: the laws get the true uncertainty forces (a perfect observer) or zero.
-Tracking fly(const QuadrotorParams& q, bool with_uncertainty, bool delta_hat_is_true) {
+// What the laws know of the uncertainty: nothing (delta_hat = 0), its value (a perfect observer
+// whose derivatives are not used), or its value and first two derivatives.
+enum class Knows { kNothing, kValue, kValueAndDerivatives };
+
+// The section 6 flight with true states fed back: plant RK4 at 1 kHz, control at 100 Hz.
+Tracking fly(const QuadrotorParams& q, bool with_uncertainty, Knows knows = Knows::kNothing) {
   const Quadrotor model(q);
   const TakeoffCircleTrajectory trajectory;
   const FlightController fc(q, {});
@@ -93,14 +97,15 @@ Tracking fly(const QuadrotorParams& q, bool with_uncertainty, bool delta_hat_is_
       const DesiredState d = trajectory.at(t);
       // delta_p of eq. (25): Delta - k v; a perfect observer knows it and its derivatives (the
       // drag's derivative -k a is left out: k = 0.01 makes it a 1e-3 N/s correction).
-      const bool known = delta_hat_is_true;
+      const bool known = knows != Knows::kNothing;
+      const bool rates = knows == Knows::kValueAndDerivatives;
       const std::array<ChannelFeedback, 6> fb{
-          {{s.x, s.vx, known ? delta.x - q.k_x * s.vx : 0.0, known ? rate[0] : 0.0,
-            known ? accel[0] : 0.0},
-           {s.y, s.vy, known ? delta.y - q.k_y * s.vy : 0.0, known ? rate[1] : 0.0,
-            known ? accel[1] : 0.0},
-           {s.z, s.vz, known ? delta.z - q.k_z * s.vz : 0.0, known ? rate[2] : 0.0,
-            known ? accel[2] : 0.0},
+          {{s.x, s.vx, known ? delta.x - q.k_x * s.vx : 0.0, rates ? rate[0] : 0.0,
+            rates ? accel[0] : 0.0},
+           {s.y, s.vy, known ? delta.y - q.k_y * s.vy : 0.0, rates ? rate[1] : 0.0,
+            rates ? accel[1] : 0.0},
+           {s.z, s.vz, known ? delta.z - q.k_z * s.vz : 0.0, rates ? rate[2] : 0.0,
+            rates ? accel[2] : 0.0},
            {s.psi, s.psi_dot, 0.0},
            {s.theta, s.theta_dot, 0.0},
            {s.phi, s.phi_dot, 0.0}}};
@@ -119,23 +124,28 @@ Tracking fly(const QuadrotorParams& q, bool with_uncertainty, bool delta_hat_is_
 // climb, where the snap jumps); the bounds are 1e-4 and 5e-3 m. (Finite differences of the
 // set-points instead of the model-based derivatives gave 3.0e-5 m.)
 TEST(FlightController, TracksTheSection6CircleWithTrueStates) {
-  const Tracking r = fly(QuadrotorParams{}, false, false);
+  const Tracking r = fly(QuadrotorParams{}, false);
   EXPECT_LT(r.max_error_after_25s, 1e-4);
   EXPECT_LT(r.max_error, 5e-3);
 }
 
 // With the section 6 drag and Delta, the uncertainty term of the laws is what keeps the
-// tracking: fed the true delta_p and its first two derivatives the error after 25 s is
+// tracking. Fed the true delta_p and its first two derivatives, the largest error after 25 s is
 // 1.5e-3 m (measured: what is left is the third derivative of Delta, missing from the
-// feed-forward, and the hold), without them 0.53 m.
+// feed-forward, and the hold); fed delta_p alone, 0.151 m (the paper's slow attitude loop,
+// poles at -0.78 and -3.2 rad/s, hardly realises the tilt that compensates a Delta varying at
+// 1 rad/s unless its derivatives are fed forward); without delta_p, 0.53 m.
 TEST(FlightController, TheUncertaintyEstimateIsWhatRejectsDelta) {
   QuadrotorParams q;
   q.k_x = q.k_y = q.k_z = 0.01;
   q.k_psi = q.k_theta = q.k_phi = 0.012;
-  const Tracking with = fly(q, true, true);
-  const Tracking without = fly(q, true, false);
+  const Tracking with = fly(q, true, Knows::kValueAndDerivatives);
+  const Tracking value_only = fly(q, true, Knows::kValue);
+  const Tracking without = fly(q, true, Knows::kNothing);
   EXPECT_LT(with.max_error_after_25s, 5e-3);
-  EXPECT_GT(without.max_error_after_25s, 10.0 * with.max_error_after_25s);
+  EXPECT_GT(value_only.max_error_after_25s, 0.1);
+  EXPECT_LT(value_only.max_error_after_25s, 0.2);
+  EXPECT_GT(without.max_error_after_25s, 3.0 * value_only.max_error_after_25s);
 }
 
 }  // namespace
@@ -164,6 +174,10 @@ TEST(Jet2, ArithmeticAndFunctionsGiveExactDerivatives) {
   expect(hypot(3.0 * t, 4.0 * t), 5 * x, 5.0, 0.0);
   expect(hypot(t, 2.0 * t, 2.0 * t), 3 * x, 3.0, 0.0);
   expect(-t + t * 2.0 - t, 0.0, 0.0, 0.0);
+  // A zero component does not spoil the three-argument form (a level hover's u_p = (0, 0, F)):
+  // |(0.1 t, 0, 2)| at t = 0 has derivative 0 and second derivative 0.01 / 2.
+  const Jet2 zero_at_0{0.0, 0.1, 0.0};
+  expect(hypot(zero_at_0, Jet2::constant(0.0), Jet2::constant(2.0)), 2.0, 0.0, 0.005);
 }
 
 // The controller's model-based derivatives of the set-points are their time derivatives along

@@ -138,7 +138,7 @@ QuadrotorScenario every_field_flight() {
   s.position_tolerance_m = 1e-300;
   s.estimator_start = EstimatorStart::kMeasurement;
   s.vehicle.m = 1.0 / 3.0;
-  s.vehicle.g = 0.0;
+  s.vehicle.g = 1.62;  // the Moon
   s.vehicle.k = 0.0;
   s.vehicle.f_max = 7.0 / 3.0;
   s.trajectory = {.x0 = -1.5,

@@ -118,11 +118,10 @@ TEST(Flight, ScenarioChecksNameTheField) {
 }
 
 // With perfect sensors the loop flies as with the true states fed back (tests/control_test.cpp:
-// 5e-6 m) but for one thing: the corrector's xh2 lags y2 during the climb, xh1 integrates xh2,
-// and the offset that builds up is never taken back, because the corrector's pull towards the
-// GPS is vanishingly weak (docs/theory.md section 3). Measured: a constant 1.0e-2 m estimate
-// error from the climb on, and the vehicle, tracking its estimate, 1.2e-2 m off the circle;
-// bounds 2e-2 and 3e-2 m.
+// 5e-6 m) but for one thing: the radar's reading is held for its 20 ms period, so on average it
+// is half a period old, and xh1, which integrates it, lags the vehicle by v T_r / 2 = 1 cm at
+// 1 m/s (along -v; it scales with the radar period). Measured: 1.0e-2 m estimate error on the
+// circle and the vehicle, tracking its estimate, 1.2e-2 m off it; bounds 2e-2 and 3e-2 m.
 TEST(Flight, PerfectSensorsFlyTheCircleLikeTrueStates) {
   const FlightResult r =
       simulate_flight(perfect_sensors(paper_flight()), EstimatorSet{}, ControlGains{},
@@ -250,16 +249,26 @@ TEST(Flight, DeterministicForASeed) {
 }
 
 // Forward Euler at the flight rate chatters (docs/theory.md section 4), and in closed loop the
-// chatter of the six correctors reaches the rotors: the loop is lost (measured: over 10^4
-// saturated steps in 120 s and a tracking error of kilometres), where the semi-implicit
-// scheme flies the circle.
+// chatter of the six correctors reaches the rotors: the vehicle tumbles and the flight reports
+// it lost, where the semi-implicit scheme flies the circle.
 TEST(Flight, ForwardEulerAtTenMillisecondsLosesTheVehicle) {
   EstimatorSet euler;
   euler.discretisation = Discretisation::kForwardEuler;
   const FlightResult r = simulate_flight(paper_flight(), euler, ControlGains{}, for_seconds(60));
-  EXPECT_TRUE(r.status == SimulationStatus::kDiverged || r.metrics.tracking_error.rms() > 10.0)
-      << r.metrics.tracking_error.rms();
-  EXPECT_GT(r.metrics.saturated_steps, 1000);
+  EXPECT_EQ(r.status, SimulationStatus::kLost);
+  EXPECT_NE(r.message.find("tumbled"), std::string::npos) << r.message;
+  EXPECT_LT(r.end_time_s, 60.0);
+}
+
+// A vehicle that starts 1 rad off the yaw its zero-started estimate assumes is flown in the
+// wrong frame, and since the paper's corrector hardly uses the magnetometer the estimate never
+// catches up: the flight is reported lost, not completed.
+TEST(Flight, ATumbleIsReportedAsLost) {
+  QuadrotorScenario s = paper_flight();
+  s.trajectory.yaw = 1.0;
+  const FlightResult r = simulate_flight(s, EstimatorSet{}, ControlGains{}, for_seconds(60));
+  EXPECT_EQ(r.status, SimulationStatus::kLost) << r.metrics.tracking_error.rms();
+  EXPECT_EQ(to_string(r.status), "lost");
 }
 
 }  // namespace

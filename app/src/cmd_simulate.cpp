@@ -315,7 +315,7 @@ int simulate_quadrotor(const Run& run, const QuadrotorScenario& scenario, std::o
   }
 
   const FlightResult result = simulate_flight(scenario, estimators, run.preset.control, options);
-  const bool diverged = result.status == SimulationStatus::kDiverged;
+  const bool failed = result.status != SimulationStatus::kCompleted;
 
   nlohmann::json doc = {
       {"preset", run.preset.name},
@@ -325,12 +325,12 @@ int simulate_quadrotor(const Run& run, const QuadrotorScenario& scenario, std::o
       {"duration_s", run.duration_s},
       {"sample_period_s", estimators.sample_period_s},
       {"discretisation", to_string(estimators.discretisation)},
-      {"status", diverged ? "diverged" : "completed"},
+      {"status", to_string(result.status)},
       {"end_time_s", result.end_time_s},
       {"control_steps", result.control_steps},
       {"metrics", to_json(result.metrics)},
   };
-  if (diverged) doc["message"] = result.message;
+  if (failed) doc["message"] = result.message;
 
   if (folder) {
     // Each file is written whole or not at all; the folder is kept once all are.
@@ -351,7 +351,7 @@ int simulate_quadrotor(const Run& run, const QuadrotorScenario& scenario, std::o
   } else {
     print_flight(out, run, scenario, result, folder);
   }
-  if (diverged) {
+  if (failed) {
     err << "decotune: flight " << result.message << '\n';
     return kExitNegative;
   }

@@ -16,6 +16,7 @@ using detail::fail;
 using detail::positive_finite;
 
 constexpr std::size_t kAxes = 3;
+constexpr double kTumbled = 0.5 * 3.14159265358979323846;  // rad
 
 // The channel-indexed views of a state: position-like, rate-like.
 std::array<double, 6> positions(const QuadrotorState& s) {
@@ -26,20 +27,13 @@ std::array<double, 6> rates(const QuadrotorState& s) {
 }
 
 // Roll and pitch as an accelerometer reads them: from the specific force f = R^T (c a + g e_3)
-// in the body frame, with R = Rz(psi) Ry(theta) Rx(phi) (the rotation of eq. (20), whose third
-// column is the thrust direction). A level reading at rest, f = g R^T e_3 = g (-s_theta,
-// c_theta s_phi, c_theta c_phi), gives back theta and phi exactly.
+// in the body frame. A level reading at rest, f = g R^T e_3 = g (-s_theta, c_theta s_phi,
+// c_theta c_phi), gives back theta and phi exactly.
 std::array<double, 2> accelerometer_tilt(const QuadrotorState& s, double ax, double ay, double az,
                                          double coupling, double g) {
-  const double vx = coupling * ax, vy = coupling * ay, vz = coupling * az + g;
-  const double c_psi = std::cos(s.psi), s_psi = std::sin(s.psi);
-  const double c_theta = std::cos(s.theta), s_theta = std::sin(s.theta);
-  const double c_phi = std::cos(s.phi), s_phi = std::sin(s.phi);
-  // Rz^T, then Ry^T, then Rx^T.
-  const double wx = c_psi * vx + s_psi * vy, wy = -s_psi * vx + c_psi * vy, wz = vz;
-  const double ux = c_theta * wx - s_theta * wz, uz = s_theta * wx + c_theta * wz;
-  const double fx = ux, fy = c_phi * wy + s_phi * uz, fz = -s_phi * wy + c_phi * uz;
-  return {std::atan2(-fx, std::hypot(fy, fz)), std::atan2(fy, fz)};
+  const auto f =
+      detail::to_body({coupling * ax, coupling * ay, coupling * az + g}, s.psi, s.theta, s.phi);
+  return {std::atan2(-f[0], std::hypot(f[1], f[2])), std::atan2(f[1], f[2])};
 }
 
 }  // namespace
@@ -61,7 +55,7 @@ bool is_valid(const QuadrotorScenario& s, std::string* why) {
   const FlightSensors& n = s.sensors;
   if (!detail::valid_signals({&s.delta[0], &s.delta[1], &s.delta[2], &s.delta[3], &s.delta[4],
                               &s.delta[5]},
-                             "the six delta signals", why)) {
+                             "delta (the six signals together)", why)) {
     return false;
   }
   if (!detail::valid_sensor(n.gps, "sensors.gps", why) ||
@@ -93,7 +87,7 @@ FlightResult simulate_flight(const QuadrotorScenario& scenario, const EstimatorS
     throw std::invalid_argument("estimators: sample_period_s must be a finite number > 0");
   }
   for (const double k : {gains.kp1, gains.kp2, gains.ka1, gains.ka2}) {
-    if (!std::isfinite(k)) throw std::invalid_argument("control: every gain must be finite");
+    if (!std::isfinite(k)) throw std::invalid_argument("control: kp1, kp2, ka1 and ka2 must be finite numbers");
   }
   const double duration =
       detail::checked_duration(options.duration_s.value_or(scenario.duration_s),
@@ -193,6 +187,19 @@ FlightResult simulate_flight(const QuadrotorScenario& scenario, const EstimatorS
         model.step(x, forces, delta_at(t0 + 0.5 * hs), hs);
       }
       t = t_next;
+      // Past a right angle of roll or pitch the rotors push the vehicle down: it has tumbled and
+      // no later figure means anything.
+      if (!(std::fabs(x.theta) < kTumbled && std::fabs(x.phi) < kTumbled)) {
+        std::ostringstream msg;
+        msg.precision(6);
+        msg << "lost at t = " << t << " s: the vehicle tumbled (theta = " << x.theta
+            << " rad, phi = " << x.phi << " rad)";
+        result.status = SimulationStatus::kLost;
+        result.message = msg.str();
+        result.end_time_s = t;
+        result.control_steps = k;
+        return result;
+      }
     }
 
     if (t_gps <= t + tol) {
@@ -256,21 +263,12 @@ FlightResult simulate_flight(const QuadrotorScenario& scenario, const EstimatorS
 
     // The known inputs h of eq. (14): what the commanded (clamped) forces give at the estimated
     // attitude, per unit of mass or inertia.
-    const double thrust = forces.f1 + forces.f2 + forces.f3 + forces.f4;
-    const auto u_p = detail::thrust_vector(thrust, c[3].x1, c[4].x1, c[5].x1);
-    const AttitudeControl u_a = model.attitude_control(forces);
-    const std::array<double, 6> h{u_p[0] / q.m,         u_p[1] / q.m,
-                                  u_p[2] / q.m - q.g,   u_a.u_psi / q.j_psi,
-                                  u_a.u_theta / q.j_theta, u_a.u_phi / q.j_phi};
+    const std::array<double, 6> h = model.known_acceleration(forces, c[3].x1, c[4].x1, c[5].x1);
 
     // The true delta of eq. (19) at t: Delta minus the drag, in force (N) and torque (N m).
     delta_now = delta_at(t);
-    const std::array<double, 6> delta_true{delta_now.x - q.k_x * x.vx,
-                                           delta_now.y - q.k_y * x.vy,
-                                           delta_now.z - q.k_z * x.vz,
-                                           delta_now.psi - q.k_psi * x.psi_dot,
-                                           delta_now.theta - q.l * q.k_theta * x.theta_dot,
-                                           delta_now.phi - q.l * q.k_phi * x.phi_dot};
+    const QuadrotorDelta u = model.uncertainty(x, delta_now);
+    const std::array<double, 6> delta_true{u.x, u.y, u.z, u.psi, u.theta, u.phi};
     const auto truth = positions(x), truth_rate = rates(x);
     const double e_pos =
         std::hypot(c[0].x1 - truth[0], c[1].x1 - truth[1], c[2].x1 - truth[2]);

@@ -43,4 +43,17 @@ Setpoint<T> setpoint(const T& ux, const T& uy, const T& uz, const T& psi) {
   return {thrust, atan2(along, uz), atan2(across, hypot(along, uz))};
 }
 
+/// R^T v: an inertial vector in the body frame, R = Rz(psi) Ry(theta) Rx(phi) being the rotation
+/// whose third column is thrust_vector's direction.
+inline std::array<double, 3> to_body(const std::array<double, 3>& v, double psi, double theta,
+                                     double phi) {
+  const double c_psi = std::cos(psi), s_psi = std::sin(psi);
+  const double c_theta = std::cos(theta), s_theta = std::sin(theta);
+  const double c_phi = std::cos(phi), s_phi = std::sin(phi);
+  // Rz^T, then Ry^T, then Rx^T.
+  const double wx = c_psi * v[0] + s_psi * v[1], wy = -s_psi * v[0] + c_psi * v[1], wz = v[2];
+  const double ux = c_theta * wx - s_theta * wz, uz = s_theta * wx + c_theta * wz;
+  return {ux, c_phi * wy + s_phi * uz, -s_phi * wy + c_phi * uz};
+}
+
 }  // namespace decotune::detail

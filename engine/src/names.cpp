@@ -6,6 +6,7 @@
 #include "decotune/engine/parameters.hpp"
 #include "decotune/engine/scenario.hpp"
 #include "decotune/engine/signals.hpp"
+#include "decotune/engine/simulator.hpp"
 
 namespace decotune {
 namespace {
@@ -81,6 +82,18 @@ std::optional<EK> parse_error_kind(std::string_view n) noexcept { return value_o
 std::string_view to_string(EstimatorStart s) noexcept { return name_of(kStartNames, s); }
 std::optional<EstimatorStart> parse_estimator_start(std::string_view n) noexcept {
   return value_of(kStartNames, n);
+}
+
+std::string_view to_string(SimulationStatus s) noexcept {
+  switch (s) {
+    case SimulationStatus::kCompleted:
+      return "completed";
+    case SimulationStatus::kDiverged:
+      return "diverged";
+    case SimulationStatus::kLost:
+      return "lost";
+  }
+  return "?";
 }
 
 }  // namespace decotune

@@ -25,13 +25,13 @@ bool QuadrotorParams::is_valid(std::string* why) const {
     if (!std::isfinite(value)) return fail(why, std::string(name) + " must be a finite number");
   }
   const std::pair<const char*, double> positive[] = {
-      {"m", m},         {"l", l}, {"j_psi", j_psi}, {"j_theta", j_theta},
-      {"j_phi", j_phi}, {"b", b}, {"f_max", f_max}};
+      {"m", m},         {"g", g},         {"l", l}, {"j_psi", j_psi},
+      {"j_theta", j_theta}, {"j_phi", j_phi}, {"b", b}, {"f_max", f_max}};
   for (const auto& [name, value] : positive) {
     if (!(value > 0.0)) return fail(why, std::string(name) + " must be > 0");
   }
   const std::pair<const char*, double> non_negative[] = {
-      {"g", g},     {"k", k},         {"k_x", k_x},         {"k_y", k_y},
+      {"k", k},         {"k_x", k_x},         {"k_y", k_y},
       {"k_z", k_z}, {"k_psi", k_psi}, {"k_theta", k_theta}, {"k_phi", k_phi}};
   for (const auto& [name, value] : non_negative) {
     if (value < 0.0) return fail(why, std::string(name) + " must be >= 0");
@@ -87,24 +87,52 @@ Quadrotor::Inputs Quadrotor::inputs(const RotorForces& forces) const noexcept {
   return {f.f1 + f.f2 + f.f3 + f.f4, attitude_control(f)};
 }
 
+QuadrotorDelta Quadrotor::uncertainty(const QuadrotorState& s,
+                                      const QuadrotorDelta& delta) const noexcept {
+  const QuadrotorParams& p = params_;
+  return {delta.x - p.k_x * s.vx,
+          delta.y - p.k_y * s.vy,
+          delta.z - p.k_z * s.vz,
+          delta.psi - p.k_psi * s.psi_dot,
+          delta.theta - p.l * p.k_theta * s.theta_dot,
+          delta.phi - p.l * p.k_phi * s.phi_dot};
+}
+
+std::array<double, 6> Quadrotor::known(const Inputs& in, double psi, double theta,
+                                       double phi) const noexcept {
+  const QuadrotorParams& p = params_;
+  const PositionControl u_p = position_control(in.thrust, psi, theta, phi);
+  return {u_p.ux / p.m,
+          u_p.uy / p.m,
+          u_p.uz / p.m - p.g,
+          in.torques.u_psi / p.j_psi,
+          in.torques.u_theta / p.j_theta,
+          in.torques.u_phi / p.j_phi};
+}
+
+std::array<double, 6> Quadrotor::known_acceleration(const RotorForces& forces, double psi,
+                                                    double theta, double phi) const noexcept {
+  return known(inputs(forces), psi, theta, phi);
+}
+
 QuadrotorState Quadrotor::rates(const QuadrotorState& s, const Inputs& in,
                                 const QuadrotorDelta& delta) const noexcept {
   const QuadrotorParams& p = params_;
-  const PositionControl u_p = position_control(in.thrust, s.psi, s.theta, s.phi);
+  const std::array<double, 6> h = known(in, s.psi, s.theta, s.phi);
+  const QuadrotorDelta u = uncertainty(s, delta);
   QuadrotorState d;
   d.x = s.vx;
   d.y = s.vy;
   d.z = s.vz;
-  d.vx = u_p.ux / p.m + (-p.k_x * s.vx + delta.x) / p.m;
-  d.vy = u_p.uy / p.m + (-p.k_y * s.vy + delta.y) / p.m;
-  d.vz = u_p.uz / p.m - p.g + (-p.k_z * s.vz + delta.z) / p.m;
+  d.vx = h[0] + u.x / p.m;
+  d.vy = h[1] + u.y / p.m;
+  d.vz = h[2] + u.z / p.m;
   d.psi = s.psi_dot;
   d.theta = s.theta_dot;
   d.phi = s.phi_dot;
-  d.psi_dot = in.torques.u_psi / p.j_psi + (-p.k_psi * s.psi_dot + delta.psi) / p.j_psi;
-  d.theta_dot =
-      in.torques.u_theta / p.j_theta + (-p.l * p.k_theta * s.theta_dot + delta.theta) / p.j_theta;
-  d.phi_dot = in.torques.u_phi / p.j_phi + (-p.l * p.k_phi * s.phi_dot + delta.phi) / p.j_phi;
+  d.psi_dot = h[3] + u.psi / p.j_psi;
+  d.theta_dot = h[4] + u.theta / p.j_theta;
+  d.phi_dot = h[5] + u.phi / p.j_phi;
   return d;
 }
 

@@ -35,8 +35,9 @@
 
 namespace decotune {
 
-/// The sensors of eq. (21) and section 6. Each spec applies to every axis it covers, with an
-/// independent draw per axis (its own stream).
+/// The sensors of eq. (21) and section 6. Each spec applies to every axis it covers: noise and
+/// large errors are drawn independently per axis (each its own stream), while each unit (GPS,
+/// radar, IMU, gyro) is one device whose axes drop out together.
 struct FlightSensors {
   /// GPS position (m), y1 of x, y, z: rate, noise, bias; one receiver, so an outage (dropout)
   /// takes all three axes at once and the last valid reading is held.

@@ -58,15 +58,17 @@ inline Jet2 cos(const Jet2& a) noexcept {
   const double s = std::sin(a.v), c = std::cos(a.v);
   return {c, -s * a.d1, -s * a.d2 - c * a.d1 * a.d1};
 }
-/// sqrt(a^2 + b^2) (the value by std::hypot, so it neither overflows nor underflows).
-inline Jet2 hypot(const Jet2& a, const Jet2& b) noexcept {
-  const double r = std::hypot(a.v, b.v);
-  // r r' = a a' + b b';  r'^2 + r r'' = a'^2 + a a'' + b'^2 + b b''.
-  const double r1 = (a.v * a.d1 + b.v * b.d1) / r;
-  return {r, r1, (a.d1 * a.d1 + a.v * a.d2 + b.d1 * b.d1 + b.v * b.d2 - r1 * r1) / r};
-}
+/// sqrt(a^2 + b^2 + ...), from r r' = sum a a' and r'^2 + r r'' = sum (a'^2 + a a''); the value by
+/// std::hypot, so it neither overflows nor underflows. At r = 0, where |.| is not
+/// differentiable, the derivatives are NaN.
 inline Jet2 hypot(const Jet2& a, const Jet2& b, const Jet2& c) noexcept {
-  return hypot(hypot(a, b), c);
+  const double r = std::hypot(a.v, b.v, c.v);
+  const double r1 = (a.v * a.d1 + b.v * b.d1 + c.v * c.d1) / r;
+  const double sum = a.d1 * a.d1 + a.v * a.d2 + b.d1 * b.d1 + b.v * b.d2 + c.d1 * c.d1 + c.v * c.d2;
+  return {r, r1, (sum - r1 * r1) / r};
+}
+inline Jet2 hypot(const Jet2& a, const Jet2& b) noexcept {
+  return hypot(a, b, Jet2::constant(0.0));
 }
 /// The angle of (x, y): theta' = n/q with n = x y' - y x', q = x^2 + y^2, so
 /// theta'' = (n' q - n q')/q^2 with n' = x y'' - y x'' and q' = 2 (x x' + y y').

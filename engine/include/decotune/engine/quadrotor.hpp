@@ -11,6 +11,7 @@
 // A Quadrotor is an immutable description built from its parameters; the flight state lives apart
 // in a QuadrotorState, so one model can run in many threads.
 
+#include <array>
 #include <string>
 
 namespace decotune {
@@ -41,8 +42,9 @@ struct QuadrotorParams {
   double k_theta{0.0};  ///< pitch drag (N s/rad: eq. (19) multiplies it by l), sigma_5
   double k_phi{0.0};    ///< roll drag (N s/rad: eq. (19) multiplies it by l), sigma_6
 
-  /// Whether the model can be simulated with these values: every value finite; m, l, the three
-  /// inertias, b and f_max > 0; g, k and the six drag coefficients >= 0. Whether f_max can hold
+  /// Whether the model can be simulated with these values: every value finite; m, g, l, the
+  /// three inertias, b and f_max > 0; k and the six drag coefficients >= 0 (g > 0: a multirotor
+  /// in zero gravity has no hover to regulate about, and its set-points are not defined at rest). Whether f_max can hold
   /// the vehicle up (4 f_max > m g) is the user's design question, not checked here.
   /// On failure writes the reason (naming the field) to *why when why != nullptr.
   [[nodiscard]] bool is_valid(std::string* why = nullptr) const;
@@ -181,6 +183,19 @@ class Quadrotor {
   /// the unique solution of the 4x4 system; then each is clamped to [0, f_max].
   [[nodiscard]] MixerResult mix(double thrust, const AttitudeControl& u_a) const noexcept;
 
+  /// delta_p and delta_a of eqs. (19) and (25), the uncertainty forces and torques: Delta minus
+  /// the drag, (Delta_x - k_x x', Delta_y - k_y y', Delta_z - k_z z' (N), Delta_psi - k_psi psi',
+  /// Delta_theta - l k_theta theta', Delta_phi - l k_phi phi' (N m)); sigma_i is this over m or J.
+  [[nodiscard]] QuadrotorDelta uncertainty(const QuadrotorState& s,
+                                           const QuadrotorDelta& delta) const noexcept;
+
+  /// The known part h of each channel's acceleration in eq. (19), order x, y, z, psi, theta, phi:
+  /// u_x/m, u_y/m, u_z/m - g (m/s^2) and u_psi/J_psi, u_theta/J_theta, u_phi/J_phi (rad/s^2), for
+  /// the rotor forces (clamped here) at the attitude (psi, theta, phi). With the true attitude it
+  /// is the plant's; with an estimated one it is what a flight computer knows.
+  [[nodiscard]] std::array<double, 6> known_acceleration(const RotorForces& forces, double psi,
+                                                         double theta, double phi) const noexcept;
+
   /// The right-hand side of eqs. (19)-(20) at state s, rotor forces `forces` (clamped here) and
   /// uncertainties `delta`. The result's fields are the time derivatives of the fields of s
   /// (x' = vx, ..., vx' = x'', ..., psi_dot' = psi'', ...).
@@ -199,6 +214,8 @@ class Quadrotor {
     AttitudeControl torques;
   };
   [[nodiscard]] Inputs inputs(const RotorForces& forces) const noexcept;
+  [[nodiscard]] std::array<double, 6> known(const Inputs& in, double psi, double theta,
+                                            double phi) const noexcept;
   [[nodiscard]] QuadrotorState rates(const QuadrotorState& s, const Inputs& in,
                                      const QuadrotorDelta& delta) const noexcept;
 

@@ -9,6 +9,7 @@
 #include <functional>
 #include <optional>
 #include <string>
+#include <string_view>
 
 #include "decotune/engine/metrics.hpp"
 #include "decotune/engine/scenario.hpp"
@@ -41,7 +42,10 @@ struct SimulationOptions {
 enum class SimulationStatus {
   kCompleted,
   kDiverged,  ///< a state became non-finite or exceeded 1e12; `message` says when and where
+  kLost,      ///< a flight's vehicle tumbled (|roll| or |pitch| past pi/2); `message` says when
 };
+/// "completed", "diverged", "lost".
+std::string_view to_string(SimulationStatus s) noexcept;
 
 struct SimulationResult {
   SimulationStatus status{SimulationStatus::kCompleted};
