@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <functional>
 #include <optional>
+#include <span>
 #include <string>
 #include <variant>
 #include <vector>
@@ -56,12 +57,47 @@ struct CostReport {
   std::vector<double> constraints;  ///< g_i <= 0 is feasible, in constraint_ids() order
 };
 
+/// The aggregated cost of per-seed costs (in seed order): kMean their mean; kWorst the largest;
+/// kMeanPlusKStd mean + k * sqrt(sum (c - mean)^2 / n) (population standard deviation); kCvar
+/// the mean of the ceil(cvar_alpha n) largest (alpha n rounded to 1e-9 first, so that 0.3 of 10
+/// runs is 3 runs; at least one). NaN when there are no costs.
+double aggregate(std::span<const double> costs, const Objective& objective);
+
 /// Evaluates candidates on a scenario. For a double-integrator scenario each seed's truth and
 /// measurements are generated once, at construction, and replayed for every evaluation (the
 /// estimators do not act on the plant, so this is exact: the metrics equal simulate()'s); a
 /// flight is simulated for every evaluation. Seeds run on `threads` threads; each seed's result
 /// lands in its own slot and the aggregation runs in seed order, so the result does not depend
 /// on the thread count. Nothing per evaluation is kept: memory does not grow with evaluations.
+///
+/// Open loop: the runs are recorded at the sample period of `base`, so a candidate must have
+/// that sample_period_s (evaluate() throws std::invalid_argument otherwise); the candidate's
+/// discretisation is used. Neither is a tunable Quantity. Part::kCorrector steps and scores the
+/// corrector only, Part::kObserver the observer only (the decoupling: the cost of one part does
+/// not depend on the other's parameters, exactly). Free parameters must be of the scenario's
+/// channel (or tied), and control gains are refused (std::invalid_argument naming
+/// parameters[i]). Flights: every evaluation flies the closed loop, which couples everything, so
+/// only Part::kAll applies (evaluate() throws for the others).
+///
+/// Per run: cost = sum of weight * metric over the part's metrics (kCorrector: position_rms,
+/// position_max, velocity_rms, settling_time, chatter; kObserver: uncertainty_rms; kAll: all of
+/// them and tracking_rms, control_effort); an unsettled run's settling time is its duration. A
+/// run that diverged or gave a non-finite cost costs 1e6 and is marked diverged. The chatter
+/// metric is the `simulated` band of analysis::corrector_chatter at the candidate's Ts and
+/// discretisation (the figure the corrector.chatter rule holds to chatter_max), of the
+/// scenario's channel (a flight: the largest over the six), computed once per evaluation.
+///
+/// Constraints: analysis::check_channel's rules on every channel whose corrector (observer) a
+/// free parameter touches, the corrector.* (observer.*) ones; a tied parameter touches the
+/// scenario's channel in open loop and all six in a flight. Errors always, warnings unless
+/// constraints.warnings is false, minus the rules whose id (or "channel:id") starts with an
+/// `ignore` entry; then the user's constraints (quasi-linear damping and natural frequency at
+/// the tolerances' design amplitudes, the chatter band). g is the scaled margin of problem.hpp;
+/// a rule check_channel leaves undefined at the candidate (a filtering rule with a zero gain)
+/// or a non-finite margin counts 1e6 (violated). A rule with a strict relation (">") is met at
+/// g = 0 only in the limit. Open loop uses analysis::rule_context(scenario); a flight, its
+/// sensors (L_d the GPS or IMU error bound, noise and rates of GPS and radar for x, y, z, of IMU
+/// and gyro for the angles) with L_p = 0 (no a priori bound of x2'' in closed loop).
 class Evaluator {
  public:
   /// Throws std::invalid_argument for an invalid spec or scenario (the message names the field).
@@ -120,6 +156,15 @@ struct TuneResult {
 };
 
 /// Tunes `start` on `scenario` as `spec` says. Throws std::invalid_argument for invalid input.
+///
+/// Open loop with spec.decoupled: two searches, the corrector's parameters on Part::kCorrector
+/// and the observer's on Part::kObserver (a sub-problem without free parameters or whose
+/// metrics all have zero weight is skipped; if both are, std::invalid_argument); otherwise one
+/// on Part::kAll. Variables are log(value) for log-scale parameters, the value otherwise; the
+/// search starts at the start's values clamped into the bounds (that clamped set is
+/// TuneResult::initial). max_evaluations and max_time_s apply to each sub-problem. A progress
+/// callback returning false ends the current search and skips the rest. The tuned set is the
+/// start with each search's best point applied; before and after are compared on Part::kAll.
 TuneResult tune(const Scenario& scenario, const Candidate& start,
                 const DesignTolerances& tolerances, const TuningSpec& spec,
                 const TuneOptions& options = {});
