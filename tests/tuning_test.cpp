@@ -1,0 +1,656 @@
+// The tuning problem and its evaluation: spec validation, get/set, the open-loop replay against
+// simulate() (bit for bit), the decoupling of corrector and observer, the aggregations, the
+// thread-count invariance, the constraints, and tune() itself on short runs of gps-large-error
+// and paper-flight.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <string>
+#include <variant>
+#include <vector>
+
+#include "decotune/analysis/discrete.hpp"
+#include "decotune/analysis/quasi_linear.hpp"
+#include "decotune/analysis/rules.hpp"
+#include "decotune/engine/flight.hpp"
+#include "decotune/engine/simulator.hpp"
+#include "decotune/presets/presets.hpp"
+#include "decotune/tuning/problem.hpp"
+#include "decotune/tuning/tune.hpp"
+
+namespace decotune::tuning {
+namespace {
+
+// gps-large-error shortened to 20 s (metrics over 10-20 s).
+DoubleIntegratorScenario short_gps(double duration_s = 20.0) {
+  auto s = std::get<DoubleIntegratorScenario>(presets::load_scenario("gps-large-error"));
+  s.duration_s = duration_s;
+  return s;
+}
+
+Candidate paper() {
+  const presets::Preset p = presets::load_preset("paper");
+  return {p.estimators, p.control};
+}
+
+// A set unlike the paper's in every estimator parameter, so a replay that ignored one of them
+// would show.
+Candidate non_default(Discretisation d = Discretisation::kSemiImplicit) {
+  Candidate c = paper();
+  for (Channel ch : kAllChannels) {
+    c.estimators[ch].corrector = {0.5, 20.0, 0.2, 0.8};
+    c.estimators[ch].observer = {10.0, 8.0, 0.5, 0.9};
+  }
+  c.estimators.discretisation = d;
+  return c;
+}
+
+TuningSpec small_spec(int training = 2, int validation = 1) {
+  TuningSpec spec;
+  spec.training_seeds = training;
+  spec.validation_seeds = validation;
+  return spec;
+}
+
+std::string why_invalid(const TuningSpec& spec) {
+  std::string why;
+  EXPECT_FALSE(spec.is_valid(&why));
+  return why;
+}
+
+// ---------------------------------------------------------------------------------------------
+// The problem
+
+TEST(TuningProblem, NamesRoundTrip) {
+  for (int i = 0; i <= static_cast<int>(Quantity::kKa2); ++i) {
+    const auto q = static_cast<Quantity>(i);
+    EXPECT_EQ(parse_quantity(to_string(q)), q) << to_string(q);
+    EXPECT_EQ(int(is_corrector(q)) + int(is_observer(q)) + int(is_control(q)), 1);
+  }
+  EXPECT_EQ(to_string(Quantity::kEpsO), "eps_o");
+  EXPECT_EQ(parse_quantity("kp2"), Quantity::kKp2);
+  EXPECT_FALSE(parse_quantity("K1"));
+  for (auto a :
+       {Aggregation::kMean, Aggregation::kWorst, Aggregation::kMeanPlusKStd, Aggregation::kCvar}) {
+    EXPECT_EQ(parse_aggregation(to_string(a)), a);
+  }
+  EXPECT_EQ(to_string(Aggregation::kMeanPlusKStd), "mean-plus-k-std");
+  EXPECT_FALSE(parse_aggregation("median"));
+  EXPECT_TRUE(is_corrector(Quantity::kEpsC));
+  EXPECT_TRUE(is_observer(Quantity::kAlphaO));
+  EXPECT_TRUE(is_control(Quantity::kKa1));
+  EXPECT_EQ(to_string(Part::kObserver), "observer");
+}
+
+TEST(TuningProblem, DefaultParametersAreTiedWithTheDocumentedBounds) {
+  const auto p = default_parameters();
+  ASSERT_EQ(p.size(), 8u);
+  for (const FreeParameter& f : p) {
+    EXPECT_FALSE(f.channel) << to_string(f.quantity);
+    const std::string_view q = to_string(f.quantity);
+    if (q[0] == 'k') {
+      EXPECT_TRUE(f.log_scale);
+      EXPECT_EQ(f.lower, 1e-2);
+      EXPECT_EQ(f.upper, 1e3);
+    } else if (q.starts_with("alpha")) {
+      EXPECT_FALSE(f.log_scale);
+      EXPECT_EQ(f.lower, 0.05);
+      EXPECT_EQ(f.upper, 0.95);
+    } else {
+      EXPECT_FALSE(f.log_scale);
+      EXPECT_EQ(f.lower, 0.05);
+      EXPECT_EQ(f.upper, 0.99);
+    }
+  }
+  EXPECT_TRUE(TuningSpec{}.is_valid());
+}
+
+TEST(TuningProblem, SpecValidationNamesTheField) {
+  TuningSpec s;
+  s.parameters[2].upper = s.parameters[2].lower;
+  EXPECT_EQ(why_invalid(s), "parameters[2].upper must be > lower");
+
+  s = {};
+  s.parameters[0].lower = 0.0;  // k1, log scale
+  EXPECT_EQ(why_invalid(s), "parameters[0].lower must be > 0 on a log scale");
+
+  s = {};
+  s.parameters[4].upper = 1.5;  // alpha_c
+  EXPECT_EQ(why_invalid(s), "parameters[4].upper must be <= 1 (alpha_c)");
+
+  s = {};
+  s.parameters[6].lower = 0.0;  // eps_c, linear
+  EXPECT_EQ(why_invalid(s), "parameters[6].lower must be > 0 (eps_c)");
+
+  s = {};
+  s.parameters[1].upper = std::nan("");
+  EXPECT_EQ(why_invalid(s), "parameters[1].upper must be a finite number");
+
+  s = {};
+  s.parameters.push_back({Quantity::kK2, Channel::kY, 1.0, 2.0, false});  // k2 is tied already
+  EXPECT_NE(why_invalid(s).find("parameters[8] sets k2 on channel y, which parameters[1]"),
+            std::string::npos);
+
+  s = {};
+  s.parameters = {{Quantity::kKp1, std::nullopt, 1.0, 3.0, false},
+                  {Quantity::kKp1, Channel::kZ, 1.0, 3.0, false}};
+  EXPECT_NE(why_invalid(s).find("parameters[1] sets kp1"), std::string::npos);
+
+  s = {};
+  s.parameters.clear();
+  EXPECT_NE(why_invalid(s).find("parameters"), std::string::npos);
+
+  s = {};
+  s.objective.cvar_alpha = 0.0;
+  EXPECT_EQ(why_invalid(s), "objective.cvar_alpha must lie in (0, 1]");
+  s.objective.cvar_alpha = 1.0;
+  EXPECT_TRUE(s.is_valid());
+
+  s = {};
+  s.objective.k = -1.0;
+  EXPECT_EQ(why_invalid(s), "objective.k must be a finite number >= 0");
+
+  s = {};
+  s.objective.weights.velocity_rms = -0.5;
+  EXPECT_EQ(why_invalid(s), "objective.weights.velocity_rms must be a finite number >= 0");
+
+  s = {};
+  s.objective.weights = {0, 0, 0, 0, 0, 0, 0, 0};
+  EXPECT_NE(why_invalid(s).find("objective.weights"), std::string::npos);
+
+  s = {};
+  s.training_seeds = 0;
+  EXPECT_EQ(why_invalid(s), "training_seeds must be >= 1");
+  s = {};
+  s.validation_seeds = -1;
+  EXPECT_EQ(why_invalid(s), "validation_seeds must be >= 0");
+  s = {};
+  s.max_evaluations = 0;
+  EXPECT_EQ(why_invalid(s), "max_evaluations must be >= 1");
+  s = {};
+  s.starts = 0;
+  EXPECT_EQ(why_invalid(s), "starts must be >= 1");
+  s = {};
+  s.xtol_rel = -1.0;
+  EXPECT_EQ(why_invalid(s), "xtol_rel must be a finite number >= 0");
+  s = {};
+  s.local_algorithm = Algorithm::kDirectL;
+  EXPECT_NE(why_invalid(s).find("local_algorithm"), std::string::npos);
+  s = {};
+  s.constraints.max_chatter = -1.0;
+  EXPECT_EQ(why_invalid(s), "constraints.max_chatter must be a finite number >= 0");
+  s = {};
+  s.constraints.ignore = {""};
+  EXPECT_EQ(why_invalid(s), "constraints.ignore[0] must not be empty");
+}
+
+TEST(TuningProblem, GetSetRoundTripAndTiedSetsEveryChannel) {
+  Candidate c = paper();
+  const FreeParameter eps_c_on_z{Quantity::kEpsC, Channel::kZ, 0.1, 0.9, false};
+  set(c.estimators, c.control, eps_c_on_z, 0.5);
+  EXPECT_EQ(c.estimators[Channel::kZ].corrector.eps_c, 0.5);
+  EXPECT_EQ(c.estimators[Channel::kX].corrector.eps_c, 1.0 / 1.2);
+  EXPECT_EQ(get(c.estimators, c.control, eps_c_on_z), 0.5);
+
+  const FreeParameter k4_tied{Quantity::kK4, std::nullopt, 1.0, 10.0, true};
+  set(c.estimators, c.control, k4_tied, 9.0);
+  for (Channel ch : kAllChannels) EXPECT_EQ(c.estimators[ch].observer.k4, 9.0);
+  c.estimators[Channel::kX].observer.k4 = 7.0;  // a tied get reads channel x
+  EXPECT_EQ(get(c.estimators, c.control, k4_tied), 7.0);
+
+  const FreeParameter eps_o{Quantity::kEpsO, Channel::kPhi, 0.1, 0.9, false};
+  set(c.estimators, c.control, eps_o, 0.25);
+  EXPECT_EQ(c.estimators[Channel::kPhi].observer.eps_o, 0.25);
+
+  const FreeParameter ka2{Quantity::kKa2, Channel::kY, 1.0, 9.0, false};  // channel ignored
+  set(c.estimators, c.control, ka2, 6.5);
+  EXPECT_EQ(c.control.ka2, 6.5);
+  EXPECT_EQ(get(c.estimators, c.control, ka2), 6.5);
+
+  for (int i = 0; i <= static_cast<int>(Quantity::kKa2); ++i) {
+    const FreeParameter p{static_cast<Quantity>(i), Channel::kTheta, 0.0, 1.0, false};
+    Candidate d = paper();
+    set(d.estimators, d.control, p, 0.375);
+    EXPECT_EQ(get(d.estimators, d.control, p), 0.375) << to_string(p.quantity);
+  }
+}
+
+// ---------------------------------------------------------------------------------------------
+// The evaluator
+
+void expect_replay_equals_simulate(const DoubleIntegratorScenario& scenario, const Candidate& c) {
+  const TuningSpec spec = small_spec(2, 1);
+  const Evaluator ev(scenario, paper(), DesignTolerances{}, spec, 2);
+  ASSERT_TRUE(ev.open_loop());
+  const CostReport r = ev.evaluate(c, SeedRole::kTraining, Part::kAll);
+  ASSERT_EQ(r.runs.size(), 2u);
+  for (std::size_t i = 0; i < 2; ++i) {
+    SimulationOptions options;
+    options.seed = ev.seeds(SeedRole::kTraining)[i];
+    const SimulationResult sim = simulate(scenario, c.estimators, options);
+    ASSERT_EQ(sim.status, SimulationStatus::kCompleted);
+    const Metrics& m = sim.metrics;
+    const RunMetrics& run = r.runs[i];
+    EXPECT_FALSE(run.diverged);
+    EXPECT_EQ(run.position_rms, m.position_error.rms());
+    EXPECT_EQ(run.position_max, m.position_error.max_abs());
+    EXPECT_EQ(run.velocity_rms, m.velocity_error.rms());
+    EXPECT_EQ(run.uncertainty_rms, m.uncertainty_error.rms());
+    EXPECT_EQ(run.settling_time, m.position_settling_time_s.value_or(scenario.duration_s));
+    const ObjectiveWeights w = spec.objective.weights;
+    EXPECT_EQ(r.seed_costs[i], w.position_rms * m.position_error.rms() +
+                                   w.uncertainty_rms * m.uncertainty_error.rms());
+  }
+}
+
+TEST(TuningEvaluator, ReplayEqualsSimulateExactly) {
+  expect_replay_equals_simulate(short_gps(), non_default());
+}
+
+TEST(TuningEvaluator, ReplayEqualsSimulateForOtherSchemesAndTheMeasuredStart) {
+  DoubleIntegratorScenario s = short_gps();
+  s.estimator_start = EstimatorStart::kMeasurement;
+  s.position_tolerance_m = 5.0;  // so that the settling time is a number
+  expect_replay_equals_simulate(s, non_default(Discretisation::kRk4));
+  expect_replay_equals_simulate(short_gps(), non_default(Discretisation::kForwardEuler));
+}
+
+TEST(TuningEvaluator, CorrectorAndObserverCostsAreDecoupled) {
+  const Evaluator ev(short_gps(), paper(), DesignTolerances{}, small_spec(2, 0), 1);
+  const Candidate a = non_default();
+  Candidate other_observer = a, other_corrector = a;
+  other_observer.estimators[Channel::kX].observer = {50.0, 15.0, 0.3, 0.5};
+  other_corrector.estimators[Channel::kX].corrector = {2.0, 40.0, 0.3, 0.6};
+
+  const CostReport c1 = ev.evaluate(a, SeedRole::kTraining, Part::kCorrector);
+  const CostReport c2 = ev.evaluate(other_observer, SeedRole::kTraining, Part::kCorrector);
+  EXPECT_EQ(c1.cost, c2.cost);
+  EXPECT_EQ(c1.seed_costs, c2.seed_costs);
+  EXPECT_EQ(c1.constraints, c2.constraints);
+  EXPECT_NE(c1.cost, ev.evaluate(other_corrector, SeedRole::kTraining, Part::kCorrector).cost);
+
+  const CostReport o1 = ev.evaluate(a, SeedRole::kTraining, Part::kObserver);
+  const CostReport o2 = ev.evaluate(other_corrector, SeedRole::kTraining, Part::kObserver);
+  EXPECT_EQ(o1.cost, o2.cost);
+  EXPECT_EQ(o1.constraints, o2.constraints);
+  EXPECT_NE(o1.cost, ev.evaluate(other_observer, SeedRole::kTraining, Part::kObserver).cost);
+
+  // The parts skip the other estimator's metrics, and the whole is their sum per run.
+  EXPECT_EQ(c1.runs[0].uncertainty_rms, 0.0);
+  EXPECT_EQ(o1.runs[0].position_rms, 0.0);
+  const CostReport all = ev.evaluate(a, SeedRole::kTraining, Part::kAll);
+  for (std::size_t i = 0; i < 2; ++i) {
+    EXPECT_DOUBLE_EQ(all.seed_costs[i], c1.seed_costs[i] + o1.seed_costs[i]);
+    EXPECT_EQ(all.runs[i].position_rms, c1.runs[i].position_rms);
+    EXPECT_EQ(all.runs[i].uncertainty_rms, o1.runs[i].uncertainty_rms);
+  }
+}
+
+TEST(TuningAggregation, HandComputedNumbers) {
+  const std::vector<double> costs{3.0, 1.0, 10.0, 4.0, 2.0};
+  Objective o;
+  o.aggregation = Aggregation::kMean;
+  EXPECT_DOUBLE_EQ(aggregate(costs, o), 4.0);
+  o.aggregation = Aggregation::kWorst;
+  EXPECT_EQ(aggregate(costs, o), 10.0);
+  // Deviations -1, -3, 6, 0, -2: population variance (1 + 9 + 36 + 0 + 4) / 5 = 10.
+  o.aggregation = Aggregation::kMeanPlusKStd;
+  o.k = 2.0;
+  EXPECT_DOUBLE_EQ(aggregate(costs, o), 4.0 + 2.0 * std::sqrt(10.0));
+  o.k = 0.0;
+  EXPECT_DOUBLE_EQ(aggregate(costs, o), 4.0);
+  // CVaR at 0.25 of 5 runs: ceil(1.25) = 2 worst, (10 + 4) / 2.
+  o.aggregation = Aggregation::kCvar;
+  o.cvar_alpha = 0.25;
+  EXPECT_DOUBLE_EQ(aggregate(costs, o), 7.0);
+  o.cvar_alpha = 0.1;  // ceil(0.5) = 1: the worst
+  EXPECT_EQ(aggregate(costs, o), 10.0);
+  o.cvar_alpha = 1.0;  // all: the mean
+  EXPECT_DOUBLE_EQ(aggregate(costs, o), 4.0);
+  // 0.3 of 10 runs is 3 runs (0.3 * 10 is 3.0000000000000004 in doubles).
+  const std::vector<double> ten{1, 2, 3, 4, 5, 6, 7, 8, 9, 10};
+  o.cvar_alpha = 0.3;
+  EXPECT_DOUBLE_EQ(aggregate(ten, o), 9.0);
+  EXPECT_TRUE(std::isnan(aggregate(std::vector<double>{}, o)));
+}
+
+TEST(TuningAggregation, EvaluatorAggregatesItsSeedCosts) {
+  TuningSpec spec = small_spec(4, 0);
+  for (Aggregation a :
+       {Aggregation::kMean, Aggregation::kWorst, Aggregation::kMeanPlusKStd, Aggregation::kCvar}) {
+    spec.objective.aggregation = a;
+    spec.objective.k = 1.5;
+    spec.objective.cvar_alpha = 0.5;
+    const Evaluator ev(short_gps(15.0), paper(), DesignTolerances{}, spec, 2);
+    const CostReport r = ev.evaluate(paper(), SeedRole::kTraining, Part::kAll);
+    ASSERT_EQ(r.seed_costs.size(), 4u);
+    EXPECT_EQ(r.cost, aggregate(r.seed_costs, spec.objective)) << to_string(a);
+  }
+}
+
+TEST(TuningEvaluator, ResultsDoNotDependOnTheThreadCount) {
+  const TuningSpec spec = small_spec(5, 2);
+  const Candidate c = non_default();
+  std::vector<CostReport> reports;
+  for (int threads : {1, 2, 3}) {
+    const Evaluator ev(short_gps(), paper(), DesignTolerances{}, spec, threads);
+    reports.push_back(ev.evaluate(c, SeedRole::kTraining, Part::kAll));
+    reports.push_back(ev.evaluate(c, SeedRole::kValidation, Part::kCorrector));
+  }
+  for (std::size_t i = 2; i < reports.size(); ++i) {
+    const CostReport& ref = reports[i % 2];
+    EXPECT_EQ(reports[i].cost, ref.cost);
+    EXPECT_EQ(reports[i].seed_costs, ref.seed_costs);
+    EXPECT_EQ(reports[i].constraints, ref.constraints);
+  }
+}
+
+TEST(TuningEvaluator, FlightResultsDoNotDependOnTheThreadCount) {
+  auto flight = std::get<QuadrotorScenario>(presets::load_scenario("paper-flight"));
+  flight.duration_s = 12.0;
+  flight.settle_after_s = 6.0;
+  const TuningSpec spec = small_spec(3, 0);
+  std::vector<double> costs;
+  for (int threads : {1, 2, 3}) {
+    const Evaluator ev(flight, paper(), DesignTolerances{}, spec, threads);
+    EXPECT_FALSE(ev.open_loop());
+    const CostReport r = ev.evaluate(paper(), SeedRole::kTraining, Part::kAll);
+    ASSERT_EQ(r.runs.size(), 3u);
+    EXPECT_FALSE(r.runs[0].diverged);
+    EXPECT_GT(r.runs[0].tracking_rms, 0.0);
+    EXPECT_GT(r.runs[0].control_effort, 0.0);
+    costs.push_back(r.cost);
+  }
+  EXPECT_EQ(costs[0], costs[1]);
+  EXPECT_EQ(costs[0], costs[2]);
+}
+
+TEST(TuningEvaluator, FlightMetricsComeFromTheFlight) {
+  auto flight = std::get<QuadrotorScenario>(presets::load_scenario("paper-flight"));
+  flight.duration_s = 12.0;
+  flight.settle_after_s = 6.0;
+  TuningSpec spec = small_spec(1, 0);
+  spec.objective.weights = {1.0, 0.5, 0.25, 0.0, 0.0, 0.1, 2.0, 3.0};
+  const Evaluator ev(flight, paper(), DesignTolerances{}, spec, 1);
+  const Candidate c = paper();
+  const CostReport r = ev.evaluate(c, SeedRole::kTraining, Part::kAll);
+  FlightOptions options;
+  options.seed = ev.seeds(SeedRole::kTraining)[0];
+  const FlightResult f = simulate_flight(flight, c.estimators, c.control, options);
+  const FlightMetrics& m = f.metrics;
+  const RunMetrics& run = r.runs[0];
+  EXPECT_EQ(run.position_rms, m.position_error.rms());
+  EXPECT_EQ(run.position_max, m.position_error.max_abs());
+  EXPECT_EQ(run.velocity_rms, std::sqrt(m.rate_error[0].rms() * m.rate_error[0].rms() +
+                                        m.rate_error[1].rms() * m.rate_error[1].rms() +
+                                        m.rate_error[2].rms() * m.rate_error[2].rms()));
+  EXPECT_EQ(run.uncertainty_rms, m.uncertainty_norm_error.rms());
+  EXPECT_EQ(run.tracking_rms, m.tracking_error.rms());
+  EXPECT_EQ(run.control_effort, m.torque.rms());
+  EXPECT_DOUBLE_EQ(r.cost, 1.0 * run.position_rms + 0.5 * run.position_max +
+                               0.25 * run.velocity_rms + 0.1 * run.uncertainty_rms +
+                               2.0 * run.tracking_rms + 3.0 * run.control_effort);
+  EXPECT_THROW((void)ev.evaluate(c, SeedRole::kTraining, Part::kCorrector), std::invalid_argument);
+}
+
+TEST(TuningEvaluator, DivergedRunsCostThePenalty) {
+  // RK4 at Ts = 10 ms with k2 / eps_c^3 = 8e6 (1/s at unit error): far outside its stability
+  // region, the estimate leaves every bound.
+  Candidate c = paper();
+  c.estimators.discretisation = Discretisation::kRk4;
+  c.estimators[Channel::kX].corrector = {1e3, 1e3, 0.9, 0.05};
+  const Evaluator ev(short_gps(), paper(), DesignTolerances{}, small_spec(2, 0), 1);
+  const CostReport r = ev.evaluate(c, SeedRole::kTraining, Part::kCorrector);
+  EXPECT_TRUE(r.runs[0].diverged);
+  EXPECT_EQ(r.seed_costs[0], 1e6);
+  EXPECT_EQ(r.cost, 1e6);
+  SimulationOptions options;
+  options.seed = ev.seeds(SeedRole::kTraining)[0];
+  EXPECT_EQ(simulate(short_gps(), c.estimators, options).status, SimulationStatus::kDiverged);
+}
+
+TEST(TuningEvaluator, ChatterIsAPropertyOfTheParametersAddedToEveryRun) {
+  TuningSpec spec = small_spec(2, 0);
+  spec.objective.weights.chatter = 2.0;
+  const Evaluator ev(short_gps(), paper(), DesignTolerances{}, spec, 1);
+  const Candidate c = non_default(Discretisation::kForwardEuler);
+  const double band = analysis::corrector_chatter(c.estimators[Channel::kX].corrector,
+                                                  Discretisation::kForwardEuler, 0.01)
+                          .simulated;
+  EXPECT_GT(band, 0.0);
+  const CostReport r = ev.evaluate(c, SeedRole::kTraining, Part::kCorrector);
+  for (std::size_t i = 0; i < 2; ++i) {
+    EXPECT_DOUBLE_EQ(r.seed_costs[i], r.runs[i].position_rms + 2.0 * band);
+  }
+  // The observer's part has no chatter term.
+  const CostReport o = ev.evaluate(c, SeedRole::kTraining, Part::kObserver);
+  EXPECT_DOUBLE_EQ(o.seed_costs[0], 0.1 * o.runs[0].uncertainty_rms);
+}
+
+TEST(TuningEvaluator, ConstraintsAreTheRulesOfTheTouchedChannelsScaled) {
+  TuningSpec spec = small_spec(1, 0);
+  const Evaluator ev(short_gps(), paper(), DesignTolerances{}, spec, 1);
+  const std::vector<std::string> ids = ev.constraint_ids(Part::kAll);
+  // The scenario's channel only (tied parameters in open loop), every rule of check_channel.
+  const auto rules = analysis::check_channel(
+      paper().estimators[Channel::kX], Channel::kX, Discretisation::kSemiImplicit, 0.01,
+      DesignTolerances{}, analysis::rule_context(short_gps()));
+  ASSERT_EQ(ids.size(), rules.size());
+  for (std::size_t i = 0; i < ids.size(); ++i) EXPECT_EQ(ids[i], "x:" + rules[i].id);
+
+  const CostReport r = ev.evaluate(paper(), SeedRole::kTraining, Part::kAll);
+  ASSERT_EQ(r.constraints.size(), ids.size());
+  for (std::size_t i = 0; i < ids.size(); ++i) {
+    const analysis::Rule& rule = rules[i];
+    if (rule.value != rule.threshold) {
+      EXPECT_EQ(r.constraints[i] <= 0.0, rule.passed) << ids[i];
+    }
+    if (ids[i] == "x:observer.no_oscillation") {
+      // k4 = 4 against 2 sqrt(20): g = (2 sqrt(20) - 4) / (2 sqrt(20)).
+      EXPECT_DOUBLE_EQ(r.constraints[i], (2.0 * std::sqrt(20.0) - 4.0) / (2.0 * std::sqrt(20.0)));
+    }
+    if (ids[i] == "x:corrector.range.k1") {
+      EXPECT_DOUBLE_EQ(r.constraints[i], -1.0 / 1e-12);
+    }
+  }
+
+  // Parts keep their own rules, in the same order.
+  for (Part part : {Part::kCorrector, Part::kObserver}) {
+    const auto part_ids = ev.constraint_ids(part);
+    const CostReport pr = ev.evaluate(paper(), SeedRole::kTraining, part);
+    ASSERT_EQ(pr.constraints.size(), part_ids.size());
+    std::size_t j = 0;
+    for (std::size_t i = 0; i < ids.size(); ++i) {
+      const bool corrector = ids[i].starts_with("x:corrector.");
+      if (corrector != (part == Part::kCorrector)) continue;
+      ASSERT_LT(j, part_ids.size());
+      EXPECT_EQ(part_ids[j], ids[i]);
+      EXPECT_EQ(pr.constraints[j], r.constraints[i]);
+      ++j;
+    }
+    EXPECT_EQ(j, part_ids.size());
+  }
+}
+
+TEST(TuningEvaluator, WarningsIgnoreAndUserConstraints) {
+  TuningSpec spec = small_spec(1, 0);
+  spec.parameters = {{Quantity::kK3, Channel::kX, 1.0, 100.0, true}};
+  spec.constraints.warnings = false;
+  spec.constraints.min_observer_damping = 0.7;
+  spec.constraints.max_corrector_bandwidth = 10.0;  // no corrector parameter is free: left out
+  const Evaluator ev(short_gps(), paper(), DesignTolerances{}, spec, 1);
+  const auto ids = ev.constraint_ids(Part::kAll);
+  ASSERT_FALSE(ids.empty());
+  EXPECT_EQ(ids.back(), "x:min_observer_damping");
+  for (const std::string& id : ids) {
+    EXPECT_TRUE(id.starts_with("x:observer.") || id == "x:min_observer_damping") << id;
+    EXPECT_NE(id, "x:observer.no_oscillation");  // a warning
+    EXPECT_NE(id, "x:observer.chatter");
+  }
+  EXPECT_TRUE(ev.constraint_ids(Part::kCorrector).empty());
+
+  // zeta_o = k4 Omega(0.8) / (2 sqrt(k3 Omega(0.6))) for the paper's observer, against 0.7.
+  const Candidate c = paper();
+  const CostReport r = ev.evaluate(c, SeedRole::kTraining, Part::kAll);
+  const double zeta =
+      analysis::observer_quasi_linear(c.estimators[Channel::kX].observer, 0.1).damping();
+  EXPECT_DOUBLE_EQ(r.constraints.back(), (0.7 - zeta) / 0.7);
+
+  spec.constraints.warnings = true;
+  spec.constraints.ignore = {"observer.range", "x:observer.chatter"};
+  const Evaluator ev2(short_gps(), paper(), DesignTolerances{}, spec, 1);
+  const auto ids2 = ev2.constraint_ids(Part::kAll);
+  EXPECT_EQ(ids2, (std::vector<std::string>{"x:observer.hurwitz", "x:observer.no_oscillation",
+                                            "x:observer.filtering", "x:min_observer_damping"}));
+}
+
+TEST(TuningEvaluator, RefusesWhatItCannotEvaluate) {
+  TuningSpec spec = small_spec(1, 0);
+  spec.parameters.push_back({Quantity::kKp2, std::nullopt, 1.0, 10.0, false});
+  try {
+    const Evaluator ev(short_gps(), paper(), DesignTolerances{}, spec, 1);
+    ADD_FAILURE() << "a control gain in open loop was accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("parameters[8]"), std::string::npos) << e.what();
+  }
+  spec = small_spec(1, 0);
+  spec.parameters[0].channel = Channel::kZ;  // gps-large-error runs channel x
+  EXPECT_THROW(Evaluator(short_gps(), paper(), DesignTolerances{}, spec, 1), std::invalid_argument);
+  spec = small_spec(1, 0);
+  spec.parameters[0].upper = 0.0;
+  EXPECT_THROW(Evaluator(short_gps(), paper(), DesignTolerances{}, spec, 1), std::invalid_argument);
+  DoubleIntegratorScenario s = short_gps();
+  s.settle_after_s = s.duration_s;
+  EXPECT_THROW(Evaluator(s, paper(), DesignTolerances{}, small_spec(1, 0), 1),
+               std::invalid_argument);
+
+  const Evaluator ev(short_gps(), paper(), DesignTolerances{}, small_spec(1, 0), 1);
+  Candidate c = paper();
+  c.estimators.sample_period_s = 0.005;  // the runs were recorded at 10 ms
+  EXPECT_THROW((void)ev.evaluate(c, SeedRole::kTraining, Part::kAll), std::invalid_argument);
+}
+
+// ---------------------------------------------------------------------------------------------
+// tune()
+
+TEST(TuningTune, LowersTheCostOfGpsLargeError) {
+  TuningSpec spec = small_spec(3, 2);
+  spec.max_evaluations = 60;
+  const Candidate start = paper();
+  int calls = 0;
+  TuneOptions options;
+  options.threads = 2;
+  options.progress = [&](Part part, const Progress& p) {
+    EXPECT_NE(part, Part::kAll);
+    EXPECT_GE(p.evaluations, 1);
+    ++calls;
+    return true;
+  };
+  const TuneResult r = tune(short_gps(), start, DesignTolerances{}, spec, options);
+  EXPECT_TRUE(r.decoupled);
+  ASSERT_EQ(r.sub_problems.size(), 2u);
+  EXPECT_EQ(r.sub_problems[0].part, Part::kCorrector);
+  EXPECT_EQ(r.sub_problems[0].parameters.size(), 4u);
+  EXPECT_EQ(r.sub_problems[1].part, Part::kObserver);
+  EXPECT_LE(r.evaluations, 120);
+  EXPECT_EQ(r.evaluations,
+            r.sub_problems[0].summary.evaluations + r.sub_problems[1].summary.evaluations);
+  EXPECT_EQ(calls, r.evaluations);
+  EXPECT_NE(r.termination, Termination::kFailure);
+  EXPECT_EQ(r.initial, start);  // inside the default bounds: nothing clamped
+
+  EXPECT_LT(r.final_cost, r.initial_cost);
+  EXPECT_EQ(r.initial_cost, r.initial_training.cost);
+  EXPECT_EQ(r.final_cost, r.final_training.cost);
+  EXPECT_TRUE(std::isfinite(r.final_validation_cost));
+  EXPECT_EQ(r.final_validation.runs.size(), 2u);
+  EXPECT_EQ(r.final_training.constraints.size(), r.constraint_ids.size());
+
+  // The paper's set fails observer.no_oscillation (a warning, a constraint by default); the
+  // search ends feasible: every rule of `decotune check` on channel x holds at the result.
+  for (std::size_t i = 0; i < r.constraint_ids.size(); ++i) {
+    if (r.constraint_ids[i] == "x:observer.no_oscillation") {
+      EXPECT_GT(r.initial_training.constraints[i], 0.0);
+    }
+    EXPECT_LE(r.final_training.constraints[i], 0.0) << r.constraint_ids[i];
+  }
+  for (const FreeParameter& p : spec.parameters) {
+    const double v = get(r.tuned.estimators, r.tuned.control, p);
+    EXPECT_GE(v, p.lower);
+    EXPECT_LE(v, p.upper);
+    for (Channel ch : kAllChannels) {  // tied: every channel carries the value
+      EXPECT_EQ(get(r.tuned.estimators, r.tuned.control,
+                    FreeParameter{p.quantity, ch, p.lower, p.upper, p.log_scale}),
+                v);
+    }
+  }
+}
+
+TEST(TuningTune, AProgressCallbackThatSaysStopStopsTheRun) {
+  TuningSpec spec = small_spec(2, 1);
+  spec.max_evaluations = 200;
+  TuneOptions options;
+  options.threads = 2;
+  options.progress = [](Part, const Progress& p) { return p.evaluations < 5; };
+  const TuneResult r = tune(short_gps(), paper(), DesignTolerances{}, spec, options);
+  EXPECT_EQ(r.termination, Termination::kStopped);
+  EXPECT_LE(r.evaluations, 6);
+  ASSERT_EQ(r.sub_problems.size(), 1u);  // the observer's search never started
+  // The best of five points: the most feasible first (the paper's corrector fails
+  // corrector.filtering, a warning), so not necessarily cheaper than the start.
+  EXPECT_TRUE(std::isfinite(r.final_cost));
+  EXPECT_EQ(r.final_training.runs.size(), 2u);
+  for (const FreeParameter& p : spec.parameters) {
+    const double v = get(r.tuned.estimators, r.tuned.control, p);
+    EXPECT_TRUE(std::isfinite(v));
+    EXPECT_GE(v, p.lower);
+    EXPECT_LE(v, p.upper);
+  }
+}
+
+TEST(TuningTune, CoupledOpenLoopRunsOneProblemAndStartIsClamped) {
+  TuningSpec spec = small_spec(2, 0);
+  spec.decoupled = false;
+  spec.max_evaluations = 15;
+  spec.parameters = {{Quantity::kK1, std::nullopt, 0.01, 0.5, true},
+                     {Quantity::kK3, std::nullopt, 1.0, 100.0, true}};
+  const TuneResult r = tune(short_gps(), paper(), DesignTolerances{}, spec, {.threads = 1});
+  EXPECT_FALSE(r.decoupled);
+  ASSERT_EQ(r.sub_problems.size(), 1u);
+  EXPECT_EQ(r.sub_problems[0].part, Part::kAll);
+  EXPECT_EQ(r.initial.estimators[Channel::kX].corrector.k1, 0.5);  // paper's 1, clamped
+  EXPECT_LE(r.final_cost, r.initial_cost);
+  EXPECT_TRUE(std::isnan(r.final_validation_cost));  // no validation seeds
+
+  spec.objective.weights = {0, 0, 0, 0, 0, 1.0, 0, 0};  // k1 has no weight now
+  spec.decoupled = true;
+  const TuneResult only_observer =
+      tune(short_gps(), paper(), DesignTolerances{}, spec, {.threads = 1});
+  ASSERT_EQ(only_observer.sub_problems.size(), 1u);
+  EXPECT_EQ(only_observer.sub_problems[0].part, Part::kObserver);
+  EXPECT_EQ(only_observer.tuned.estimators[Channel::kX].corrector.k1, 0.5);
+}
+
+TEST(TuningTune, FlightSmoke) {
+  auto flight = std::get<QuadrotorScenario>(presets::load_scenario("paper-flight"));
+  flight.duration_s = 30.0;
+  flight.settle_after_s = 15.0;
+  TuningSpec spec = small_spec(1, 1);
+  spec.max_evaluations = 12;
+  spec.parameters = {{Quantity::kK1, std::nullopt, 0.1, 10.0, true},
+                     {Quantity::kKp1, std::nullopt, 1.0, 5.0, false}};
+  spec.constraints.warnings = false;
+  const TuneResult r = tune(flight, paper(), DesignTolerances{}, spec, {.threads = 2});
+  EXPECT_FALSE(r.decoupled);
+  ASSERT_EQ(r.sub_problems.size(), 1u);
+  EXPECT_EQ(r.sub_problems[0].part, Part::kAll);
+  EXPECT_LE(r.evaluations, 12);
+  EXPECT_LE(r.final_cost, r.initial_cost);
+  EXPECT_TRUE(std::isfinite(r.final_validation_cost));
+  // Tied k1 touches all six channels' correctors: their error rules.
+  EXPECT_EQ(r.constraint_ids.front(), "x:corrector.range.k1");
+  EXPECT_EQ(r.constraint_ids.back().substr(0, 4), "phi:");
+}
+
+}  // namespace
+}  // namespace decotune::tuning
