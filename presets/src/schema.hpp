@@ -129,7 +129,7 @@ struct NotedField {
 /// Ranges are those of QuadrotorParams::is_valid.
 inline constexpr std::array<NotedField<QuadrotorParams>, 15> kVehicleFields{{
     {"m", &QuadrotorParams::m, Range::kPositive, "mass (kg)"},
-    {"g", &QuadrotorParams::g, Range::kNonNegative, "gravity acceleration (m/s^2)"},
+    {"g", &QuadrotorParams::g, Range::kPositive, "gravity acceleration (m/s^2)"},
     {"l", &QuadrotorParams::l, Range::kPositive, "rotor to centre of gravity (m)"},
     {"j_psi", &QuadrotorParams::j_psi, Range::kPositive, "moment of inertia, yaw (kg m^2)"},
     {"j_theta", &QuadrotorParams::j_theta, Range::kPositive, "moment of inertia, pitch (kg m^2)"},
