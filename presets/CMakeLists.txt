@@ -27,6 +27,6 @@ add_library(decotune_presets ${PRESETS_SOURCES} ${BUILTIN_CPP})
 add_library(decotune::presets ALIAS decotune_presets)
 target_include_directories(decotune_presets PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
                                            PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
-target_link_libraries(decotune_presets PUBLIC decotune::engine PRIVATE yaml-cpp)
+target_link_libraries(decotune_presets PUBLIC decotune::engine decotune::tuning PRIVATE yaml-cpp)
 target_compile_features(decotune_presets PUBLIC cxx_std_20)
 decotune_warnings(decotune_presets)

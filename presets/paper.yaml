@@ -56,6 +56,78 @@ tolerances:
   uncertainty_noise_max: 0.1  # largest RMS of velocity noise passed to xh4 (m/s^2)
   chatter_max: 0.01           # largest predicted chatter band of xh2 - y2 at Ts (m/s)
 
+# What `decotune tune` searches and how. Not in the paper, which prints its parameter values
+# but no bounds, objective or search for choosing them: these are decotune's defaults
+# (TuningSpec), written out so they can be edited; every key may be left out, and then has the
+# value below.
+tuning:
+  # The free parameters, each tied across the six channels (channel: all) or on one channel
+  # (x, y, z, psi, theta, phi); the control gains kp1, kp2, ka1, ka2 may be tuned too (channel
+  # all). Bounds are in the quantity's unit (see estimators and control above); scale log
+  # searches log(value) (both bounds > 0), linear the value itself. When given, this list
+  # replaces the one below whole.
+  parameters:
+    - {name: k1, channel: all, lower: 0.01, upper: 1000, scale: log}
+    - {name: k2, channel: all, lower: 0.01, upper: 1000, scale: log}
+    - {name: k3, channel: all, lower: 0.01, upper: 1000, scale: log}
+    - {name: k4, channel: all, lower: 0.01, upper: 1000, scale: log}
+    - {name: alpha_c, channel: all, lower: 0.05, upper: 0.95, scale: linear}
+    - {name: alpha_o, channel: all, lower: 0.05, upper: 0.95, scale: linear}
+    - {name: eps_c, channel: all, lower: 0.05, upper: 0.99, scale: linear}
+    - {name: eps_o, channel: all, lower: 0.05, upper: 0.99, scale: linear}
+
+  # A run's cost is the sum of weight * metric over the scenario's metric window, each metric in
+  # its SI unit (so a weight is per m, per s, ...); 0 leaves a metric out. The costs of the
+  # seeds are then aggregated into one.
+  objective:
+    weights:
+      position_rms: 1         # RMS of xh1 - x1 (m; a flight: the 3-D norm)
+      position_max: 0         # max |xh1 - x1| (m)
+      velocity_rms: 0         # RMS of xh2 - x2 (m/s)
+      settling_time: 0        # position settling time (s; the run's length when unsettled)
+      chatter: 0              # predicted chatter band of the discrete corrector at Ts (m/s)
+      uncertainty_rms: 0.1    # RMS of xh4 - sigma (m/s^2; a flight: of delta_hat - delta, N)
+      tracking_rms: 0         # RMS of |p - p_d| (m; flights only)
+      control_effort: 0       # RMS of the torques |u_a| (N m; flights only)
+    aggregation: mean         # mean | worst | mean-plus-k-std | cvar
+    k: 1                      # for mean-plus-k-std: mean + k std (dimensionless, >= 0)
+    cvar_alpha: 0.25          # for cvar: the mean of the worst ceil(cvar_alpha n) costs, (0, 1]
+
+  # Constraints besides the bounds. The error rules of `decotune check` (unstable or undefined
+  # estimators) always hold; the others below are the user's own, at the design amplitudes of
+  # `tolerances`, on every channel a free parameter touches. null: no such constraint.
+  constraints:
+    warnings: true                # hold the warning rules of `decotune check` too
+    ignore: []                    # rule id prefixes left out, e.g. [corrector.filtering]
+    min_corrector_damping: null   # zeta_c >= this (dimensionless)
+    min_observer_damping: null    # zeta_o >= this (dimensionless)
+    max_corrector_bandwidth: null # w_c <= this (rad/s)
+    max_observer_bandwidth: null  # w_o <= this (rad/s)
+    max_chatter: null             # predicted chatter band at Ts <= this (m/s)
+
+  # Monte-Carlo seeds of the scenario's noise and errors.
+  seeds:
+    training: 8     # runs per cost evaluation (>= 1)
+    validation: 8   # held-out runs the result is reported on (>= 0)
+    base: 1         # both sets are derived from it, disjoint from each other
+
+  # Open loop: tune the corrector and the observer as two independent sub-problems (the paper's
+  # decoupling: neither's parameters move the other's metrics).
+  decoupled: true
+
+  # The NLopt search, per sub-problem. algorithm: cobyla, bobyqa, sbplx, nelder-mead (local);
+  # direct-l, crs2, isres, esch, mlsl (global; mlsl runs local_algorithm from many points);
+  # auglag (the augmented Lagrangian around local_algorithm). One that cannot take constraints
+  # is wrapped in auglag when there are some.
+  optimizer:
+    algorithm: sbplx          # the search
+    local_algorithm: sbplx    # of mlsl and auglag: cobyla | bobyqa | sbplx | nelder-mead
+    max_evaluations: 300      # cost evaluations, over all starts (>= 1)
+    max_time_s: 0             # wall time (s); 0 = no limit
+    ftol_rel: 1e-4            # converged at this relative change of the cost; 0 = off
+    xtol_rel: 1e-4            # converged at this relative change of the scaled parameters; 0 = off
+    starts: 1                 # the preset's values, then starts - 1 uniform draws in the bounds
+
 # The scenario this preset runs by default: a built-in name (or a scenario file's path) in
 # `base`, then any scenario field to override, e.g. duration_s: 120.
 scenario:

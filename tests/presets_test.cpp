@@ -383,7 +383,7 @@ std::vector<BadInput> bad_inputs() {
        "expected well-formed YAML, got a syntax error", 2},
       {"empty", "", "",
        "expected a map of preset fields (name, description, estimators, control, "
-       "tolerances, scenario), got an empty document",
+       "tolerances, tuning, scenario), got an empty document",
        1},
       {"only_comments", "# nothing\n", "", "got an empty document", 1},
       {"binary_junk", std::string("\x00\xff\xfe\x01garbage\x7f", 12), "",

@@ -1,8 +1,12 @@
 // Reading presets and scenarios: parse, check every field against the schema, resolve the
 // scenario base, then run the engine's own checks.
 #include <algorithm>
+#include <charconv>
 #include <cmath>
 #include <filesystem>
+#include <limits>
+#include <optional>
+#include <span>
 #include <string>
 #include <variant>
 #include <vector>
@@ -20,11 +24,12 @@ using namespace detail;
 
 namespace {
 
-/// The names the engine gives `values` (its to_string), in the same order.
+/// The names the engine or the tuning library gives `values` (the to_string of the enum's own
+/// namespace), in the same order.
 template <class E, std::size_t N>
 std::array<std::string_view, N> enum_names(const std::array<E, N>& values) {
   std::array<std::string_view, N> names{};
-  for (std::size_t i = 0; i < N; ++i) names[i] = decotune::to_string(values[i]);
+  for (std::size_t i = 0; i < N; ++i) names[i] = to_string(values[i]);
   return names;
 }
 
@@ -146,6 +151,256 @@ DesignTolerances read_tolerances(const Value& value) {
     if (auto v = m.find(kToleranceKeys[i])) t.*kToleranceMembers[i] = number(*v, Range::kPositive);
   }
   return t;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Tuning
+
+/// The names of a free parameter's `channel`: `all` (tied), then the six channels.
+std::array<std::string_view, kAllChannels.size() + 1> free_parameter_channels() {
+  std::array<std::string_view, kAllChannels.size() + 1> names{kTiedChannel};
+  const auto channels = enum_names(kAllChannels);
+  std::copy(channels.begin(), channels.end(), names.begin() + 1);
+  return names;
+}
+
+/// "k1 on all", "k3 on z", "kp1" (a control gain has no channel).
+std::string parameter_text(const tuning::FreeParameter& p) {
+  std::string text(tuning::to_string(p.quantity));
+  if (tuning::is_control(p.quantity)) return text;
+  return text + " on " + std::string(p.channel ? to_string(*p.channel) : kTiedChannel);
+}
+
+/// Whether two free parameters set a quantity of the same channel (a tied one sets all six).
+bool overlap(const tuning::FreeParameter& a, const tuning::FreeParameter& b) {
+  if (a.quantity != b.quantity) return false;
+  if (tuning::is_control(a.quantity) || !a.channel || !b.channel) return true;
+  return *a.channel == *b.channel;
+}
+
+tuning::FreeParameter read_free_parameter(const Value& value) {
+  const Map m(value, "free parameter fields", kFreeParameterKeys);
+  tuning::FreeParameter p;
+  const std::string quantities = "a tunable quantity (" + names_of(kQuantities) + ")";
+  p.quantity = read_enum(m.require("name", quantities), "a tunable quantity", kQuantities);
+  const std::string name(tuning::to_string(p.quantity));
+  if (auto v = m.find("channel")) {
+    const std::size_t i = choice(*v, "a channel", free_parameter_channels());
+    if (i > 0 && tuning::is_control(p.quantity)) {
+      v->fail(std::string(kTiedChannel) + " (" + name +
+              " is a control gain, one value for the whole vehicle)");
+    }
+    if (i > 0) p.channel = kAllChannels[i - 1];
+  }
+  p.log_scale = default_log_scale(p.quantity);
+  const std::optional<Value> scale = m.find("scale");
+  if (scale) p.log_scale = choice(*scale, "a scale", kScaleNames) == 1;
+  const Value lower = m.require("lower", "a finite number (the lower bound)");
+  const Value upper = m.require("upper", "a finite number (the upper bound)");
+  p.lower = number(lower, Range::kAny);
+  p.upper = number(upper, Range::kAny);
+  if (p.log_scale && !(p.lower > 0.0)) {
+    lower.fail(scale
+                   ? std::string("a number > 0 (the scale is log)")
+                   : "a number > 0 (" + name + " is searched on a log scale unless scale: linear)");
+  }
+  if (!(p.upper > p.lower)) {
+    upper.fail("a number > lower (" + printable(lower.node().Scalar()) + ")");
+  }
+  return p;
+}
+
+/// `parameters`: replaces the default list whole.
+std::vector<tuning::FreeParameter> read_free_parameters(const Value& value) {
+  const std::vector<Value> entries = list(value, "free parameters");
+  if (entries.empty()) {
+    value.fail("a list of free parameters, at least one",
+               value.is_null() ? "no value" : "an empty list");
+  }
+  std::vector<tuning::FreeParameter> out;
+  for (std::size_t i = 0; i < entries.size(); ++i) {
+    const tuning::FreeParameter p = read_free_parameter(entries[i]);
+    for (std::size_t j = 0; j < out.size(); ++j) {
+      if (!overlap(out[j], p)) continue;
+      entries[i].fail(
+          "each quantity at most once per channel (a tied one, channel all, is on "
+          "every channel)",
+          parameter_text(p) + " after " + parameter_text(out[j]) + " (parameters[" +
+              std::to_string(j) + "], line " + std::to_string(entries[j].where().line) + ")");
+    }
+    out.push_back(p);
+  }
+  return out;
+}
+
+void apply_objective(const Value& value, tuning::Objective& o) {
+  const Map m(value, "objective fields", kObjectiveKeys);
+  if (auto v = m.find("weights")) {
+    const Map weights(*v, "objective weights", kWeightKeys);
+    read_fields(weights, kWeightFields, o.weights);
+  }
+  if (auto v = m.find("aggregation")) {
+    o.aggregation = read_enum(*v, "an aggregation", kAggregations);
+  }
+  if (auto v = m.find("k")) o.k = number(*v, Range::kNonNegative);
+  if (auto v = m.find("cvar_alpha")) o.cvar_alpha = number(*v, Range::kPositiveUnit);
+}
+
+void apply_constraints(const Value& value, tuning::Constraints& c) {
+  const Map m(value, "constraint fields", kConstraintKeys);
+  if (auto v = m.find(kWarningsKey)) c.warnings = boolean(*v);
+  if (auto v = m.find(kIgnoreKey)) {
+    c.ignore.clear();
+    for (const Value& x : list(*v, "rule id prefixes")) {
+      if (!x.node().IsScalar()) x.fail("a rule id prefix (corrector.filtering, observer.)");
+      std::string prefix = text(x);
+      // An empty prefix would leave out every rule.
+      if (prefix.empty()) x.fail("a rule id prefix (corrector.filtering, observer.)");
+      c.ignore.push_back(std::move(prefix));
+    }
+  }
+  for (const OptionalLimit& f : kLimitFields) {
+    if (auto v = m.find(f.key)) {
+      if (v->is_null()) {
+        c.*f.member = std::nullopt;
+      } else {
+        c.*f.member = number(*v, f.range);
+      }
+    }
+  }
+}
+
+/// The path in the `tuning` section of the field TuningSpec::is_valid names at the start of
+/// `why` ("parameters[2].upper must be ...", "training_seeds must be >= 1"), or "" when the
+/// start of `why` is no field of the section.
+std::string tuning_field(const std::string& why) {
+  const std::string head = why.substr(0, why.find_first_of(" :,;("));
+  std::vector<std::string> parts;
+  for (std::size_t from = 0; from <= head.size();) {
+    const std::size_t dot = std::min(head.find('.', from), head.size());
+    parts.push_back(head.substr(from, dot - from));
+    from = dot + 1;
+  }
+  const auto replace_front = [&parts](std::string_view with) {
+    parts.erase(parts.begin());
+    std::vector<std::string> front;
+    for (std::size_t from = 0; from < with.size();) {
+      const std::size_t dot = std::min(with.find('.', from), with.size());
+      front.emplace_back(with.substr(from, dot - from));
+      from = dot + 1;
+    }
+    parts.insert(parts.begin(), front.begin(), front.end());
+  };
+  const auto alias = [](std::span<const FieldAlias> aliases,
+                        std::string_view name) -> const FieldAlias* {
+    for (const FieldAlias& a : aliases) {
+      if (a.spec == name) return &a;
+    }
+    return nullptr;
+  };
+  while (!parts.empty()) {
+    const FieldAlias* a = alias(kSpecStructAliases, parts.front());
+    if (a == nullptr) break;
+    replace_front(a->yaml);
+  }
+  if (parts.empty()) return {};
+  if (const FieldAlias* a = alias(kSpecFieldAliases, parts.front())) replace_front(a->yaml);
+  const std::string top = parts.front().substr(0, parts.front().find('['));
+  if (std::find(kTuningKeys.begin(), kTuningKeys.end(), top) == kTuningKeys.end()) return {};
+  if (top == "parameters" && parts.size() > 1) {
+    if (const FieldAlias* a = alias(kFreeParameterAliases, parts[1])) parts[1] = a->yaml;
+  }
+  std::string path;
+  for (const std::string& p : parts) path += (path.empty() ? "" : ".") + p;
+  return path;
+}
+
+/// The deepest value of the section at `section` along `path` ("parameters[2].upper"): the
+/// field itself when the file gives it, else the nearest enclosing map or list that it does.
+Value locate(const Value& section, const std::string& path) {
+  Value at = section;
+  std::size_t from = 0;
+  while (from < path.size()) {
+    const std::size_t end = std::min(path.find_first_of(".[", from), path.size());
+    const std::string key = path.substr(from, end - from);
+    from = end;
+    if (!key.empty()) {
+      if (!at.node().IsMap()) return at;
+      bool found = false;
+      for (auto it = at.node().begin(); it != at.node().end(); ++it) {
+        if (it->first.IsScalar() && it->first.Scalar() == key) {
+          at = at.child(key, it->first, it->second);
+          found = true;
+          break;
+        }
+      }
+      if (!found) return at;
+    }
+    while (from < path.size() && path[from] == '[') {
+      const std::size_t close = path.find(']', from);
+      if (close == std::string::npos) return at;
+      std::size_t index = 0;
+      const std::string digits = path.substr(from + 1, close - from - 1);
+      const auto [ptr, ec] = std::from_chars(digits.data(), digits.data() + digits.size(), index);
+      if (ec != std::errc() || ptr != digits.data() + digits.size()) return at;
+      if (!at.node().IsSequence() || index >= at.node().size()) return at;
+      at = at.element(index, at.node()[index]);
+      from = close + 1;
+    }
+    if (from < path.size() && path[from] == '.') ++from;
+  }
+  return at;
+}
+
+/// TuningSpec::is_valid, reported at the field it names. The reader above refuses most of what
+/// it refuses with its own messages; what is left (bounds of alpha and eps, a global
+/// local_algorithm, ...) is reported with the library's reason.
+void check_tuning(const Value& section, const tuning::TuningSpec& spec) {
+  std::string why;
+  if (spec.is_valid(&why)) return;
+  const std::string path = tuning_field(why);
+  const Value at = path.empty() ? section : locate(section, path);
+  throw PresetError(at.source(), at.where().line, at.where().column,
+                    path.empty() ? section.path() : section.path() + "." + path,
+                    "expected a tuning spec the tuner accepts, got one it refuses (" + why + ")");
+}
+
+tuning::TuningSpec read_tuning(const Value& value) {
+  const Map m(value, "tuning fields", kTuningKeys);
+  tuning::TuningSpec spec;
+  if (auto v = m.find("parameters")) spec.parameters = read_free_parameters(*v);
+  if (auto v = m.find("objective")) apply_objective(*v, spec.objective);
+  if (auto v = m.find("constraints")) apply_constraints(*v, spec.constraints);
+  if (auto v = m.find("seeds")) {
+    const Map seeds(*v, "seed fields", kSeedKeys);
+    for (const IntegerField& f : kSeedCountFields) {
+      if (auto x = seeds.find(f.key)) {
+        spec.*f.member = integer(*x, f.least, std::numeric_limits<int>::max());
+      }
+    }
+    if (auto x = seeds.find(kBaseSeedKey)) spec.base_seed = unsigned_integer(*x);
+  }
+  if (auto v = m.find("decoupled")) spec.decoupled = boolean(*v);
+  if (auto v = m.find("optimizer")) {
+    const Map o(*v, "optimizer fields", kOptimizerKeys);
+    if (auto x = o.find(kAlgorithmKey)) {
+      spec.algorithm = read_enum(*x, "an algorithm", kAlgorithms);
+    }
+    if (auto x = o.find(kLocalAlgorithmKey)) {
+      spec.local_algorithm = read_enum(*x, "an algorithm", kAlgorithms);
+    }
+    for (const OptimizerField& f : kOptimizerFields) {
+      const std::optional<Value> x = o.find(f.key);
+      if (!x) continue;
+      if (f.integer != nullptr) {
+        spec.*f.integer = integer(*x, f.least, std::numeric_limits<int>::max());
+      } else {
+        spec.*f.number = number(*x, f.range);
+      }
+    }
+  }
+  check_tuning(value, spec);
+  return spec;
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -478,6 +733,7 @@ Preset read_preset(const std::string& source, std::string_view yaml) {
   }
   if (auto v = top.find("control")) p.control = read_control(*v);
   if (auto v = top.find("tolerances")) p.tolerances = read_tolerances(*v);
+  if (auto v = top.find("tuning")) p.tuning = read_tuning(*v);
 
   const std::optional<Value> block = top.find("scenario");
   std::string base(kDefaultScenario);

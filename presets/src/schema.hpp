@@ -5,6 +5,7 @@
 
 #include <array>
 #include <cstddef>
+#include <optional>
 #include <span>
 #include <string_view>
 
@@ -13,6 +14,8 @@
 #include "decotune/engine/parameters.hpp"
 #include "decotune/engine/scenario.hpp"
 #include "decotune/engine/signals.hpp"
+#include "decotune/tuning/optimizer.hpp"
+#include "decotune/tuning/problem.hpp"
 #include "yaml_reader.hpp"
 
 namespace decotune::presets::detail {
@@ -23,8 +26,9 @@ inline constexpr std::string_view kDefaultQuadrotorScenario = "paper-flight";
 inline constexpr std::string_view kPlantDoubleIntegrator = "double-integrator";
 inline constexpr std::string_view kPlantQuadrotor = "quadrotor";
 
-inline constexpr std::array<std::string_view, 6> kPresetKeys{"name",    "description", "estimators",
-                                                             "control", "tolerances",  "scenario"};
+/// The keys of a preset, in the order the writer emits them.
+inline constexpr std::array<std::string_view, 7> kPresetKeys{
+    "name", "description", "estimators", "control", "tolerances", "tuning", "scenario"};
 inline constexpr std::array<std::string_view, 5> kEstimatorKeys{
     "sample_period_s", "discretisation", "corrector", "observer", "channels"};
 inline constexpr std::array<std::string_view, 2> kChannelOverrideKeys{"corrector", "observer"};
@@ -204,6 +208,177 @@ inline constexpr std::array<EstimatorStart, 2> kEstimatorStarts{EstimatorStart::
 inline constexpr std::string_view kCountKey = "count";
 inline constexpr int kMinCount = 1;
 inline constexpr int kMaxCount = 4096;
+
+// ---------------------------------------------------------------------------------------------
+// The `tuning:` section (decotune::tuning::TuningSpec)
+
+/// The keys of `tuning`, in the order the writer emits them.
+inline constexpr std::array<std::string_view, 6> kTuningKeys{
+    "parameters", "objective", "constraints", "seeds", "decoupled", "optimizer"};
+/// The keys of one entry of `tuning.parameters` (a FreeParameter).
+inline constexpr std::array<std::string_view, 5> kFreeParameterKeys{"name", "channel", "lower",
+                                                                    "upper", "scale"};
+/// A free parameter's `channel` when it is tied across the six channels (std::nullopt).
+inline constexpr std::string_view kTiedChannel = "all";
+/// A free parameter's `scale`: FreeParameter::log_scale false, true.
+inline constexpr std::array<std::string_view, 2> kScaleNames{"linear", "log"};
+inline constexpr std::array<std::string_view, 4> kObjectiveKeys{"weights", "aggregation", "k",
+                                                                "cvar_alpha"};
+inline constexpr std::array<std::string_view, 3> kSeedKeys{"training", "validation", "base"};
+
+/// The quantities, aggregations and algorithms in the order of their enums; their names are
+/// the tuning library's to_string.
+inline constexpr std::array<tuning::Quantity, 12> kQuantities{
+    tuning::Quantity::kK1,     tuning::Quantity::kK2,   tuning::Quantity::kAlphaC,
+    tuning::Quantity::kEpsC,   tuning::Quantity::kK3,   tuning::Quantity::kK4,
+    tuning::Quantity::kAlphaO, tuning::Quantity::kEpsO, tuning::Quantity::kKp1,
+    tuning::Quantity::kKp2,    tuning::Quantity::kKa1,  tuning::Quantity::kKa2};
+inline constexpr std::array<tuning::Aggregation, 4> kAggregations{
+    tuning::Aggregation::kMean, tuning::Aggregation::kWorst, tuning::Aggregation::kMeanPlusKStd,
+    tuning::Aggregation::kCvar};
+inline constexpr std::array<tuning::Algorithm, 10> kAlgorithms{
+    tuning::Algorithm::kCobyla,     tuning::Algorithm::kBobyqa,  tuning::Algorithm::kSbplx,
+    tuning::Algorithm::kNelderMead, tuning::Algorithm::kDirectL, tuning::Algorithm::kCrs2,
+    tuning::Algorithm::kIsres,      tuning::Algorithm::kEsch,    tuning::Algorithm::kMlsl,
+    tuning::Algorithm::kAuglag};
+
+/// The scale a free parameter of `q` has when its entry names none: log for the gains (k1..k4
+/// and the control gains, whose useful values span decades), linear for the alphas and eps.
+constexpr bool default_log_scale(tuning::Quantity q) noexcept {
+  using Q = tuning::Quantity;
+  return !(q == Q::kAlphaC || q == Q::kEpsC || q == Q::kAlphaO || q == Q::kEpsO);
+}
+
+/// The fields of `objective.weights` (ObjectiveWeights), in struct order; each >= 0.
+inline constexpr std::array<NotedField<tuning::ObjectiveWeights>, 8> kWeightFields{{
+    {"position_rms", &tuning::ObjectiveWeights::position_rms, Range::kNonNegative,
+     "RMS of xh1 - x1 (m; a flight: the 3-D norm)"},
+    {"position_max", &tuning::ObjectiveWeights::position_max, Range::kNonNegative,
+     "max |xh1 - x1| (m)"},
+    {"velocity_rms", &tuning::ObjectiveWeights::velocity_rms, Range::kNonNegative,
+     "RMS of xh2 - x2 (m/s)"},
+    {"settling_time", &tuning::ObjectiveWeights::settling_time, Range::kNonNegative,
+     "position settling time (s; the run's length when unsettled)"},
+    {"chatter", &tuning::ObjectiveWeights::chatter, Range::kNonNegative,
+     "predicted chatter band of the discrete corrector at Ts (m/s)"},
+    {"uncertainty_rms", &tuning::ObjectiveWeights::uncertainty_rms, Range::kNonNegative,
+     "RMS of xh4 - sigma (m/s^2; a flight: of delta_hat - delta, N)"},
+    {"tracking_rms", &tuning::ObjectiveWeights::tracking_rms, Range::kNonNegative,
+     "RMS of |p - p_d| (m; flights only)"},
+    {"control_effort", &tuning::ObjectiveWeights::control_effort, Range::kNonNegative,
+     "RMS of the torques |u_a| (N m; flights only)"},
+}};
+inline constexpr auto kWeightKeys = [] {
+  std::array<std::string_view, kWeightFields.size()> keys{};
+  for (std::size_t i = 0; i < kWeightFields.size(); ++i) keys[i] = kWeightFields[i].key;
+  return keys;
+}();
+
+/// One optional number of `constraints` (null: no such constraint).
+struct OptionalLimit {
+  std::string_view key;
+  std::optional<double> tuning::Constraints::*member;
+  Range range;
+  std::string_view note;
+};
+inline constexpr std::array<OptionalLimit, 5> kLimitFields{{
+    {"min_corrector_damping", &tuning::Constraints::min_corrector_damping, Range::kNonNegative,
+     "zeta_c >= this (dimensionless)"},
+    {"min_observer_damping", &tuning::Constraints::min_observer_damping, Range::kNonNegative,
+     "zeta_o >= this (dimensionless)"},
+    {"max_corrector_bandwidth", &tuning::Constraints::max_corrector_bandwidth, Range::kNonNegative,
+     "w_c <= this (rad/s)"},
+    {"max_observer_bandwidth", &tuning::Constraints::max_observer_bandwidth, Range::kNonNegative,
+     "w_o <= this (rad/s)"},
+    {"max_chatter", &tuning::Constraints::max_chatter, Range::kNonNegative,
+     "predicted chatter band at Ts <= this (m/s)"},
+}};
+inline constexpr std::string_view kWarningsKey = "warnings";
+inline constexpr std::string_view kIgnoreKey = "ignore";
+inline constexpr auto kConstraintKeys = [] {
+  std::array<std::string_view, kLimitFields.size() + 2> keys{kWarningsKey, kIgnoreKey};
+  for (std::size_t i = 0; i < kLimitFields.size(); ++i) keys[i + 2] = kLimitFields[i].key;
+  return keys;
+}();
+
+/// The integers of `seeds` and `optimizer` and their least values.
+struct IntegerField {
+  std::string_view key;
+  int tuning::TuningSpec::*member;
+  int least;
+  std::string_view note;
+};
+/// `seeds.training` and `seeds.validation` (`seeds.base`, an unsigned 64-bit integer, follows).
+inline constexpr std::array<IntegerField, 2> kSeedCountFields{{
+    {"training", &tuning::TuningSpec::training_seeds, 1, "Monte-Carlo runs per evaluation"},
+    {"validation", &tuning::TuningSpec::validation_seeds, 0,
+     "held-out runs the result is reported on"},
+}};
+inline constexpr std::string_view kBaseSeedKey = "base";
+
+/// The numbers of `optimizer` after `algorithm` and `local_algorithm`, in the order written.
+struct OptimizerField {
+  std::string_view key;
+  int tuning::TuningSpec::*integer;  ///< one of integer and number is set
+  double tuning::TuningSpec::*number;
+  int least;    ///< for an integer
+  Range range;  ///< for a number
+  std::string_view note;
+};
+inline constexpr std::array<OptimizerField, 5> kOptimizerFields{{
+    {"max_evaluations", &tuning::TuningSpec::max_evaluations, nullptr, 1, Range::kAny,
+     "cost evaluations per sub-problem, over all starts"},
+    {"max_time_s", nullptr, &tuning::TuningSpec::max_time_s, 0, Range::kNonNegative,
+     "wall time (s); 0 = no limit"},
+    {"ftol_rel", nullptr, &tuning::TuningSpec::ftol_rel, 0, Range::kNonNegative,
+     "converged at this relative change of the cost (dimensionless); 0 = off"},
+    {"xtol_rel", nullptr, &tuning::TuningSpec::xtol_rel, 0, Range::kNonNegative,
+     "converged at this relative change of the scaled parameters (dimensionless); 0 = off"},
+    {"starts", &tuning::TuningSpec::starts, nullptr, 1, Range::kAny,
+     "the preset's values, then starts - 1 uniform draws in the bounds"},
+}};
+inline constexpr std::string_view kAlgorithmKey = "algorithm";
+inline constexpr std::string_view kLocalAlgorithmKey = "local_algorithm";
+inline constexpr auto kOptimizerKeys = [] {
+  std::array<std::string_view, kOptimizerFields.size() + 2> keys{kAlgorithmKey, kLocalAlgorithmKey};
+  for (std::size_t i = 0; i < kOptimizerFields.size(); ++i) keys[i + 2] = kOptimizerFields[i].key;
+  return keys;
+}();
+
+/// A TuningSpec field as TuningSpec::is_valid may name it and where the `tuning:` section has
+/// it: {"training_seeds", "seeds.training"}. Member names of a FreeParameter are translated
+/// inside `parameters[i]` ({"quantity", "name"}, {"log_scale", "scale"}); names that are
+/// already the section's paths need no entry.
+struct FieldAlias {
+  std::string_view spec;
+  std::string_view yaml;
+};
+inline constexpr std::array<FieldAlias, 10> kSpecFieldAliases{{
+    {"training_seeds", "seeds.training"},
+    {"validation_seeds", "seeds.validation"},
+    {"base_seed", "seeds.base"},
+    {"algorithm", "optimizer.algorithm"},
+    {"local_algorithm", "optimizer.local_algorithm"},
+    {"max_evaluations", "optimizer.max_evaluations"},
+    {"max_time_s", "optimizer.max_time_s"},
+    {"ftol_rel", "optimizer.ftol_rel"},
+    {"xtol_rel", "optimizer.xtol_rel"},
+    {"starts", "optimizer.starts"},
+}};
+/// Struct names a field may be qualified with ("OptimizerOptions.starts") and the part of the
+/// section they stand for ("" for the spec itself).
+inline constexpr std::array<FieldAlias, 6> kSpecStructAliases{{
+    {"TuningSpec", ""},
+    {"OptimizerOptions", "optimizer"},
+    {"Objective", "objective"},
+    {"ObjectiveWeights", "objective.weights"},
+    {"Constraints", "constraints"},
+    {"weights", "objective.weights"},
+}};
+inline constexpr std::array<FieldAlias, 2> kFreeParameterAliases{{
+    {"quantity", "name"},
+    {"log_scale", "scale"},
+}};
 
 /// The number fields a signal component of kind `k` uses (a random one also uses `count`).
 std::span<const SignalField> signal_fields(SignalComponent::Kind k) noexcept;

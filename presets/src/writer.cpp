@@ -3,6 +3,7 @@
 
 #include <charconv>
 #include <cmath>
+#include <cstdint>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -39,9 +40,20 @@ class Writer {
     out_ << number_text(v);
     if (!note.empty()) comment(note);
   }
-  void integer(std::string_view k, int v) {
+  void integer(std::string_view k, int v, std::string_view note = {}) {
     key(k);
     out_ << v;
+    if (!note.empty()) comment(note);
+  }
+  void unsigned_integer(std::string_view k, std::uint64_t v, std::string_view note = {}) {
+    key(k);
+    out_ << std::to_string(v);  // digits only: read back as an integer
+    if (!note.empty()) comment(note);
+  }
+  void boolean(std::string_view k, bool v, std::string_view note = {}) {
+    key(k);
+    out_ << (v ? "true" : "false");
+    if (!note.empty()) comment(note);
   }
   void null(std::string_view k, std::string_view note = {}) {
     key(k);
@@ -62,13 +74,14 @@ class Writer {
     if (flow) out_ << YAML::Flow;
     out_ << YAML::BeginMap;
   }
-  void begin_list(std::string_view k, std::string_view note, bool empty) {
+  void begin_list(std::string_view k, std::string_view note, bool flow) {
     out_ << YAML::Key << std::string(k);
     if (!note.empty()) comment(note);
     out_ << YAML::Value;
-    if (empty) out_ << YAML::Flow;
+    if (flow) out_ << YAML::Flow;
     out_ << YAML::BeginSeq;
   }
+  void element(const std::string& v) { out_ << v; }
   void begin_flow_map() { out_ << YAML::Flow << YAML::BeginMap; }
   void begin_document_map() { out_ << YAML::BeginMap; }
   void end_map() { out_ << YAML::EndMap; }
@@ -162,6 +175,87 @@ void write_tolerances(Writer& w, const DesignTolerances& t) {
   w.end_map();
 }
 
+template <class T, std::size_t N>
+void write_noted(Writer& w, const std::array<NotedField<T>, N>& fields, const T& value) {
+  for (const NotedField<T>& f : fields) w.number(f.key, value.*f.member, f.note);
+}
+
+/// The whole `tuning:` section, every field written (the parameters too), so that a tuned
+/// preset says what it was tuned for.
+void write_tuning(Writer& w, const tuning::TuningSpec& spec) {
+  w.begin_map("tuning", "what decotune tune searches and how");
+  w.begin_list("parameters",
+               "channel: all (tied) | x | y | z | psi | theta | phi; scale: log | linear; "
+               "bounds in the quantity's unit",
+               spec.parameters.empty());
+  for (const tuning::FreeParameter& p : spec.parameters) {
+    w.begin_flow_map();
+    w.string("name", std::string(tuning::to_string(p.quantity)));
+    // A control gain's channel is ignored: written as the tied one it reads back as.
+    const bool tied = !p.channel || tuning::is_control(p.quantity);
+    w.string("channel", std::string(tied ? kTiedChannel : to_string(*p.channel)));
+    w.number("lower", p.lower);
+    w.number("upper", p.upper);
+    w.string("scale", std::string(kScaleNames[p.log_scale ? 1 : 0]));
+    w.end_map();
+  }
+  w.end_list();
+
+  const tuning::Objective& o = spec.objective;
+  w.begin_map("objective", "a run's cost, sum of weight * metric, aggregated over the seeds");
+  w.begin_map("weights", "the weight of each metric, per unit of the metric; 0 leaves it out");
+  write_noted(w, kWeightFields, o.weights);
+  w.end_map();
+  w.string("aggregation", std::string(tuning::to_string(o.aggregation)),
+           "mean | worst | mean-plus-k-std | cvar");
+  w.number("k", o.k, "for mean-plus-k-std: mean + k std (dimensionless)");
+  w.number("cvar_alpha", o.cvar_alpha,
+           "for cvar: the mean of the worst ceil(cvar_alpha n) costs, in (0, 1]");
+  w.end_map();
+
+  const tuning::Constraints& c = spec.constraints;
+  w.begin_map("constraints", "besides the bounds; the error rules of decotune check always hold");
+  w.boolean(kWarningsKey, c.warnings, "hold the warning rules of decotune check too");
+  w.begin_list(kIgnoreKey, {}, true);
+  for (const std::string& prefix : c.ignore) w.element(prefix);
+  w.end_list();
+  w.comment("rule id prefixes left out, e.g. corrector.filtering");
+  for (const OptionalLimit& f : kLimitFields) {
+    if (const std::optional<double>& limit = c.*f.member) {
+      w.number(f.key, *limit, f.note);
+    } else {
+      w.null(f.key, std::string(f.note) + "; null: none");
+    }
+  }
+  w.end_map();
+
+  w.begin_map("seeds", "Monte-Carlo seeds of the scenario's noise and errors");
+  for (const IntegerField& f : kSeedCountFields) w.integer(f.key, spec.*f.member, f.note);
+  w.unsigned_integer(kBaseSeedKey, spec.base_seed,
+                     "both sets are derived from it, disjoint from each other");
+  w.end_map();
+  w.boolean("decoupled", spec.decoupled,
+            "open loop: tune the corrector and the observer as two sub-problems");
+
+  w.begin_map("optimizer", "NLopt");
+  std::string algorithms;
+  for (tuning::Algorithm a : kAlgorithms) {
+    algorithms += (algorithms.empty() ? "" : " | ") + std::string(tuning::to_string(a));
+  }
+  w.string(kAlgorithmKey, std::string(tuning::to_string(spec.algorithm)), algorithms);
+  w.string(kLocalAlgorithmKey, std::string(tuning::to_string(spec.local_algorithm)),
+           "the local search of mlsl and auglag: cobyla | bobyqa | sbplx | nelder-mead");
+  for (const OptimizerField& f : kOptimizerFields) {
+    if (f.integer != nullptr) {
+      w.integer(f.key, spec.*f.integer, f.note);
+    } else {
+      w.number(f.key, spec.*f.number, f.note);
+    }
+  }
+  w.end_map();
+  w.end_map();
+}
+
 template <class Field, class T>
 void write_fields(Writer& w, std::span<const Field> fields, const T& value) {
   for (const Field& f : fields) w.number(f.key, value.*f.member);
@@ -252,11 +346,6 @@ void write_scenario_fields(Writer& w, const DoubleIntegratorScenario& s) {
   write_baseline(w, s.baseline);
 }
 
-template <class T, std::size_t N>
-void write_noted(Writer& w, const std::array<NotedField<T>, N>& fields, const T& value) {
-  for (const NotedField<T>& f : fields) w.number(f.key, value.*f.member, f.note);
-}
-
 /// Every field of a quadrotor scenario, in the order of the shipped files.
 void write_scenario_fields(Writer& w, const QuadrotorScenario& s) {
   w.string("name", s.name);
@@ -322,6 +411,7 @@ std::string to_yaml(const Preset& preset) {
   write_estimators(w, preset.estimators);
   write_control(w, preset.control);
   write_tolerances(w, preset.tolerances);
+  write_tuning(w, preset.tuning);
   // Every scenario field is written, so the preset means the same even if the base changes.
   w.begin_map("scenario", "the default scenario, in full");
   w.string("base", base_for(preset.scenario), "the built-in scenario the fields below replace");

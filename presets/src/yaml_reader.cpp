@@ -8,6 +8,7 @@
 #include <charconv>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <sstream>
 #include <string_view>
 #include <system_error>
@@ -81,6 +82,8 @@ std::string_view range_text(Range r) noexcept {
       return "a finite number >= 0";
     case Range::kUnit:
       return "a number in [0, 1]";
+    case Range::kPositiveUnit:
+      return "a number in (0, 1]";
   }
   return "a finite number";
 }
@@ -95,6 +98,8 @@ bool in_range(double v, Range r) noexcept {
       return v >= 0.0;
     case Range::kUnit:
       return v >= 0.0 && v <= 1.0;
+    case Range::kPositiveUnit:
+      return v > 0.0 && v <= 1.0;
   }
   return false;
 }
@@ -513,18 +518,47 @@ double number(const Value& value, Range range) {
 
 int integer(const Value& value, int lo, int hi) {
   const YAML::Node& node = value.node();
+  const bool unbounded = hi == std::numeric_limits<int>::max();
   const std::string expectation =
-      "an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]";
+      unbounded ? "an integer >= " + std::to_string(lo)
+                : "an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]";
   if (!node.IsScalar() || !is_numeric_tag(node.Tag())) value.fail(expectation);
   std::string_view s = node.Scalar();
   if (!is_core_integer(s)) value.fail(expectation);
   if (s.front() == '+') s.remove_prefix(1);
   int v = 0;
   const auto [end, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
+  if (ec == std::errc::result_out_of_range && unbounded && s.front() != '-') {
+    value.fail(expectation + " and at most " + std::to_string(hi));
+  }
   if (ec != std::errc() || end != s.data() + s.size() || v < lo || v > hi) {
     value.fail(expectation);
   }
   return v;
+}
+
+std::uint64_t unsigned_integer(const Value& value) {
+  const YAML::Node& node = value.node();
+  const std::string expectation =
+      "an integer in [0, " + std::to_string(std::numeric_limits<std::uint64_t>::max()) + "]";
+  if (!node.IsScalar() || !is_numeric_tag(node.Tag())) value.fail(expectation);
+  std::string_view s = node.Scalar();
+  if (!is_core_integer(s) || s.front() == '-') value.fail(expectation);
+  if (s.front() == '+') s.remove_prefix(1);
+  std::uint64_t v = 0;
+  const auto [end, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
+  if (ec != std::errc() || end != s.data() + s.size()) value.fail(expectation);
+  return v;
+}
+
+bool boolean(const Value& value) {
+  const YAML::Node& node = value.node();
+  // A quoted "true" is a string, as a quoted number is.
+  const bool plain =
+      node.IsScalar() && (is_numeric_tag(node.Tag()) || node.Tag() == "tag:yaml.org,2002:bool");
+  if (plain && node.Scalar() == "true") return true;
+  if (plain && node.Scalar() == "false") return false;
+  value.fail("true or false");
 }
 
 std::string text(const Value& value) {

@@ -6,6 +6,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include <cstddef>
+#include <cstdint>
 #include <optional>
 #include <span>
 #include <string>
@@ -120,17 +121,23 @@ std::vector<Value> list(const Value& value, std::string_view what);
 
 /// What a number must satisfy besides being finite.
 enum class Range {
-  kAny,          ///< any finite number
-  kPositive,     ///< > 0
-  kNonNegative,  ///< >= 0
-  kUnit,         ///< in [0, 1]
+  kAny,           ///< any finite number
+  kPositive,      ///< > 0
+  kNonNegative,   ///< >= 0
+  kUnit,          ///< in [0, 1]
+  kPositiveUnit,  ///< in (0, 1]
 };
 
 /// An unquoted YAML number (core schema: 3, -1.5, .5, 2e-3), finite, within the range of a
 /// double (1e400 and 1e-400 are refused) and within `range`.
 double number(const Value& value, Range range);
-/// An unquoted integer in [lo, hi].
+/// An unquoted integer in [lo, hi]; with hi the largest int, the message reads "an integer
+/// >= lo".
 int integer(const Value& value, int lo, int hi);
+/// An unquoted integer in [0, 2^64 - 1].
+std::uint64_t unsigned_integer(const Value& value);
+/// `true` or `false`, unquoted: YAML 1.1's yes, no, on, off, y, n are refused.
+bool boolean(const Value& value);
 /// A scalar's text, which must be well-formed UTF-8; null reads as "".
 std::string text(const Value& value);
 /// One of `names`; `what` names the choice in messages ("a discretisation"). Returns the index

@@ -4,9 +4,10 @@
 // them. Built-in presets and scenarios are compiled into the library and found by name; anything
 // else is read from a path.
 //
-// The loader refuses what cannot be simulated (malformed YAML, wrong types, NaN/Inf,
-// non-positive periods and durations, eps <= 0, unknown keys) with a PresetError naming the
-// file, line, field and what was expected. The paper's design rules (k > 0, alpha and eps in
+// The loader refuses what cannot be simulated or tuned (malformed YAML, wrong types, NaN/Inf,
+// non-positive periods and durations, eps <= 0, unknown keys, a tuning spec that
+// TuningSpec::is_valid refuses) with a PresetError naming the file, line, field and what was
+// expected. The paper's design rules (k > 0, alpha and eps in
 // (0, 1), no oscillation, ...) are left to `decotune check`.
 
 #include <filesystem>
@@ -19,6 +20,7 @@
 #include "decotune/engine/flight.hpp"
 #include "decotune/engine/parameters.hpp"
 #include "decotune/engine/scenario.hpp"
+#include "decotune/tuning/problem.hpp"
 
 namespace decotune::presets {
 
@@ -38,6 +40,9 @@ struct Preset {
   /// overrides applied (they are of the base's plant). `decotune simulate --scenario S`
   /// replaces it.
   Scenario scenario;
+  /// What `decotune tune` searches and how (the `tuning:` section); TuningSpec's defaults when
+  /// the file has none.
+  tuning::TuningSpec tuning;
   friend bool operator==(const Preset&, const Preset&) = default;
 };
 
