@@ -84,6 +84,30 @@ int run(int argc, const char* const* argv, std::ostream& out, std::ostream& err)
   check_cmd->add_flag("--strict", check.strict, "Exit 1 when any rule fails, warnings included");
   check_cmd->add_flag("--json", check.json, "Print one JSON document on stdout");
 
+  TuneArgs tune;
+  CLI::App* tune_cmd = app.add_subcommand(
+      "tune",
+      "Tune a preset's corrector and observer (and, on a flight, its control gains) over "
+      "Monte-Carlo runs of a scenario, under the rules of check; writes the tuned preset and a "
+      "report");
+  tune_cmd->add_option("--preset", tune.preset, "Built-in preset name or preset file")
+      ->capture_default_str();
+  tune_cmd->add_option("--scenario", tune.scenario,
+                       "Built-in scenario or scenario file; default: the preset's");
+  tune_cmd->add_option("--algorithm", tune.algorithm,
+                       "cobyla, bobyqa, sbplx, nelder-mead, direct-l, crs2, isres, esch, mlsl or "
+                       "auglag; default: the preset's tuning.optimizer.algorithm");
+  tune_cmd->add_option("--max-evals", tune.max_evaluations,
+                       "Evaluations per optimisation (each sub-problem in decoupled tuning); "
+                       "default: the preset's");
+  tune_cmd->add_option("--seeds", tune.seeds,
+                       "Monte-Carlo runs per evaluation (training seeds); default: the preset's");
+  tune_cmd->add_option("--threads", tune.threads, "Threads for the seeds; default: all cores");
+  tune_cmd->add_option("--out", tune.out_dir,
+                       "Folder for tuned.yaml (the tuned preset), report.json, report.md, "
+                       "params.json and cost_history.svg");
+  tune_cmd->add_flag("--json", tune.json, "Print one JSON document on stdout");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -96,6 +120,7 @@ int run(int argc, const char* const* argv, std::ostream& out, std::ostream& err)
     if (df_cmd->parsed()) return run_df(df, out);
     if (analyze_cmd->parsed()) return run_analyze(analyze, out);
     if (check_cmd->parsed()) return run_check(check, out);
+    if (tune_cmd->parsed()) return run_tune(tune, out, err);
   } catch (const presets::PresetError& e) {
     err << "decotune: " << e.what() << '\n';
     return kExitBadInput;

@@ -66,4 +66,16 @@ struct CheckArgs {
 };
 int run_check(const CheckArgs& args, std::ostream& out);
 
+struct TuneArgs {
+  std::string preset{"paper"};
+  std::string scenario;   ///< default: the preset's
+  std::string algorithm;  ///< default: the preset's tuning.optimizer.algorithm
+  std::optional<int> max_evaluations;
+  std::optional<int> seeds;    ///< training seeds; default: the preset's
+  std::optional<int> threads;  ///< default: all cores
+  std::string out_dir;
+  bool json{false};
+};
+int run_tune(const TuneArgs& args, std::ostream& out, std::ostream& err);
+
 }  // namespace decotune::cli
