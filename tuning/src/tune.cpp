@@ -167,7 +167,9 @@ struct Evaluator::Impl {
   // Which estimators of which channels the free parameters touch.
   std::array<bool, 6> corrector_touched{}, observer_touched{};
   std::vector<ConstraintEntry> constraints;  // Part::kAll's, in constraint_ids() order
-  mutable detail::ThreadPool pool;           // evaluate() is const; the pool serialises its calls
+  // Nothing here changes after construction: evaluate() keeps no container (or anything else)
+  // per evaluation, so memory does not grow with the number of evaluations.
+  mutable detail::ThreadPool pool;  // evaluate() is const; the pool serialises its calls
 
   Impl(Scenario s, Candidate b, DesignTolerances t, TuningSpec sp, int threads)
       : scenario(std::move(s)),
@@ -237,10 +239,11 @@ Evaluator::Evaluator(Scenario scenario, Candidate base, DesignTolerances toleran
       require(!is_control(p.quantity),
               name + ": " + std::string(to_string(p.quantity)) +
                   " is a control gain, which only a closed-loop (quadrotor) scenario uses");
-      require(!p.channel || *p.channel == m.open->channel,
-              name + ": channel " + std::string(to_string(*p.channel)) +
-                  " does not run in the open-loop scenario (its channel is " +
-                  std::string(to_string(m.open->channel)) + ")");
+      if (p.channel && *p.channel != m.open->channel) {
+        throw std::invalid_argument(name + ": channel " + std::string(to_string(*p.channel)) +
+                                    " does not run in the open-loop scenario (its channel is " +
+                                    std::string(to_string(m.open->channel)) + ")");
+      }
     }
     if (is_control(p.quantity)) continue;
     for (Channel c : kAllChannels) {
