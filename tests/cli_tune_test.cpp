@@ -1,0 +1,202 @@
+// `decotune tune`: the pinned JSON fields, the output folder, bad flags (exit 2), thread-count
+// invariance, and a SIGTERM that stops the search and keeps the best set so far.
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <random>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "cli.hpp"
+#include "cli_support.hpp"
+#include "decotune/presets/presets.hpp"
+
+namespace decotune::cli {
+namespace {
+
+namespace fs = std::filesystem;
+using test_support::CliRun;
+using test_support::run_cli;
+
+class TempDir {
+ public:
+  TempDir()
+      : path_(fs::temp_directory_path() /
+              ("decotune-cli-tune-" + std::to_string(std::random_device{}()) + "-" +
+               ::testing::UnitTest::GetInstance()->current_test_info()->name())) {
+    fs::create_directories(path_);
+  }
+  ~TempDir() {
+    std::error_code ignored;
+    fs::remove_all(path_, ignored);
+  }
+  TempDir(const TempDir&) = delete;
+  TempDir& operator=(const TempDir&) = delete;
+  [[nodiscard]] const fs::path& path() const { return path_; }
+  [[nodiscard]] fs::path write(const std::string& name, const std::string& text) const {
+    std::ofstream(path_ / name) << text;
+    return path_ / name;
+  }
+
+ private:
+  fs::path path_;
+};
+
+std::string read_all(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+// The paper's set on gps-large-error shortened to 20 s, with a small tuning budget: a tuning
+// run of a second or two.
+std::string short_preset(int max_evaluations = 40) {
+  return "name: short\n"
+         "estimators:\n"
+         "  sample_period_s: 0.01\n"
+         "  discretisation: semi-implicit\n"
+         "  corrector: {k1: 1, k2: 30, alpha_c: 0.1, inv_eps_c: 1.2}\n"
+         "  observer: {k3: 20, k4: 4, alpha_o: 0.6, inv_eps_o: 1.1}\n"
+         "scenario: {base: gps-large-error, duration_s: 20, settle_after_s: 5}\n"
+         "tuning:\n"
+         "  seeds: {training: 3, validation: 3, base: 1}\n"
+         "  optimizer: {max_evaluations: " +
+         std::to_string(max_evaluations) + "}\n";
+}
+
+nlohmann::json without_timing(nlohmann::json doc) {
+  doc.erase("elapsed_s");
+  return doc;
+}
+
+TEST(CliTune, JsonHasThePinnedFieldsAndTheCostFalls) {
+  TempDir dir;
+  const fs::path preset = dir.write("short.yaml", short_preset());
+  const CliRun r = run_cli({"tune", "--preset", preset.string(), "--json"});
+  const auto doc = nlohmann::json::parse(r.out);  // throws if stdout holds anything else
+  for (const char* key : {"initial_cost", "final_cost", "evaluations", "termination", "params"}) {
+    ASSERT_TRUE(doc.contains(key)) << key;
+  }
+  EXPECT_LT(doc["final_cost"].get<double>(), doc["initial_cost"].get<double>());
+  // At most 40 for the corrector and 40 for the observer (NLopt may stop a few short: it counts
+  // the points the wrapper answers from its cache).
+  EXPECT_LE(doc["evaluations"].get<int>(), 80);
+  EXPECT_GT(doc["evaluations"].get<int>(), 60);
+  EXPECT_EQ(doc["termination"], "max-evaluations");
+  EXPECT_TRUE(doc["decoupled"].get<bool>());
+  for (const char* p : {"k1", "k2", "k3", "k4", "alpha_c", "alpha_o", "eps_c", "eps_o"}) {
+    EXPECT_TRUE(doc["params"][p].is_number()) << p;
+  }
+  EXPECT_TRUE(doc["validation"]["final_cost"].is_number());
+  // Exit 0 exactly when the tuned set meets every constraint.
+  EXPECT_EQ(r.code, doc["constraints"]["satisfied"].get<bool>() ? kExitOk : kExitNegative)
+      << r.err;
+  EXPECT_NE(r.err.find("evaluations, best cost"), std::string::npos) << r.err;  // progress
+}
+
+TEST(CliTune, OutWritesAPresetEveryCommandLoads) {
+  TempDir dir;
+  const fs::path preset = dir.write("short.yaml", short_preset());
+  const fs::path out = dir.path() / "out";
+  const CliRun r = run_cli({"tune", "--preset", preset.string(), "--out", out.string()});
+  ASSERT_TRUE(r.code == kExitOk || r.code == kExitNegative) << r.err;
+  for (const char* file :
+       {"tuned.yaml", "report.json", "report.md", "params.json", "cost_history.svg"}) {
+    EXPECT_TRUE(fs::exists(out / file)) << file;
+  }
+  const presets::Preset tuned = presets::load_preset((out / "tuned.yaml").string());
+  EXPECT_EQ(tuned.name, "short-tuned");
+  const auto report = nlohmann::json::parse(read_all(out / "report.json"));
+  const auto params = nlohmann::json::parse(read_all(out / "params.json"))["params"];
+  EXPECT_EQ(params, report["params"]);
+  EXPECT_EQ(params["k1"].get<double>(), tuned.estimators[Channel::kX].corrector.k1);
+  EXPECT_EQ(params["k4"].get<double>(), tuned.estimators[Channel::kPsi].observer.k4);
+  // The tuned preset runs, and check agrees with the tuning's verdict on the rules.
+  EXPECT_EQ(run_cli({"simulate", "--preset", (out / "tuned.yaml").string()}).code, kExitOk);
+  const CliRun check = run_cli({"check", "--preset", (out / "tuned.yaml").string(), "--strict"});
+  EXPECT_EQ(check.code == kExitOk, report["constraints"]["satisfied"].get<bool>()) << check.out;
+  const std::string md = read_all(out / "report.md");
+  EXPECT_NE(md.find("## Before and after"), std::string::npos);
+  EXPECT_NE(md.find("validation after"), std::string::npos);
+  for (const auto& e : fs::directory_iterator(out)) {
+    EXPECT_NE(e.path().filename().string().front(), '.') << "temporary file left behind";
+  }
+}
+
+TEST(CliTune, TheResultDoesNotDependOnTheThreadCount) {
+  TempDir dir;
+  const fs::path preset = dir.write("short.yaml", short_preset(20));
+  const CliRun one = run_cli({"tune", "--preset", preset.string(), "--threads", "1", "--json"});
+  const CliRun two = run_cli({"tune", "--preset", preset.string(), "--threads", "2", "--json"});
+  EXPECT_EQ(without_timing(nlohmann::json::parse(one.out)),
+            without_timing(nlohmann::json::parse(two.out)));
+}
+
+TEST(CliTune, BadFlagsExitTwoNamingTheFlag) {
+  const std::vector<std::pair<std::vector<std::string>, std::string>> cases{
+      {{"--algorithm", "bobyq"}, "--algorithm: expected cobyla, bobyqa"},
+      {{"--max-evals", "0"}, "--max-evals: expected an integer >= 1"},
+      {{"--seeds", "0"}, "--seeds: expected an integer >= 1"},
+      {{"--threads", "-1"}, "--threads: expected an integer >= 1"},
+      {{"--scenario", "gps-large-eror"}, "did you mean 'gps-large-error'"},
+  };
+  for (const auto& [flags, message] : cases) {
+    std::vector<std::string> args{"tune", "--preset", "paper"};
+    args.insert(args.end(), flags.begin(), flags.end());
+    const CliRun r = run_cli(args);
+    EXPECT_EQ(r.code, kExitBadInput) << flags.front();
+    EXPECT_NE(r.err.find(message), std::string::npos) << r.err;
+    EXPECT_TRUE(r.out.empty());
+  }
+}
+
+// The real program, stopped by SIGTERM in the middle of a search that would take minutes: it
+// exits 1 with termination "stopped" and writes the best set found so far, complete.
+TEST(CliTune, SigtermStopsTheSearchAndKeepsTheBestSetSoFar) {
+  TempDir dir;
+  const fs::path preset = dir.write("long.yaml", short_preset(100000));
+  const fs::path out = dir.path() / "out";
+  const fs::path err_file = dir.path() / "stderr.txt";
+  const fs::path out_file = dir.path() / "stdout.txt";
+  const pid_t pid = fork();
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {
+    if (!std::freopen(err_file.c_str(), "w", stderr) ||
+        !std::freopen(out_file.c_str(), "w", stdout)) {
+      _exit(127);
+    }
+    execl(DECOTUNE_CLI, DECOTUNE_CLI, "tune", "--preset", preset.c_str(), "--out", out.c_str(),
+          "--json", static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  // Wait for the search to be under way (its first progress line), then stop it.
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+  while (read_all(err_file).find("evaluations, best cost") == std::string::npos &&
+         std::chrono::steady_clock::now() < deadline) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  ASSERT_EQ(kill(pid, SIGTERM), 0);
+  int status = 0;
+  ASSERT_EQ(waitpid(pid, &status, 0), pid);
+  ASSERT_TRUE(WIFEXITED(status)) << "killed by the signal instead of stopping: " << status;
+  EXPECT_EQ(WEXITSTATUS(status), kExitNegative);
+  const auto doc = nlohmann::json::parse(read_all(out_file));
+  EXPECT_EQ(doc["termination"], "stopped");
+  EXPECT_LT(doc["evaluations"].get<int>(), 200000);
+  EXPECT_LE(doc["final_cost"].get<double>(), doc["initial_cost"].get<double>());
+  const presets::Preset tuned = presets::load_preset((out / "tuned.yaml").string());
+  EXPECT_EQ(tuned.name, "short-tuned");
+}
+
+}  // namespace
+}  // namespace decotune::cli
