@@ -8,6 +8,7 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   libyaml-cpp-dev nlohmann-json3-dev libcli11-dev libeigen3-dev libnlopt-cxx-dev
   qt6-base-dev libqcustomplot-dev xvfb xauth
+  parallel  # GNU parallel: the sharded batch test (docs/cluster.md)
 )
 
 missing=()
