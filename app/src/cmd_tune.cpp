@@ -77,17 +77,23 @@ class ProgressReporter {
   bool operator()(Part part, const tuning::Progress& p) {
     const auto now = std::chrono::steady_clock::now();
     const double since = std::chrono::duration<double>(now - last_).count();
-    const bool done = p.evaluations >= budget_;
-    if (part != part_ || since >= (terminal_ ? 0.1 : 5.0) || done || p.evaluations == 1) {
+    if (part != part_ && seen_) print(last_progress_);  // how the previous part ended
+    if (part != part_ || since >= (terminal_ ? 0.1 : 5.0) || p.evaluations == 1) {
       if (part != part_ && terminal_ && drawn_) err_ << '\n';
       part_ = part;
       last_ = now;
       print(p);
+      printed_ = p.evaluations;
     }
+    part_ = part;
+    last_progress_ = p;
+    seen_ = true;
     return !g_stop_requested.load();
   }
 
+  /// Prints how the last part ended (once), and ends the bar's line.
   void finish() {
+    if (seen_ && printed_ != last_progress_.evaluations) print(last_progress_);
     if (terminal_ && drawn_) err_ << '\n';
     err_.flush();
   }
@@ -119,6 +125,9 @@ class ProgressReporter {
   bool terminal_;
   int budget_;
   Part part_{Part::kAll};
+  tuning::Progress last_progress_{};
+  int printed_{0};  // evaluations of the last line printed
+  bool seen_{false};
   bool drawn_{false};
   std::chrono::steady_clock::time_point last_{};
 };
