@@ -1,7 +1,7 @@
 # The `decotune` command-line program: thin, it calls the libraries and formats results.
 add_library(decotune_cli STATIC src/cli.cpp src/cmd_simulate.cpp src/cmd_analysis.cpp
                                src/csv_trace.cpp src/json_output.cpp src/svg_plot.cpp
-                               src/cmd_tune.cpp)
+                               src/cmd_tune.cpp src/tune_job.cpp)
 target_include_directories(decotune_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(decotune_cli PUBLIC decotune::engine decotune::analysis decotune::tuning
                                           decotune::presets

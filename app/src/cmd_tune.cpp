@@ -1,291 +1,22 @@
 // decotune tune: the tuning run of a preset's `tuning:` section on a scenario, its progress on
 // stderr, and its outputs: the tuned preset, report.json, report.md, params.json and the cost
 // history plot. Ctrl-C or SIGTERM stops the search cleanly; the best set so far is written.
-#include <unistd.h>
-
-#include <atomic>
-#include <chrono>
-#include <cmath>
-#include <csignal>
-#include <cstdio>
-#include <iostream>
 #include <nlohmann/json.hpp>
 #include <optional>
-#include <sstream>
 #include <string>
-#include <variant>
 #include <vector>
 
 #include "cli.hpp"
 #include "commands.hpp"
-#include "decotune/analysis/rules.hpp"
-#include "decotune/presets/atomic_file.hpp"
 #include "decotune/presets/presets.hpp"
 #include "decotune/tuning/tune.hpp"
 #include "out_folder.hpp"
-#include "svg_plot.hpp"
+#include "tune_job.hpp"
 
 namespace decotune::cli {
 
-namespace {
-
 namespace fs = std::filesystem;
 using tuning::Part;
-
-// Set by SIGINT and SIGTERM while a tuning run is in progress.
-std::atomic<bool> g_stop_requested{false};
-extern "C" void request_stop(int) { g_stop_requested.store(true); }
-
-/// Installs the stop handlers for its lifetime and restores the previous ones after.
-class StopOnSignals {
- public:
-  StopOnSignals() {
-    g_stop_requested.store(false);
-    previous_int_ = std::signal(SIGINT, request_stop);
-    previous_term_ = std::signal(SIGTERM, request_stop);
-  }
-  StopOnSignals(const StopOnSignals&) = delete;
-  StopOnSignals& operator=(const StopOnSignals&) = delete;
-  ~StopOnSignals() {
-    std::signal(SIGINT, previous_int_);
-    std::signal(SIGTERM, previous_term_);
-  }
-
- private:
-  void (*previous_int_)(int);
-  void (*previous_term_)(int);
-};
-
-std::string format_seconds(double s) {
-  char buffer[32];
-  if (s < 60.0) {
-    std::snprintf(buffer, sizeof buffer, "%.1f s", s);
-  } else {
-    std::snprintf(buffer, sizeof buffer, "%d min %02d s", static_cast<int>(s / 60.0),
-                  static_cast<int>(std::fmod(s, 60.0)));
-  }
-  return buffer;
-}
-
-/// Progress on stderr: a bar redrawn in place on a terminal, a plain line every few seconds
-/// otherwise (logs, cluster jobs).
-class ProgressReporter {
- public:
-  ProgressReporter(std::ostream& err, bool terminal, int budget)
-      : err_(err), terminal_(terminal), budget_(budget) {}
-
-  bool operator()(Part part, const tuning::Progress& p) {
-    const auto now = std::chrono::steady_clock::now();
-    const double since = std::chrono::duration<double>(now - last_).count();
-    if (part != part_ && seen_) print(last_progress_);  // how the previous part ended
-    if (part != part_ || since >= (terminal_ ? 0.1 : 5.0) || p.evaluations == 1) {
-      if (part != part_ && terminal_ && drawn_) err_ << '\n';
-      part_ = part;
-      last_ = now;
-      print(p);
-      printed_ = p.evaluations;
-    }
-    part_ = part;
-    last_progress_ = p;
-    seen_ = true;
-    return !g_stop_requested.load();
-  }
-
-  /// Prints how the last part ended (once), and ends the bar's line.
-  void finish() {
-    if (seen_ && printed_ != last_progress_.evaluations) print(last_progress_);
-    if (terminal_ && drawn_) err_ << '\n';
-    err_.flush();
-  }
-
- private:
-  void print(const tuning::Progress& p) {
-    const double rate = p.evaluations > 0 ? p.elapsed_s / p.evaluations : 0.0;
-    const double eta = rate * std::max(0, budget_ - p.evaluations);
-    char line[200];
-    if (terminal_) {
-      const int width = 24;
-      const int filled = budget_ > 0 ? std::min(width, p.evaluations * width / budget_) : width;
-      std::snprintf(line, sizeof line, "\r%-9s [%s%s] %d/%d evals  best %.6g  %s  ETA %s   ",
-                    std::string(to_string(part_)).c_str(), std::string(filled, '#').c_str(),
-                    std::string(width - filled, '.').c_str(), p.evaluations, budget_, p.best_cost,
-                    format_seconds(p.elapsed_s).c_str(), format_seconds(eta).c_str());
-      drawn_ = true;
-    } else {
-      std::snprintf(line, sizeof line,
-                    "decotune tune: %s: %d/%d evaluations, best cost %.6g, %s elapsed, ETA %s\n",
-                    std::string(to_string(part_)).c_str(), p.evaluations, budget_, p.best_cost,
-                    format_seconds(p.elapsed_s).c_str(), format_seconds(eta).c_str());
-    }
-    err_ << line;
-    err_.flush();
-  }
-
-  std::ostream& err_;
-  bool terminal_;
-  int budget_;
-  Part part_{Part::kAll};
-  tuning::Progress last_progress_{};
-  int printed_{0};  // evaluations of the last line printed
-  bool seen_{false};
-  bool drawn_{false};
-  std::chrono::steady_clock::time_point last_{};
-};
-
-/// The name of a free parameter in params.json and the report: "k1" when tied, "x.k1" for a
-/// channel's own, "kp1" for a control gain.
-std::string parameter_name(const tuning::FreeParameter& p) {
-  const std::string q(to_string(p.quantity));
-  if (tuning::is_control(p.quantity) || !p.channel) return q;
-  return std::string(to_string(*p.channel)) + "." + q;
-}
-
-nlohmann::json parameters_json(const tuning::TuningSpec& spec, const tuning::Candidate& c) {
-  nlohmann::json params = nlohmann::json::object();
-  for (const auto& p : spec.parameters) {
-    params[parameter_name(p)] = tuning::get(c.estimators, c.control, p);
-  }
-  return params;
-}
-
-/// NaN and infinities become null: JSON has no numbers for them.
-nlohmann::json number(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(); }
-
-struct MeanMetrics {
-  double position_rms{0}, position_max{0}, velocity_rms{0}, settling_time{0}, uncertainty_rms{0},
-      tracking_rms{0}, control_effort{0};
-  int diverged{0};
-};
-
-MeanMetrics mean_metrics(const tuning::CostReport& r) {
-  MeanMetrics m;
-  const double n = r.runs.empty() ? 1.0 : static_cast<double>(r.runs.size());
-  for (const auto& run : r.runs) {
-    m.position_rms += run.position_rms / n;
-    m.position_max += run.position_max / n;
-    m.velocity_rms += run.velocity_rms / n;
-    m.settling_time += run.settling_time / n;
-    m.uncertainty_rms += run.uncertainty_rms / n;
-    m.tracking_rms += run.tracking_rms / n;
-    m.control_effort += run.control_effort / n;
-    m.diverged += run.diverged ? 1 : 0;
-  }
-  return m;
-}
-
-nlohmann::json metrics_json(const tuning::CostReport& r) {
-  const MeanMetrics m = mean_metrics(r);
-  return {{"cost", number(r.cost)},
-          {"position_rms", number(m.position_rms)},
-          {"position_max", number(m.position_max)},
-          {"velocity_rms", number(m.velocity_rms)},
-          {"settling_time", number(m.settling_time)},
-          {"uncertainty_rms", number(m.uncertainty_rms)},
-          {"tracking_rms", number(m.tracking_rms)},
-          {"control_effort", number(m.control_effort)},
-          {"diverged_runs", m.diverged}};
-}
-
-/// The ids of the constraints a report violates (g > 0, with the optimiser's 1e-9 slack).
-std::vector<std::string> violated(const tuning::CostReport& r,
-                                  const std::vector<std::string>& ids) {
-  std::vector<std::string> out;
-  for (std::size_t i = 0; i < r.constraints.size() && i < ids.size(); ++i) {
-    if (!(r.constraints[i] <= 1e-9)) out.push_back(ids[i]);
-  }
-  return out;
-}
-
-std::string markdown_report(const presets::Preset& preset, const std::string& scenario_name,
-                            const tuning::TuningSpec& spec, const tuning::TuneResult& r,
-                            const std::vector<std::string>& before,
-                            const std::vector<std::string>& after) {
-  std::ostringstream md;
-  md.precision(6);
-  md << "# Tuning report: preset '" << preset.name << "' on scenario '" << scenario_name << "'\n\n";
-  md << "Termination: **" << to_string(r.termination) << "** after " << r.evaluations
-     << " evaluations (" << format_seconds(r.elapsed_s) << "). "
-     << (r.decoupled ? "Corrector and observer were tuned as two independent sub-problems (the "
-                       "scenario is open loop, so neither's parameters move the other's "
-                       "metrics)."
-                     : "All free parameters were tuned as one problem.")
-     << "\n\n";
-  md << "## Free parameters\n\n| parameter | lower | upper | scale | start | tuned |\n"
-        "|---|---|---|---|---|---|\n";
-  for (const auto& p : spec.parameters) {
-    md << "| " << parameter_name(p) << " | " << p.lower << " | " << p.upper << " | "
-       << (p.log_scale ? "log" : "linear") << " | "
-       << tuning::get(r.initial.estimators, r.initial.control, p) << " | "
-       << tuning::get(r.tuned.estimators, r.tuned.control, p) << " |\n";
-  }
-  const auto& w = spec.objective.weights;
-  md << "\n## Objective\n\nPer run: " << w.position_rms << " position_rms + " << w.position_max
-     << " position_max + " << w.velocity_rms << " velocity_rms + " << w.settling_time
-     << " settling_time + " << w.chatter << " chatter + " << w.uncertainty_rms
-     << " uncertainty_rms + " << w.tracking_rms << " tracking_rms + " << w.control_effort
-     << " control_effort; over " << spec.training_seeds << " training seeds by "
-     << to_string(spec.objective.aggregation) << ". Held-out validation: " << spec.validation_seeds
-     << " seeds.\n\n";
-  md << "## Sub-problems\n\n| part | algorithm | termination | evaluations | cost before | "
-        "cost after | message |\n|---|---|---|---|---|---|---|\n";
-  for (const auto& s : r.sub_problems) {
-    md << "| " << to_string(s.part) << " | " << to_string(s.summary.algorithm)
-       << (s.summary.wrapped_in_auglag ? " in auglag" : "") << " | "
-       << to_string(s.summary.termination) << " | " << s.summary.evaluations << " | "
-       << s.summary.initial_cost << " | " << s.summary.final_cost << " | " << s.summary.message
-       << " |\n";
-  }
-  md << "\n## Before and after (mean over the seeds)\n\n"
-        "| | training before | training after | validation before | validation after |\n"
-        "|---|---|---|---|---|\n";
-  const MeanMetrics m[4] = {mean_metrics(r.initial_training), mean_metrics(r.final_training),
-                            mean_metrics(r.initial_validation), mean_metrics(r.final_validation)};
-  const double costs[4] = {r.initial_training.cost, r.final_training.cost,
-                           r.initial_validation.cost, r.final_validation.cost};
-  auto row = [&](const char* name, auto get_value) {
-    md << "| " << name;
-    for (int i = 0; i < 4; ++i) md << " | " << get_value(i);
-    md << " |\n";
-  };
-  row("cost", [&](int i) { return costs[i]; });
-  row("position RMS (m)", [&](int i) { return m[i].position_rms; });
-  row("position max (m)", [&](int i) { return m[i].position_max; });
-  row("velocity RMS (m/s)", [&](int i) { return m[i].velocity_rms; });
-  row("uncertainty RMS", [&](int i) { return m[i].uncertainty_rms; });
-  row("settling time (s)", [&](int i) { return m[i].settling_time; });
-  row("tracking RMS (m)", [&](int i) { return m[i].tracking_rms; });
-  row("diverged runs", [&](int i) { return m[i].diverged; });
-  md << "\nA validation cost far above the training cost means the tuning fitted the training "
-        "seeds' noise.\n\n## Constraints\n\n";
-  auto list = [&md](const char* when, const std::vector<std::string>& ids) {
-    md << when << ": ";
-    if (ids.empty()) {
-      md << "all satisfied.\n\n";
-      return;
-    }
-    md << ids.size() << " violated: ";
-    for (std::size_t i = 0; i < ids.size(); ++i) md << (i ? ", " : "") << "`" << ids[i] << "`";
-    md << ".\n\n";
-  };
-  list("Before", before);
-  list("After", after);
-  md << "## Cost history\n\n![best cost against evaluations](cost_history.svg)\n";
-  return md.str();
-}
-
-PlotSpec history_plot(const tuning::TuneResult& r) {
-  PlotSpec spec{"Best cost against evaluations", "evaluation", "best cost", {}, true};
-  for (const auto& s : r.sub_problems) {
-    PlotSeries series{std::string(to_string(s.part)), {}, s.summary.history};
-    for (std::size_t i = 0; i < s.summary.history.size(); ++i) {
-      series.x.push_back(static_cast<double>(i + 1));
-    }
-    spec.series.push_back(std::move(series));
-  }
-  return spec;
-}
-
-}  // namespace
 
 int run_tune(const TuneArgs& args, std::ostream& out, std::ostream& err) {
   tuning::TuneOptions options;
@@ -312,7 +43,7 @@ int run_tune(const TuneArgs& args, std::ostream& out, std::ostream& err) {
   options.training_seeds = args.seeds;
   options.threads = args.threads.value_or(0);
 
-  presets::Preset preset = presets::load_preset(args.preset);
+  const presets::Preset preset = presets::load_preset(args.preset);
   const presets::Scenario scenario =
       args.scenario.empty() ? preset.scenario : presets::load_scenario(args.scenario);
   const std::string scenario_name = presets::scenario_name(scenario);
@@ -325,82 +56,28 @@ int run_tune(const TuneArgs& args, std::ostream& out, std::ostream& err) {
   std::optional<OutFolder> folder;
   if (!args.out_dir.empty()) folder.emplace(args.out_dir);
 
-  const bool terminal = &err == &std::cerr && ::isatty(STDERR_FILENO) == 1;
-  ProgressReporter reporter(err, terminal, spec.max_evaluations);
+  ProgressReporter reporter(err, is_terminal(err), spec.max_evaluations);
   options.progress = [&reporter](Part part, const tuning::Progress& p) {
     return reporter(part, p);
   };
-  const tuning::Candidate start{preset.estimators, preset.control};
-  tuning::TuneResult result;
+  const TuneJob job{preset, scenario, spec};
+  TuneJobResult r;
   {
     const StopOnSignals stop_on_signals;
-    result = tuning::tune(scenario, start, preset.tolerances, spec, options);
+    r = run_tune_job(job, options);
   }
   reporter.finish();
-
-  const std::vector<std::string> before = violated(result.initial_training, result.constraint_ids);
-  const std::vector<std::string> after = violated(result.final_training, result.constraint_ids);
-  const bool stopped = result.termination == tuning::Termination::kStopped;
-
-  presets::Preset tuned = preset;
-  tuned.name = preset.name + "-tuned";
-  tuned.description = "Tuned by decotune tune from '" + preset.name + "' on '" + scenario_name +
-                      "' (" + std::to_string(result.evaluations) + " evaluations, cost " +
-                      text(result.initial_cost) + " -> " + text(result.final_cost) + ")";
-  tuned.estimators = result.tuned.estimators;
-  tuned.control = result.tuned.control;
-  tuned.scenario = scenario;
-
-  nlohmann::json doc = {
-      {"preset", preset.name},
-      {"scenario", scenario_name},
-      {"initial_cost", number(result.initial_cost)},
-      {"final_cost", number(result.final_cost)},
-      {"validation",
-       {{"initial_cost", number(result.initial_validation_cost)},
-        {"final_cost", number(result.final_validation_cost)},
-        {"seeds", spec.validation_seeds}}},
-      {"evaluations", result.evaluations},
-      {"termination", to_string(result.termination)},
-      {"decoupled", result.decoupled},
-      {"params", parameters_json(spec, result.tuned)},
-      {"initial_params", parameters_json(spec, result.initial)},
-      {"training_seeds", spec.training_seeds},
-      {"elapsed_s", result.elapsed_s},
-      {"constraints",
-       {{"satisfied", after.empty()}, {"violated", after}, {"violated_before", before}}},
-      {"metrics",
-       {{"training_before", metrics_json(result.initial_training)},
-        {"training_after", metrics_json(result.final_training)},
-        {"validation_before", metrics_json(result.initial_validation)},
-        {"validation_after", metrics_json(result.final_validation)}}},
-  };
-  nlohmann::json subs = nlohmann::json::array();
-  for (const auto& s : result.sub_problems) {
-    subs.push_back({{"part", to_string(s.part)},
-                    {"algorithm", to_string(s.summary.algorithm)},
-                    {"wrapped_in_auglag", s.summary.wrapped_in_auglag},
-                    {"termination", to_string(s.summary.termination)},
-                    {"message", s.summary.message},
-                    {"evaluations", s.summary.evaluations},
-                    {"initial_cost", number(s.summary.initial_cost)},
-                    {"final_cost", number(s.summary.final_cost)},
-                    {"feasible", s.summary.feasible}});
-  }
-  doc["sub_problems"] = subs;
+  const tuning::TuneResult& result = r.result;
+  const std::vector<std::string>& after = r.violated_after;
+  const nlohmann::json& doc = r.document;
 
   if (folder) {
     const fs::path& dir = folder->path();
-    presets::write_file_atomic(dir / "tuned.yaml", presets::to_yaml(tuned));
+    presets::write_file_atomic(dir / "tuned.yaml", presets::to_yaml(r.tuned));
     presets::write_file_atomic(dir / "report.json", doc.dump(2) + "\n");
-    presets::write_file_atomic(
-        dir / "params.json",
-        nlohmann::json{{"preset", tuned.name}, {"params", parameters_json(spec, result.tuned)}}
-                .dump(2) +
-            "\n");
-    presets::write_file_atomic(dir / "report.md",
-                               markdown_report(preset, scenario_name, spec, result, before, after));
-    presets::write_file_atomic(dir / "cost_history.svg", render_svg(history_plot(result)));
+    presets::write_file_atomic(dir / "params.json", params_json_text(job, r));
+    presets::write_file_atomic(dir / "report.md", markdown_report(job, r));
+    presets::write_file_atomic(dir / "cost_history.svg", cost_history_svg(r));
     folder->keep();
   }
 
@@ -427,11 +104,11 @@ int run_tune(const TuneArgs& args, std::ostream& out, std::ostream& err) {
                 ? std::string("all satisfied")
                 : std::to_string(after.size()) + " violated (first: " + after.front() + ")")
         << "\n";
-    if (stopped) out << "  stopped before the search finished: the best set so far is kept\n";
+    if (r.stopped) out << "  stopped before the search finished: the best set so far is kept\n";
     if (folder)
       out << "  written: " << (folder->path() / "tuned.yaml").string() << " and the report\n";
   }
-  return stopped || !after.empty() ? kExitNegative : kExitOk;
+  return r.negative() ? kExitNegative : kExitOk;
 }
 
 }  // namespace decotune::cli
