@@ -450,7 +450,7 @@ TEST(TuningEvaluator, ConstraintsAreTheRulesOfTheTouchedChannelsScaled) {
       EXPECT_DOUBLE_EQ(r.constraints[i], (2.0 * std::sqrt(20.0) - 4.0) / (2.0 * std::sqrt(20.0)));
     }
     if (ids[i] == "x:corrector.range.k1") {
-      EXPECT_DOUBLE_EQ(r.constraints[i], -1.0 / 1e-12);
+      EXPECT_DOUBLE_EQ(r.constraints[i], -1.0);  // k1 = 1 > 0: a zero threshold scales by 1
     }
   }
 

@@ -60,10 +60,12 @@ bool in_part(const ConstraintEntry& e, Part part) noexcept {
   return part == Part::kAll || (part == Part::kCorrector) == e.corrector;
 }
 
-// g = (threshold - value)/max(|threshold|, 1e-12) for > and >=, the negative for < and <=
-// (problem.hpp, Constraints); a non-finite g counts as violated.
+// g = (threshold - value)/s for > and >=, the negative for < and <=, with s = |threshold|, or 1
+// for a zero threshold (problem.hpp, Constraints); a non-finite g counts as violated. Dividing
+// by a tiny number instead would give the optimiser margins of 1e12 beside margins of order 1,
+// which AUGLAG's and COBYLA's penalty scaling handles badly.
 double scaled_margin(double value, bool at_least, double threshold) {
-  const double scale = std::max(std::fabs(threshold), 1e-12);
+  const double scale = threshold != 0.0 ? std::fabs(threshold) : 1.0;
   const double g = at_least ? (threshold - value) / scale : (value - threshold) / scale;
   return std::isfinite(g) ? g : kViolated;
 }

@@ -97,8 +97,8 @@ struct Objective {
 /// Constraints g(x) <= 0 besides the bounds. Every rule of `decotune check` of severity error is
 /// always one (an unstable estimator is never a result); the warnings are too unless `warnings`
 /// is false; rules whose id starts with an entry of `ignore` are left out. A rule's constraint
-/// is its margin scaled by its threshold: (threshold - value)/max(|threshold|, 1e-12) for > and
-/// >=, the negative of that for < and <=.
+/// is its margin scaled by its threshold: (threshold - value)/s for > and >=, the negative of
+/// that for < and <=, with s = |threshold|, or 1 when the threshold is 0 (ranges, Hurwitz).
 struct Constraints {
   bool warnings{true};
   std::vector<std::string> ignore;
