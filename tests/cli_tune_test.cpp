@@ -120,10 +120,19 @@ TEST(CliTune, OutWritesAPresetEveryCommandLoads) {
   EXPECT_EQ(params, report["params"]);
   EXPECT_EQ(params["k1"].get<double>(), tuned.estimators[Channel::kX].corrector.k1);
   EXPECT_EQ(params["k4"].get<double>(), tuned.estimators[Channel::kPsi].observer.k4);
-  // The tuned preset runs, and check agrees with the tuning's verdict on the rules.
+  // The tuned preset runs, and check agrees with the tuning's verdict on the rules. The paper's
+  // set fails three warnings (observer.no_oscillation and both filtering rules); the tuned set
+  // meets every rule, so check --strict passes, and it beats the paper's set on the held-out
+  // seeds too.
   EXPECT_EQ(run_cli({"simulate", "--preset", (out / "tuned.yaml").string()}).code, kExitOk);
+  EXPECT_EQ(r.code, kExitOk) << r.err;
+  EXPECT_EQ(report["constraints"]["violated_before"].size(), 3u);
+  EXPECT_TRUE(report["constraints"]["satisfied"].get<bool>());
   const CliRun check = run_cli({"check", "--preset", (out / "tuned.yaml").string(), "--strict"});
-  EXPECT_EQ(check.code == kExitOk, report["constraints"]["satisfied"].get<bool>()) << check.out;
+  EXPECT_EQ(check.code, kExitOk) << check.out;
+  EXPECT_EQ(run_cli({"check", "--preset", preset.string(), "--strict"}).code, kExitNegative);
+  EXPECT_LT(report["validation"]["final_cost"].get<double>(),
+            report["validation"]["initial_cost"].get<double>());
   const std::string md = read_all(out / "report.md");
   EXPECT_NE(md.find("## Before and after"), std::string::npos);
   EXPECT_NE(md.find("validation after"), std::string::npos);
