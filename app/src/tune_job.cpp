@@ -201,8 +201,7 @@ bool is_terminal(const std::ostream& err) {
   return &err == &std::cerr && ::isatty(STDERR_FILENO) == 1;
 }
 
-ProgressReporter::ProgressReporter(std::ostream& err, bool terminal, int budget,
-                                   std::string label)
+ProgressReporter::ProgressReporter(std::ostream& err, bool terminal, int budget, std::string label)
     : err_(err), terminal_(terminal), budget_(budget), label_(std::move(label)) {}
 
 bool ProgressReporter::operator()(Part part, const tuning::Progress& p) {
@@ -242,9 +241,9 @@ void ProgressReporter::print(const tuning::Progress& p) {
     drawn_ = true;
   } else {
     std::snprintf(line, sizeof line,
-                  "%s: %s: %d/%d evaluations, best cost %.6g, %s elapsed, ETA %s\n",
-                  label_.c_str(), std::string(to_string(part_)).c_str(), p.evaluations, budget_,
-                  p.best_cost, format_seconds(p.elapsed_s).c_str(), format_seconds(eta).c_str());
+                  "%s: %s: %d/%d evaluations, best cost %.6g, %s elapsed, ETA %s\n", label_.c_str(),
+                  std::string(to_string(part_)).c_str(), p.evaluations, budget_, p.best_cost,
+                  format_seconds(p.elapsed_s).c_str(), format_seconds(eta).c_str());
   }
   err_ << line;
   err_.flush();
@@ -276,10 +275,9 @@ TuneJobResult run_tune_job(const TuneJob& job, const tuning::TuneOptions& option
   presets::Preset& tuned = out.tuned;
   tuned = preset;
   tuned.name = preset.name + "-tuned";
-  tuned.description = "Tuned by decotune tune from '" + preset.name + "' on '" +
-                      out.scenario_name + "' (" + std::to_string(result.evaluations) +
-                      " evaluations, cost " + text(result.initial_cost) + " -> " +
-                      text(result.final_cost) + ")";
+  tuned.description = "Tuned by decotune tune from '" + preset.name + "' on '" + out.scenario_name +
+                      "' (" + std::to_string(result.evaluations) + " evaluations, cost " +
+                      text(result.initial_cost) + " -> " + text(result.final_cost) + ")";
   tuned.estimators = result.tuned.estimators;
   tuned.control = result.tuned.control;
   tuned.scenario = job.scenario;
@@ -337,8 +335,6 @@ std::string markdown_report(const TuneJob& job, const TuneJobResult& r) {
                        r.violated_after);
 }
 
-std::string cost_history_svg(const TuneJobResult& r) {
-  return render_svg(history_plot(r.result));
-}
+std::string cost_history_svg(const TuneJobResult& r) { return render_svg(history_plot(r.result)); }
 
 }  // namespace decotune::cli
