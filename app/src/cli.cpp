@@ -108,6 +108,38 @@ int run(int argc, const char* const* argv, std::ostream& out, std::ostream& err)
                        "params.json and cost_history.svg");
   tune_cmd->add_flag("--json", tune.json, "Print one JSON document on stdout");
 
+  BatchArgs batch;
+  CLI::App* batch_cmd = app.add_subcommand(
+      "batch",
+      "Run a slice of a list of tuning jobs (the product of the presets, scenarios, algorithms "
+      "and base seeds of a jobs file), one result file per job; see docs/cluster.md");
+  batch_cmd->add_option("--jobs", batch.jobs, "The jobs file (YAML)")->required();
+  batch_cmd
+      ->add_option("--shard", batch.shard,
+                   "K/N: run the K-th of N slices, the jobs j with j mod N = K - 1 (1 <= K <= N; "
+                   "K = $SLURM_ARRAY_TASK_ID with --array=1-N)")
+      ->capture_default_str();
+  batch_cmd->add_option(
+      "--out", batch.out_dir,
+      "Folder for job-<id>.json (the tune report and the job) and "
+      "job-<id>-tuned.yaml; a job whose result is there is skipped (required unless "
+      "--list)");
+  batch_cmd->add_option("--threads", batch.threads,
+                        "Threads for the seeds of a job; default: all cores");
+  batch_cmd->add_flag("--force", batch.force, "Run jobs whose result is already there again");
+  batch_cmd->add_flag("--list", batch.list, "Print the slice's jobs and run nothing");
+  batch_cmd->add_flag("--json", batch.json, "Print one JSON document on stdout");
+
+  MergeArgs merge;
+  CLI::App* merge_cmd = app.add_subcommand(
+      "merge",
+      "Rank the job results of decotune batch folders by validation cost (then training cost, "
+      "then job id)");
+  merge_cmd->add_option("dirs", merge.dirs, "Folders of job-<id>.json results")->required();
+  merge_cmd->add_option("--out", merge.out,
+                        "File for the ranking as JSON (written whole or not at all)");
+  merge_cmd->add_flag("--json", merge.json, "Print the ranking as one JSON document on stdout");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -121,6 +153,8 @@ int run(int argc, const char* const* argv, std::ostream& out, std::ostream& err)
     if (analyze_cmd->parsed()) return run_analyze(analyze, out);
     if (check_cmd->parsed()) return run_check(check, out);
     if (tune_cmd->parsed()) return run_tune(tune, out, err);
+    if (batch_cmd->parsed()) return run_batch(batch, out, err);
+    if (merge_cmd->parsed()) return run_merge(merge, out, err);
   } catch (const presets::PresetError& e) {
     err << "decotune: " << e.what() << '\n';
     return kExitBadInput;

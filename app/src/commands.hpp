@@ -7,6 +7,7 @@
 #include <ostream>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "decotune/engine/parameters.hpp"
 
@@ -77,5 +78,23 @@ struct TuneArgs {
   bool json{false};
 };
 int run_tune(const TuneArgs& args, std::ostream& out, std::ostream& err);
+
+struct BatchArgs {
+  std::string jobs;          ///< the jobs file
+  std::string shard{"1/1"};  ///< K/N: the jobs j with j mod N = K - 1
+  std::string out_dir;
+  std::optional<int> threads;  ///< default: all cores
+  bool force{false};           ///< run jobs whose result exists again
+  bool list{false};            ///< print the shard's jobs, run nothing
+  bool json{false};
+};
+int run_batch(const BatchArgs& args, std::ostream& out, std::ostream& err);
+
+struct MergeArgs {
+  std::vector<std::string> dirs;
+  std::string out;  ///< the ranking as JSON; none: printed only
+  bool json{false};
+};
+int run_merge(const MergeArgs& args, std::ostream& out, std::ostream& err);
 
 }  // namespace decotune::cli
