@@ -10,11 +10,8 @@
 #include <chrono>
 #include <cstdlib>
 #include <filesystem>
-#include <fstream>
 #include <nlohmann/json.hpp>
-#include <random>
 #include <set>
-#include <sstream>
 #include <string>
 #include <thread>
 #include <vector>
@@ -27,38 +24,13 @@ namespace {
 
 namespace fs = std::filesystem;
 using test_support::CliRun;
+using test_support::read_all;
 using test_support::run_cli;
+using test_support::TempDir;
 
-class TempDir {
- public:
-  TempDir()
-      : path_(fs::temp_directory_path() /
-              ("decotune-cli-batch-" + std::to_string(std::random_device{}()) + "-" +
-               ::testing::UnitTest::GetInstance()->current_test_info()->name())) {
-    fs::create_directories(path_);
-  }
-  ~TempDir() {
-    std::error_code ignored;
-    fs::remove_all(path_, ignored);
-  }
-  TempDir(const TempDir&) = delete;
-  TempDir& operator=(const TempDir&) = delete;
-  [[nodiscard]] const fs::path& path() const { return path_; }
-  fs::path write(const std::string& name, const std::string& text) const {
-    std::ofstream(path_ / name) << text;
-    return path_ / name;
-  }
-  [[nodiscard]] std::string str(const std::string& name) const { return (path_ / name).string(); }
-
- private:
-  fs::path path_;
-};
-
-std::string read_all(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
+/// A file of the folder, as a command-line argument.
+std::string path_of(const TempDir& dir, const std::string& name) {
+  return (dir.path() / name).string();
 }
 
 nlohmann::json read_json(const fs::path& path) { return nlohmann::json::parse(read_all(path)); }
@@ -140,7 +112,7 @@ TEST(CliBatch, AJobsResultIsTheTuneDocumentOfTheJob) {
   TempDir dir;
   const fs::path jobs = small_job_list(dir);
   const CliRun r = run_cli(
-      {"batch", "--jobs", jobs.string(), "--shard", "1/4", "--out", dir.str("out"), "--json"});
+      {"batch", "--jobs", jobs.string(), "--shard", "1/4", "--out", path_of(dir, "out"), "--json"});
   ASSERT_EQ(r.code, kExitOk) << r.err;
   const auto summary = nlohmann::json::parse(r.out);
   EXPECT_EQ(summary["ran"], nlohmann::json::array({0}));
@@ -159,7 +131,7 @@ TEST(CliBatch, AJobsResultIsTheTuneDocumentOfTheJob) {
   EXPECT_EQ(job["base_seed"], 1);
   EXPECT_TRUE(job["job_list"].is_string());
   // Job 0 is preset a with its own seed and algorithm: what `decotune tune` gives.
-  const CliRun tune = run_cli({"tune", "--preset", dir.str("a.yaml"), "--json"});
+  const CliRun tune = run_cli({"tune", "--preset", path_of(dir, "a.yaml"), "--json"});
   result.erase("job");
   EXPECT_EQ(without_timing(result), without_timing(nlohmann::json::parse(tune.out)));
 }
@@ -170,15 +142,15 @@ TEST(CliBatch, TwoShardsByGnuParallelMergeToTheUnshardedRun) {
   }
   TempDir dir;
   const fs::path jobs = small_job_list(dir);
-  const CliRun all = run_cli({"batch", "--jobs", jobs.string(), "--out", dir.str("all")});
+  const CliRun all = run_cli({"batch", "--jobs", jobs.string(), "--out", path_of(dir, "all")});
   ASSERT_EQ(all.code, kExitOk) << all.err;
   EXPECT_NE(all.out.find("4 jobs, 4 run, 0 skipped"), std::string::npos) << all.out;
 
   // Two processes at once, one thread each (the unsharded run used every core).
   const std::string cli = DECOTUNE_CLI;
   ASSERT_EQ(shell("cd / && parallel --will-cite -j2 " + cli + " batch --jobs " + jobs.string() +
-                  " --shard {}/2 --threads 1 --out " + dir.str("sharded") + " ::: 1 2 >" +
-                  dir.str("parallel.log") + " 2>&1"),
+                  " --shard {}/2 --threads 1 --out " + path_of(dir, "sharded") + " ::: 1 2 >" +
+                  path_of(dir, "parallel.log") + " 2>&1"),
             0)
       << read_all(dir.path() / "parallel.log");
 
@@ -191,8 +163,9 @@ TEST(CliBatch, TwoShardsByGnuParallelMergeToTheUnshardedRun) {
               read_all(dir.path() / "sharded" / (name + "-tuned.yaml")))
         << name;
   }
-  const CliRun m1 = run_cli({"merge", dir.str("all"), "--out", dir.str("all.json")});
-  const CliRun m2 = run_cli({"merge", dir.str("sharded"), "--out", dir.str("sharded.json")});
+  const CliRun m1 = run_cli({"merge", path_of(dir, "all"), "--out", path_of(dir, "all.json")});
+  const CliRun m2 =
+      run_cli({"merge", path_of(dir, "sharded"), "--out", path_of(dir, "sharded.json")});
   ASSERT_EQ(m1.code, kExitOk) << m1.err;
   ASSERT_EQ(m2.code, kExitOk) << m2.err;
   // The ranking holds no timing: the files are equal byte for byte.
@@ -225,7 +198,7 @@ TEST(CliBatch, TwoShardsByGnuParallelMergeToTheUnshardedRun) {
   EXPECT_EQ(ids, (std::set<int>{0, 1, 2, 3}));
 
   // The two folders together: the same jobs twice, with equal results, merge to the same.
-  const CliRun both = run_cli({"merge", dir.str("all"), dir.str("sharded"), "--json"});
+  const CliRun both = run_cli({"merge", path_of(dir, "all"), path_of(dir, "sharded"), "--json"});
   ASSERT_EQ(both.code, kExitOk) << both.err;
   EXPECT_EQ(nlohmann::json::parse(both.out), merged);
 }
@@ -233,7 +206,7 @@ TEST(CliBatch, TwoShardsByGnuParallelMergeToTheUnshardedRun) {
 TEST(CliBatch, ARestartSkipsTheJobsWithAResult) {
   TempDir dir;
   const fs::path jobs = small_job_list(dir);
-  const std::string out = dir.str("out");
+  const std::string out = path_of(dir, "out");
   ASSERT_EQ(run_cli({"batch", "--jobs", jobs.string(), "--shard", "1/2", "--out", out}).code,
             kExitOk);
   const std::string job0 = read_all(dir.path() / "out" / "job-0.json");
@@ -262,9 +235,10 @@ TEST(CliBatch, ARestartSkipsTheJobsWithAResult) {
   EXPECT_NE(refused.err.find("job-0.json: expected the result of job 0"), std::string::npos)
       << refused.err;
   // and merge refuses to mix two lists' results.
-  const CliRun other_run = run_cli({"batch", "--jobs", other.string(), "--out", dir.str("other")});
+  const CliRun other_run =
+      run_cli({"batch", "--jobs", other.string(), "--out", path_of(dir, "other")});
   ASSERT_EQ(other_run.code, kExitOk) << other_run.err;
-  const CliRun mixed = run_cli({"merge", out, dir.str("other")});
+  const CliRun mixed = run_cli({"merge", out, path_of(dir, "other")});
   EXPECT_EQ(mixed.code, kExitBadInput);
   EXPECT_NE(mixed.err.find("job.job_list"), std::string::npos) << mixed.err;
 }
@@ -274,7 +248,7 @@ TEST(CliBatch, SigtermLeavesNoResultOfTheStoppedJob) {
   (void)dir.write("a.yaml", short_preset("short-a"));
   (void)dir.write("slow.yaml", short_preset("slow", 30, 100000));
   const fs::path jobs = dir.write("jobs.yaml", "presets: [a.yaml, slow.yaml]\n");
-  const std::string out = dir.str("out"), err_file = dir.str("stderr.txt");
+  const std::string out = path_of(dir, "out"), err_file = path_of(dir, "stderr.txt");
   const pid_t pid = fork();
   ASSERT_GE(pid, 0);
   if (pid == 0) {
@@ -303,7 +277,7 @@ TEST(CliBatch, SigtermLeavesNoResultOfTheStoppedJob) {
   EXPECT_NE(read_all(err_file).find("no result written"), std::string::npos) << read_all(err_file);
 
   // merge ranks what is there and says what is missing (exit 1).
-  const CliRun m = run_cli({"merge", out, "--out", dir.str("ranking.json")});
+  const CliRun m = run_cli({"merge", out, "--out", path_of(dir, "ranking.json")});
   EXPECT_EQ(m.code, kExitNegative) << m.err;
   const auto ranking = read_json(dir.path() / "ranking.json");
   EXPECT_EQ(ranking["jobs"].size(), 1U);
@@ -346,23 +320,25 @@ TEST(CliBatchInput, BadJobsFilesAndShardsExitTwoNamingTheField) {
   (void)dir.write("bad.yaml", "name: bad\nestimators: {corrector: {k1: x}}\n");
   refused("presets: [a.yaml, bad.yaml]\n", "bad.yaml:2:");
 
-  const CliRun no_file = run_cli({"batch", "--jobs", dir.str("none.yaml"), "--out", out.string()});
+  const CliRun no_file =
+      run_cli({"batch", "--jobs", path_of(dir, "none.yaml"), "--out", out.string()});
   EXPECT_EQ(no_file.code, kExitBadInput);
   EXPECT_NE(no_file.err.find("none.yaml: --jobs: expected a readable jobs file"), std::string::npos)
       << no_file.err;
-  EXPECT_EQ(run_cli({"batch", "--jobs", dir.str("jobs.yaml")}).code, kExitBadInput);  // no --out
+  EXPECT_EQ(run_cli({"batch", "--jobs", path_of(dir, "jobs.yaml")}).code,
+            kExitBadInput);  // no --out
 }
 
 TEST(CliBatchMerge, AnEmptyFolderExitsOneAndWritesNothing) {
   TempDir dir;
   fs::create_directories(dir.path() / "empty");
   (void)dir.write("empty/job-notes.json", "{}");  // not a job-<id>.json name
-  const CliRun r = run_cli({"merge", dir.str("empty"), "--out", dir.str("ranking.json")});
+  const CliRun r = run_cli({"merge", path_of(dir, "empty"), "--out", path_of(dir, "ranking.json")});
   EXPECT_EQ(r.code, kExitNegative);
   EXPECT_NE(r.err.find("no job results"), std::string::npos) << r.err;
   EXPECT_FALSE(fs::exists(dir.path() / "ranking.json"));
 
-  const CliRun missing = run_cli({"merge", dir.str("nowhere")});
+  const CliRun missing = run_cli({"merge", path_of(dir, "nowhere")});
   EXPECT_EQ(missing.code, kExitBadInput);
   EXPECT_NE(missing.err.find("nowhere: expected a folder of decotune batch results"),
             std::string::npos)
@@ -374,30 +350,32 @@ TEST(CliBatchMerge, ConflictingOrMalformedResultsAreRefused) {
   TempDir dir;
   const fs::path jobs = small_job_list(dir);
   ASSERT_EQ(
-      run_cli({"batch", "--jobs", jobs.string(), "--shard", "1/4", "--out", dir.str("a")}).code,
+      run_cli({"batch", "--jobs", jobs.string(), "--shard", "1/4", "--out", path_of(dir, "a")})
+          .code,
       kExitOk);
   fs::create_directories(dir.path() / "b");
   nlohmann::json doc = read_json(dir.path() / "a" / "job-0.json");
   doc["elapsed_s"] = 123.0;  // timing alone: the same result
   (void)dir.write("b/job-0.json", doc.dump());
-  EXPECT_EQ(run_cli({"merge", dir.str("a"), dir.str("b")}).code, kExitNegative);  // 3 missing
+  EXPECT_EQ(run_cli({"merge", path_of(dir, "a"), path_of(dir, "b")}).code,
+            kExitNegative);  // 3 missing
   doc["final_cost"] = 1.0;
   (void)dir.write("b/job-0.json", doc.dump());
-  const CliRun conflict = run_cli({"merge", dir.str("a"), dir.str("b")});
+  const CliRun conflict = run_cli({"merge", path_of(dir, "a"), path_of(dir, "b")});
   EXPECT_EQ(conflict.code, kExitBadInput);
   EXPECT_NE(conflict.err.find("hold different results"), std::string::npos) << conflict.err;
 
   (void)dir.write("b/job-0.json", "{\"job\": {}}");
-  const CliRun malformed = run_cli({"merge", dir.str("b")});
+  const CliRun malformed = run_cli({"merge", path_of(dir, "b")});
   EXPECT_EQ(malformed.code, kExitBadInput);
   EXPECT_NE(malformed.err.find("job-0.json: job.preset: expected a string"), std::string::npos)
       << malformed.err;
   (void)dir.write("b/job-0.json", "not json");
-  EXPECT_EQ(run_cli({"merge", dir.str("b")}).code, kExitBadInput);
+  EXPECT_EQ(run_cli({"merge", path_of(dir, "b")}).code, kExitBadInput);
   fs::remove(dir.path() / "b" / "job-0.json");
   doc = read_json(dir.path() / "a" / "job-0.json");
   (void)dir.write("b/job-2.json", doc.dump());  // job 0's result under another id
-  const CliRun renamed = run_cli({"merge", dir.str("b")});
+  const CliRun renamed = run_cli({"merge", path_of(dir, "b")});
   EXPECT_EQ(renamed.code, kExitBadInput);
   EXPECT_NE(renamed.err.find("job-2.json: job.id: expected 2"), std::string::npos) << renamed.err;
 }
