@@ -144,7 +144,7 @@ TEST(CliBatch, TwoShardsByGnuParallelMergeToTheUnshardedRun) {
   const fs::path jobs = small_job_list(dir);
   const CliRun all = run_cli({"batch", "--jobs", jobs.string(), "--out", path_of(dir, "all")});
   ASSERT_EQ(all.code, kExitOk) << all.err;
-  EXPECT_NE(all.out.find("4 jobs, 4 run, 0 skipped"), std::string::npos) << all.out;
+  EXPECT_NE(all.out.find("of 4 jobs: 4 run, 0 already done"), std::string::npos) << all.out;
 
   // Two processes at once, one thread each (the unsharded run used every core).
   const std::string cli = DECOTUNE_CLI;

@@ -697,14 +697,13 @@ int run_batch(const BatchArgs& args, std::ostream& out, std::ostream& err) {
         << '\n';
   } else {
     out << "decotune batch: shard " << shard_text << " of " << list.jobs.size()
-        << " jobs: " << mine.size() << " jobs, " << ran.size() << " run, " << skipped.size()
-        << " skipped (result already there)";
+        << " jobs: " << ran.size() << " run, " << skipped.size() << " already done";
     if (unsatisfied > 0) out << "; " << unsatisfied << " with a constraint violated";
     out << "\n";
     if (stopped) {
       out << "  stopped: " << left << " jobs left without a result; the same command resumes\n";
     }
-    out << "  results: " << dir.string() << "/job-<id>.json and job-<id>-tuned.yaml\n";
+    out << "  results: " << (dir / "job-<id>.json").string() << " and job-<id>-tuned.yaml\n";
   }
   return stopped ? kExitNegative : kExitOk;
 }
