@@ -17,3 +17,7 @@ add_executable(decotune_bench_flight flight_bench.cpp)
 target_link_libraries(decotune_bench_flight PRIVATE decotune::engine decotune::presets
                                                     benchmark::benchmark)
 decotune_warnings(decotune_bench_flight)
+
+add_executable(decotune_bench_tuning tuning_bench.cpp)
+target_link_libraries(decotune_bench_tuning PRIVATE decotune::tuning decotune::presets benchmark::benchmark)
+decotune_warnings(decotune_bench_tuning)
