@@ -140,6 +140,22 @@ int run(int argc, const char* const* argv, std::ostream& out, std::ostream& err)
                         "File for the ranking as JSON (written whole or not at all)");
   merge_cmd->add_flag("--json", merge.json, "Print the ranking as one JSON document on stdout");
 
+  ExportArgs exp;
+  CLI::App* export_cmd = app.add_subcommand(
+      "export",
+      "Export a preset's estimators for flight code: a C header (with the reference C99 "
+      "implementation decotune_estimators.h/.c beside it), JSON, a PX4 .params or an ArduPilot "
+      ".param file; see docs/firmware.md");
+  export_cmd->add_option("--preset", exp.preset, "Built-in preset name or preset file")
+      ->capture_default_str();
+  export_cmd->add_option("--format", exp.format, "c-header, json, px4-params or ardupilot-param")
+      ->required();
+  export_cmd->add_option("--out", exp.out, "The file to write (written atomically)")->required();
+  export_cmd->add_flag("--force",
+                       exp.force,
+                       "Export a set that fails error-severity rules of check, recording them "
+                       "in the file");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -155,6 +171,7 @@ int run(int argc, const char* const* argv, std::ostream& out, std::ostream& err)
     if (tune_cmd->parsed()) return run_tune(tune, out, err);
     if (batch_cmd->parsed()) return run_batch(batch, out, err);
     if (merge_cmd->parsed()) return run_merge(merge, out, err);
+    if (export_cmd->parsed()) return run_export(exp, out, err);
   } catch (const presets::PresetError& e) {
     err << "decotune: " << e.what() << '\n';
     return kExitBadInput;

@@ -97,4 +97,12 @@ struct MergeArgs {
 };
 int run_merge(const MergeArgs& args, std::ostream& out, std::ostream& err);
 
+struct ExportArgs {
+  std::string preset{"paper"};
+  std::string format;  ///< c-header, json, px4-params or ardupilot-param
+  std::string out;     ///< the file; c-header writes decotune_estimators.h and .c beside it
+  bool force{false};   ///< export a set that fails error-severity rules (recorded in the file)
+};
+int run_export(const ExportArgs& args, std::ostream& out, std::ostream& err);
+
 }  // namespace decotune::cli

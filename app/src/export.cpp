@@ -1,0 +1,283 @@
+#include "export.hpp"
+
+#include "commands.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+namespace decotune::cli {
+
+namespace {
+
+/// DECO_<C> channel codes: angles cut to three letters so every name fits 16 characters.
+const char* channel_code(Channel c) noexcept {
+  switch (c) {
+    case Channel::kX:
+      return "X";
+    case Channel::kY:
+      return "Y";
+    case Channel::kZ:
+      return "Z";
+    case Channel::kPsi:
+      return "PSI";
+    case Channel::kTheta:
+      return "THE";
+    case Channel::kPhi:
+      return "PHI";
+  }
+  return "X";
+}
+
+/// The C header's channel names: the whole name, upper case.
+std::string header_code(Channel c) {
+  std::string s(to_string(c));
+  for (char& ch : s) ch = static_cast<char>(ch - ('a' - 'A'));
+  return s;
+}
+
+const char* scheme_macro(Discretisation d) noexcept {
+  switch (d) {
+    case Discretisation::kForwardEuler:
+      return "DECO_FORWARD_EULER";
+    case Discretisation::kRk4:
+      return "DECO_RK4";
+    case Discretisation::kSemiImplicit:
+      return "DECO_SEMI_IMPLICIT";
+  }
+  return "DECO_SEMI_IMPLICIT";
+}
+
+int scheme_number(Discretisation d) noexcept {
+  switch (d) {
+    case Discretisation::kForwardEuler:
+      return 0;
+    case Discretisation::kRk4:
+      return 1;
+    case Discretisation::kSemiImplicit:
+      return 2;
+  }
+  return 2;
+}
+
+/// The derived constants of deco_corrector_params_t, in double.
+struct CorrectorConstants {
+  double rho, c1, c2, inv_alpha, z_exp, z_star;
+};
+CorrectorConstants corrector_constants(const CorrectorParams& p, double ts) {
+  const SignalCorrector c(p);
+  const double a = p.alpha_c;
+  CorrectorConstants k{c.rho(), c.c1(), c.c2(), 0.0, 0.0, 0.0};
+  k.inv_alpha = a > 0.0 ? 1.0 / a : 0.0;
+  k.z_exp = a < 1.0 ? 1.0 / (1.0 - a) : 0.0;
+  k.z_star = (a > 0.0 && a < 1.0) ? std::pow(ts * k.c2, k.z_exp) : 0.0;
+  return k;
+}
+
+std::string g9(double v) {
+  char buffer[64];
+  std::snprintf(buffer, sizeof buffer, "%.9g", static_cast<double>(static_cast<float>(v)));
+  return buffer;
+}
+
+void provenance_lines(std::ostream& o, const ExportProvenance& p, const EstimatorSet& set,
+                      const char* prefix) {
+  o << prefix << "decotune " << sanitise_comment(p.version) << '\n';
+  o << prefix << "preset: " << sanitise_comment(p.preset_name) << " (from "
+    << sanitise_comment(p.preset_source) << ", content hash FNV-1a 64 " << p.preset_hash
+    << ")\n";
+  o << prefix << "description: " << sanitise_comment(p.description) << '\n';
+  o << prefix << "scenario: " << sanitise_comment(p.scenario) << '\n';
+  o << prefix << "discretisation: " << to_string(set.discretisation)
+    << ", Ts = " << text(set.sample_period_s) << " s\n";
+  if (p.failed_rules.empty()) {
+    o << prefix << "rules: no error-severity rule of decotune check fails\n";
+  } else {
+    o << prefix << "EXPORTED WITH --force: failed error-severity rules:\n";
+    for (const std::string& r : p.failed_rules) o << prefix << "  " << sanitise_comment(r) << '\n';
+  }
+}
+
+}  // namespace
+
+std::string_view to_string(ExportFormat f) noexcept {
+  switch (f) {
+    case ExportFormat::kCHeader:
+      return "c-header";
+    case ExportFormat::kJson:
+      return "json";
+    case ExportFormat::kPx4Params:
+      return "px4-params";
+    case ExportFormat::kArduPilotParam:
+      return "ardupilot-param";
+  }
+  return "c-header";
+}
+
+std::optional<ExportFormat> parse_export_format(std::string_view name) noexcept {
+  for (auto f : {ExportFormat::kCHeader, ExportFormat::kJson, ExportFormat::kPx4Params,
+                 ExportFormat::kArduPilotParam}) {
+    if (name == to_string(f)) return f;
+  }
+  return std::nullopt;
+}
+
+std::string fnv1a64_hex(std::string_view text) {
+  std::uint64_t h = 14695981039346656037ULL;
+  for (unsigned char c : text) {
+    h ^= c;
+    h *= 1099511628211ULL;
+  }
+  char buffer[17];
+  std::snprintf(buffer, sizeof buffer, "%016llx", static_cast<unsigned long long>(h));
+  return buffer;
+}
+
+std::string sanitise_comment(std::string_view text) {
+  std::string s;
+  for (char c : text) {
+    const auto u = static_cast<unsigned char>(c);
+    const char safe = (u >= 0x20 && u < 0x7f) ? c : ' ';
+    if (!s.empty() && ((s.back() == '*' && safe == '/') || (s.back() == '/' && safe == '*') ||
+                       (s.back() == '?' && safe == '?'))) {
+      s += ' ';
+    }
+    s += safe;
+  }
+  if (s.size() > 240) s = s.substr(0, 237) + "...";
+  return s;
+}
+
+std::string float_literal(double value) {
+  std::string s = g9(value);
+  if (s.find_first_of(".e") == std::string::npos) s += ".0";
+  return s + "f";
+}
+
+std::string c_header_text(const EstimatorSet& set, const ExportProvenance& provenance) {
+  std::ostringstream o;
+  o << "/* decotune_params.h: estimator parameters exported by decotune (docs/firmware.md).\n"
+       " * Use with decotune_estimators.h / .c, written beside this file:\n"
+       " *   static const deco_corrector_params_t cx = DECO_X_CORRECTOR;\n"
+       " *   static deco_corrector_state_t sx = {0};\n"
+       " *   deco_corrector_step(&cx, &sx, y1, y2, DECO_SAMPLE_PERIOD_S);\n"
+       " *\n";
+  provenance_lines(o, provenance, set, " * ");
+  o << " */\n"
+       "#ifndef DECOTUNE_PARAMS_H\n"
+       "#define DECOTUNE_PARAMS_H\n\n"
+       "#include \"decotune_estimators.h\"\n\n"
+       "/* The estimators' sample period Ts (s); the derived z* below are computed for it. */\n"
+       "#define DECO_SAMPLE_PERIOD_S "
+    << float_literal(set.sample_period_s) << "\n\n";
+  o << "/* deco_corrector_params_t: k1, k2, alpha_c, eps_c, rho, c1, c2, inv_alpha, z_exp, ts,\n"
+       " * z_star, scheme. deco_observer_params_t: k3, k4, alpha_o, eps_o, d3, d4, p, scheme. */\n";
+  const char* scheme = scheme_macro(set.discretisation);
+  for (Channel ch : kAllChannels) {
+    const ChannelEstimators& e = set[ch];
+    const CorrectorParams& c = e.corrector;
+    const ObserverParams& ob = e.observer;
+    const CorrectorConstants k = corrector_constants(c, set.sample_period_s);
+    const UncertaintyObserver observer(ob);
+    const std::string code = header_code(ch);
+    o << "\n/* channel " << to_string(ch) << " (" << position_unit(ch) << ") */\n";
+    o << "#define DECO_" << code << "_CORRECTOR \\\n  { " << float_literal(c.k1) << ", "
+      << float_literal(c.k2) << ", " << float_literal(c.alpha_c) << ", "
+      << float_literal(c.eps_c) << ", \\\n    " << float_literal(k.rho) << ", "
+      << float_literal(k.c1) << ", " << float_literal(k.c2) << ", \\\n    "
+      << float_literal(k.inv_alpha) << ", " << float_literal(k.z_exp) << ", "
+      << float_literal(set.sample_period_s) << ", " << float_literal(k.z_star) << ", " << scheme
+      << " }\n";
+    o << "#define DECO_" << code << "_OBSERVER \\\n  { " << float_literal(ob.k3) << ", "
+      << float_literal(ob.k4) << ", " << float_literal(ob.alpha_o) << ", "
+      << float_literal(ob.eps_o) << ", \\\n    " << float_literal(observer.d3()) << ", "
+      << float_literal(observer.d4()) << ", " << float_literal(0.5 * (ob.alpha_o + 1.0)) << ", "
+      << scheme << " }\n";
+  }
+  o << "\n#endif /* DECOTUNE_PARAMS_H */\n";
+  return o.str();
+}
+
+std::string json_text(const EstimatorSet& set, const ExportProvenance& provenance) {
+  using nlohmann::json;
+  json channels = json::object();
+  for (Channel ch : kAllChannels) {
+    const ChannelEstimators& e = set[ch];
+    const CorrectorConstants k = corrector_constants(e.corrector, set.sample_period_s);
+    const UncertaintyObserver observer(e.observer);
+    channels[std::string(to_string(ch))] = {
+        {"corrector",
+         {{"k1", e.corrector.k1},
+          {"k2", e.corrector.k2},
+          {"alpha_c", e.corrector.alpha_c},
+          {"eps_c", e.corrector.eps_c},
+          {"rho", k.rho},
+          {"c1", k.c1},
+          {"c2", k.c2},
+          {"z_star", k.z_star}}},
+        {"observer",
+         {{"k3", e.observer.k3},
+          {"k4", e.observer.k4},
+          {"alpha_o", e.observer.alpha_o},
+          {"eps_o", e.observer.eps_o},
+          {"d3", observer.d3()},
+          {"d4", observer.d4()},
+          {"p", 0.5 * (e.observer.alpha_o + 1.0)}}}};
+  }
+  const json doc = {{"decotune_version", provenance.version},
+                    {"preset", provenance.preset_name},
+                    {"preset_source", provenance.preset_source},
+                    {"preset_hash_fnv1a64", provenance.preset_hash},
+                    {"scenario", provenance.scenario},
+                    {"discretisation", to_string(set.discretisation)},
+                    {"sample_period_s", set.sample_period_s},
+                    {"failed_rules", provenance.failed_rules},
+                    {"channels", channels}};
+  return doc.dump(2) + "\n";
+}
+
+std::vector<FlightParam> flight_params(const EstimatorSet& set) {
+  std::vector<FlightParam> out;
+  out.push_back({"DECO_TS", set.sample_period_s, false});
+  out.push_back({"DECO_SCHEME", static_cast<double>(scheme_number(set.discretisation)), true});
+  for (Channel ch : kAllChannels) {
+    const ChannelEstimators& e = set[ch];
+    const std::string p = std::string("DECO_") + channel_code(ch) + "_";
+    out.push_back({p + "K1", e.corrector.k1, false});
+    out.push_back({p + "K2", e.corrector.k2, false});
+    out.push_back({p + "ALPHA_C", e.corrector.alpha_c, false});
+    out.push_back({p + "EPS_C", e.corrector.eps_c, false});
+    out.push_back({p + "K3", e.observer.k3, false});
+    out.push_back({p + "K4", e.observer.k4, false});
+    out.push_back({p + "ALPHA_O", e.observer.alpha_o, false});
+    out.push_back({p + "EPS_O", e.observer.eps_o, false});
+  }
+  return out;
+}
+
+std::string px4_params_text(const EstimatorSet& set, const ExportProvenance& provenance) {
+  std::ostringstream o;
+  o << "# Onboard parameters for Vehicle 1, exported by decotune (docs/firmware.md)\n";
+  provenance_lines(o, provenance, set, "# ");
+  o << "#\n# Vehicle-Id Component-Id Name Value Type\n";
+  for (const FlightParam& p : flight_params(set)) {
+    o << "1\t1\t" << p.name << '\t'
+      << (p.integer ? std::to_string(static_cast<int>(p.value)) : g9(p.value)) << '\t'
+      << (p.integer ? 6 : 9) << '\n';
+  }
+  return o.str();
+}
+
+std::string ardupilot_param_text(const EstimatorSet& set, const ExportProvenance& provenance) {
+  std::ostringstream o;
+  o << "# ArduPilot parameters exported by decotune (docs/firmware.md)\n";
+  provenance_lines(o, provenance, set, "# ");
+  for (const FlightParam& p : flight_params(set)) {
+    o << p.name << ',' << (p.integer ? std::to_string(static_cast<int>(p.value)) : g9(p.value))
+      << '\n';
+  }
+  return o.str();
+}
+
+}  // namespace decotune::cli

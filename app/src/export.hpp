@@ -1,0 +1,75 @@
+#pragma once
+// The exporters of `decotune export` (docs/firmware.md): a parameter set as a C header for the
+// reference C99 implementation under firmware/, as JSON, as a PX4 (QGroundControl) .params file
+// and as an ArduPilot .param file. Pure functions of their arguments: writing is cmd_export's.
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "decotune/engine/parameters.hpp"
+#include "decotune/presets/presets.hpp"
+
+namespace decotune::cli {
+
+enum class ExportFormat { kCHeader, kJson, kPx4Params, kArduPilotParam };
+/// "c-header", "json", "px4-params", "ardupilot-param".
+std::string_view to_string(ExportFormat f) noexcept;
+std::optional<ExportFormat> parse_export_format(std::string_view name) noexcept;
+
+/// Where an exported set comes from, for the comments of the header and the JSON document.
+struct ExportProvenance {
+  std::string version;      ///< decotune's
+  std::string preset_name;  ///< the preset's `name`
+  std::string preset_source;  ///< what --preset said (a name or a path)
+  std::string description;  ///< the preset's description
+  std::string preset_hash;  ///< fnv1a64_hex(to_yaml(preset))
+  std::string scenario;     ///< the preset's scenario name
+  /// Error-severity rules the set fails (exported with --force), one line each.
+  std::vector<std::string> failed_rules;
+};
+
+/// FNV-1a, 64 bit, of the bytes of `text`, as 16 lowercase hex digits.
+std::string fnv1a64_hex(std::string_view text);
+
+/// `text` made safe for a C block comment on one line: every byte outside printable ASCII
+/// becomes a space (no newline can start a directive), "*/" becomes "* /" and "/*" "/ *" (no
+/// comment ends or nests), "??" becomes "? ?" (no trigraph), and it is cut to 240 characters.
+std::string sanitise_comment(std::string_view text);
+
+/// A float literal C and C++ read back as the same float: the value rounded to float, printed
+/// with %.9g, with ".0" where it would otherwise be an integer, and the suffix f ("30.0f").
+std::string float_literal(double value);
+
+/// The parameter header: include guards, `#include "decotune_estimators.h"`, the provenance,
+/// DECO_SAMPLE_PERIOD_S and per channel DECO_<C>_CORRECTOR and DECO_<C>_OBSERVER (initialisers
+/// of deco_corrector_params_t and deco_observer_params_t, derived constants computed in double).
+std::string c_header_text(const EstimatorSet& set, const ExportProvenance& provenance);
+
+/// The set as one JSON document: provenance, Ts, discretisation and per channel the paper's
+/// parameters and the derived constants.
+std::string json_text(const EstimatorSet& set, const ExportProvenance& provenance);
+
+/// One flight-stack parameter. Names follow DECO_<C>_<P>, at most 16 characters: C in X, Y, Z,
+/// PSI, THE, PHI; P in K1, K2, ALPHA_C, EPS_C (corrector) and K3, K4, ALPHA_O, EPS_O (observer);
+/// beside them DECO_TS (s) and DECO_SCHEME (0 forward Euler, 1 RK4, 2 semi-implicit).
+struct FlightParam {
+  std::string name;
+  double value;
+  bool integer;  ///< DECO_SCHEME; every other one is a REAL32
+};
+std::vector<FlightParam> flight_params(const EstimatorSet& set);
+
+/// QGroundControl's parameter file: a comment header, `# Vehicle-Id Component-Id Name Value
+/// Type`, then `1\t1\tNAME\tVALUE\tTYPE` rows (type 9 REAL32, 6 INT32).
+std::string px4_params_text(const EstimatorSet& set, const ExportProvenance& provenance);
+/// ArduPilot's parameter file: `#` comments, then `NAME,VALUE` lines.
+std::string ardupilot_param_text(const EstimatorSet& set, const ExportProvenance& provenance);
+
+/// firmware/decotune_estimators.h and .c as compiled in.
+std::string_view estimators_h_text() noexcept;
+std::string_view estimators_c_text() noexcept;
+
+}  // namespace decotune::cli
