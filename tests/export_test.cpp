@@ -36,7 +36,7 @@ bool have(const char* compiler) {
 
 /// Runs `command` in `dir`, its output to `dir`/log.txt; true when it exits 0.
 bool run_in(const fs::path& dir, const std::string& command) {
-  const std::string full = "cd '" + dir.string() + "' && " + command + " > log.txt 2>&1";
+  const std::string full = "cd '" + dir.string() + "' && (" + command + ") > log.txt 2>&1";
   const bool ok = std::system(full.c_str()) == 0;
   if (!ok) ADD_FAILURE() << command << "\n" << read_all(dir / "log.txt");
   return ok;
@@ -57,7 +57,8 @@ std::string failing_preset_yaml() {
   return presets::to_yaml(p);
 }
 
-const char* const kSchemeNames[] = {"forward-euler", "rk4", "semi-implicit"};
+const char* const kSchemeNames[] = {"forward-euler", "rk4", "semi-implicit",
+                                    "semi-implicit at dt = Ts/2"};
 
 TEST(ExportCHeader, PaperHeaderHasTheMacrosGuardsAndProvenance) {
   TempDir dir;
@@ -401,11 +402,89 @@ int main(void) {
       }
     }
   }
+  {
+    /* Semi-implicit at dt = Ts/2, which is not the exported Ts: z* is computed from dt. */
+    deco_corrector_params_t c = cx;
+    deco_observer_params_t ob = ox;
+    deco_corrector_state_t sc = {0};
+    deco_observer_state_t so = {0};
+    const float dt = 0.5f * DECO_SAMPLE_PERIOD_S;
+    c.scheme = DECO_SEMI_IMPLICIT;
+    ob.scheme = DECO_SEMI_IMPLICIT;
+    powf_calls = 0;
+    for (k = 0; k < n; ++k) {
+      deco_corrector_step(&c, &sc, in[k][0], in[k][1], dt);
+      deco_observer_step(&ob, &so, in[k][1], in[k][2], dt);
+      fprintf(o, "%.9g %.9g %.9g %.9g\n", (double)sc.x1, (double)sc.x2, (double)so.x3,
+              (double)so.x4);
+    }
+  }
   fclose(o);
   fclose(f);
   return 0;
 }
 )c";
+
+// A tiny Arduino core for the host: micros() on a simulated clock, Serial to stdout.
+constexpr const char* kArduinoShim = R"c(#pragma once
+#include <math.h>
+#include <stdio.h>
+unsigned long micros();
+struct HardwareSerialShim {
+  void begin(long) {}
+  void print(const char* s) { fputs(s, stdout); }
+  void print(char c) { putchar(c); }
+  void print(int v) { printf("%d", v); }
+  void print(double v, int digits = 2) { printf("%.*f", digits, v); }
+  template <class T> void println(T v) { print(v); putchar('\n'); }
+};
+extern HardwareSerialShim Serial;
+)c";
+
+constexpr const char* kArduinoMain = R"c(#include "Arduino.h"
+HardwareSerialShim Serial;
+static unsigned long now_us = 0;
+unsigned long micros() { return now_us += 250u; }  /* a loop() pass takes 250 us */
+void setup();
+void loop();
+int main() {
+  setup();
+  for (long i = 0; i < 40000; ++i) loop();  /* 10 s */
+  return 0;
+}
+)c";
+
+TEST(ExportArduino, ExampleSketchBuildsAndRunsOnAHostShim) {
+  if (!have("gcc") || !have("g++")) GTEST_SKIP() << "gcc or g++ not found";
+  TempDir dir;
+  const fs::path sketch = dir.path() / "decotune_example";
+  const auto r = run_cli({"export", "--format", "c-header", "--out",
+                          (sketch / "decotune_params.h").string()});
+  ASSERT_EQ(r.code, 0) << r.err;
+  fs::copy_file(fs::path(DECOTUNE_SOURCE_DIR) / "firmware" / "examples" / "arduino" /
+                    "decotune_example.ino",
+                sketch / "decotune_example.ino");
+  dir.write("Arduino.h", kArduinoShim);
+  dir.write("main.cpp", kArduinoMain);
+  // As the Arduino build does: the .c as C, the sketch as C++ with Arduino.h included first.
+  ASSERT_TRUE(run_in(dir.path(),
+                     "gcc -std=c99 -Wall -Wextra -Werror -pedantic -Wdouble-promotion -c "
+                     "decotune_example/decotune_estimators.c -o est.o && g++ -std=gnu++17 -Wall "
+                     "-Wextra -Werror -I. -include Arduino.h -x c++ "
+                     "decotune_example/decotune_example.ino -x none main.cpp est.o -o sketch "
+                     "&& ./sketch > serial.txt"));
+  const std::string serial = read_all(dir.path() / "serial.txt");
+  const std::vector<std::string> lines = lines_of(serial);
+  EXPECT_EQ(serial.find("fault"), std::string::npos) << serial;
+  ASSERT_EQ(lines.size(), 21u);  // twice a second, t = 0 to 10 s
+  // t xh1 xh2 xh4 at t = 10 s: on the circle x = 2 sin t, x' = 2 cos t, no uncertainty.
+  float t, x1, x2, x4;
+  ASSERT_EQ(std::sscanf(lines.back().c_str(), "%f %f %f %f", &t, &x1, &x2, &x4), 4);
+  EXPECT_NEAR(t, 10.0, 1e-3);
+  EXPECT_NEAR(x1, 2.0 * std::sin(10.0), 0.05);
+  EXPECT_NEAR(x2, 2.0 * std::cos(10.0), 0.05);
+  EXPECT_NEAR(x4, 0.0, 0.05);
+}
 
 struct Deviation {
   double position = 0, velocity = 0, observer_velocity = 0, uncertainty = 0;
@@ -455,20 +534,24 @@ TEST(ExportFirmware, CStepsFollowTheEnginesDoublePrecisionEstimators) {
   const ChannelEstimators& x = paper.estimators[Channel::kX];
   const SignalCorrector corrector(x.corrector);
   const UncertaintyObserver observer(x.observer);
-  for (int scheme = 0; scheme < 3; ++scheme) {
-    std::string tag;
-    int id;
-    double powf_c, powf_o;
-    out >> tag >> id >> powf_c >> powf_o;
-    ASSERT_EQ(tag, "powf");
-    ASSERT_EQ(id, scheme);
-    const auto d = static_cast<Discretisation>(scheme);
+  // The three schemes at Ts, then the semi-implicit one at dt = Ts/2 (index 3).
+  for (int scheme = 0; scheme < 4; ++scheme) {
+    double powf_c = 0, powf_o = 0;
+    if (scheme < 3) {
+      std::string tag;
+      int id;
+      out >> tag >> id >> powf_c >> powf_o;
+      ASSERT_EQ(tag, "powf");
+      ASSERT_EQ(id, scheme);
+    }
+    const auto d = static_cast<Discretisation>(scheme < 3 ? scheme : 2);
+    const double dt = scheme < 3 ? ts : static_cast<double>(0.5f * static_cast<float>(ts));
     CorrectorState cs;
     ObserverState os;
     Deviation dev, scale;
     for (const Input& in : inputs) {
-      corrector.step(cs, in.y1, in.y2, ts, d);
-      observer.step(os, in.y2, in.h, ts, d);
+      corrector.step(cs, in.y1, in.y2, dt, d);
+      observer.step(os, in.y2, in.h, dt, d);
       double c1, c2, o3, o4;
       out >> c1 >> c2 >> o3 >> o4;
       dev.position = std::max(dev.position, std::fabs(c1 - cs.x1));
@@ -492,8 +575,8 @@ TEST(ExportFirmware, CStepsFollowTheEnginesDoublePrecisionEstimators) {
     EXPECT_LE(dev.uncertainty, bound(scale.uncertainty)) << kSchemeNames[scheme];
     std::printf(
         "[ %s ] %zu steps: max |float - double| xh1 %.3g m (of %.3g), xh2 %.3g m/s (of %.3g), "
-        "xh3 %.3g m/s (of %.3g), xh4 %.3g m/s^2 (of %.3g); powf per step: corrector %.3g, "
-        "observer %.3g\n",
+        "xh3 %.3g m/s (of %.3g), xh4 %.3g m/s^2 (of %.3g); powf per step (0: not counted): "
+        "corrector %.3g, observer %.3g\n",
         kSchemeNames[scheme], inputs.size(), dev.position, scale.position, dev.velocity,
         scale.velocity, dev.observer_velocity, scale.observer_velocity, dev.uncertainty,
         scale.uncertainty, powf_c, powf_o);
