@@ -101,8 +101,8 @@ typedef struct {
 static float deco_observer_f(const deco_observer_eq_t* q, float x, float* slope) {
   const float pow_a = deco_abs_pow(x, q->a);
   const float pow_p = sqrtf(x * pow_a);
-  *slope = 1.0f + deco_sig_slope(q->big_a, q->a, x, pow_a) +
-           deco_sig_slope(q->big_b, q->p, x, pow_p);
+  *slope =
+      1.0f + deco_sig_slope(q->big_a, q->a, x, pow_a) + deco_sig_slope(q->big_b, q->p, x, pow_p);
   return x + q->big_a * pow_a + q->big_b * pow_p - q->abs_r;
 }
 
@@ -155,8 +155,8 @@ static float deco_solve(int which, const void* eq, float lo, float hi, float x) 
 /* ------------------------------------------------------------------------------------------ */
 /* Signal corrector, eq. (13) */
 
-void deco_corrector_init(deco_corrector_params_t* p, float k1, float k2, float alpha_c,
-                         float eps_c, float ts, uint8_t scheme) {
+void deco_corrector_init(deco_corrector_params_t* p, float k1, float k2, float alpha_c, float eps_c,
+                         float ts, uint8_t scheme) {
   p->k1 = k1;
   p->k2 = k2;
   p->alpha_c = alpha_c;
@@ -261,8 +261,8 @@ void deco_corrector_step(const deco_corrector_params_t* p, deco_corrector_state_
 /* ------------------------------------------------------------------------------------------ */
 /* Uncertainty observer, eq. (14) */
 
-void deco_observer_init(deco_observer_params_t* p, float k3, float k4, float alpha_o,
-                        float eps_o, uint8_t scheme) {
+void deco_observer_init(deco_observer_params_t* p, float k3, float k4, float alpha_o, float eps_o,
+                        uint8_t scheme) {
   p->k3 = k3;
   p->k4 = k4;
   p->alpha_o = alpha_o;

@@ -94,16 +94,18 @@ typedef struct {
 
 /* Zero states as initialisers that C99 and C++ both take without a warning (in C, `= {0}` is
  * the same). */
-#define DECO_CORRECTOR_STATE_INIT {0.0f, 0.0f, 0u}
-#define DECO_OBSERVER_STATE_INIT {0.0f, 0.0f, 0u}
+#define DECO_CORRECTOR_STATE_INIT \
+  { 0.0f, 0.0f, 0u }
+#define DECO_OBSERVER_STATE_INIT \
+  { 0.0f, 0.0f, 0u }
 
 /* Fills *p from the paper's parameters, computing the derived constants in float (the exported
  * initialisers are more accurate: computed in double, rounded once). ts: the sample period
  * the step is mostly called with (s). */
-void deco_corrector_init(deco_corrector_params_t* p, float k1, float k2, float alpha_c,
-                         float eps_c, float ts, uint8_t scheme);
-void deco_observer_init(deco_observer_params_t* p, float k3, float k4, float alpha_o,
-                        float eps_o, uint8_t scheme);
+void deco_corrector_init(deco_corrector_params_t* p, float k1, float k2, float alpha_c, float eps_c,
+                         float ts, uint8_t scheme);
+void deco_observer_init(deco_observer_params_t* p, float k3, float k4, float alpha_o, float eps_o,
+                        uint8_t scheme);
 
 /* One step of length dt (s) with y1 (m), y2 (m/s) held over it. */
 void deco_corrector_step(const deco_corrector_params_t* p, deco_corrector_state_t* s, float y1,

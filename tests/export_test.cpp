@@ -1,6 +1,8 @@
 // decotune export and the reference C implementation under firmware/ (docs/firmware.md): the
 // content of every format, the C header compiled by gcc and g++, and the C step functions run
 // on the host against the engine's double-precision estimators.
+#include "export.hpp"
+
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -19,7 +21,6 @@
 #include "cli_support.hpp"
 #include "decotune/engine/simulator.hpp"
 #include "decotune/presets/presets.hpp"
-#include "export.hpp"
 
 namespace decotune::cli {
 namespace {
@@ -136,8 +137,8 @@ int main(void) {
 TEST(ExportCHeader, CompilesAsC99AndAsCxx17AndStepsEveryChannel) {
   if (!have("gcc") || !have("g++")) GTEST_SKIP() << "gcc or g++ not found";
   TempDir dir;
-  const auto r = run_cli({"export", "--format", "c-header", "--out",
-                          (dir.path() / "decotune_params.h").string()});
+  const auto r = run_cli(
+      {"export", "--format", "c-header", "--out", (dir.path() / "decotune_params.h").string()});
   ASSERT_EQ(r.code, 0) << r.err;
   dir.write("main.c", kEveryChannel);
   dir.write("main.cpp", kEveryChannel);
@@ -174,8 +175,8 @@ TEST(ExportCHeader, UserTextCannotEndACommentOrStartADirective) {
   p.description = "ends */ here\n#include <stdlib.h>\n#define DECO_SAMPLE_PERIOD_S 1.0f";
   const fs::path preset = dir.write("evil.yaml", presets::to_yaml(p));
   const fs::path out = dir.path() / "decotune_params.h";
-  const auto r =
-      run_cli({"export", "--preset", preset.string(), "--format", "c-header", "--out", out.string()});
+  const auto r = run_cli(
+      {"export", "--preset", preset.string(), "--format", "c-header", "--out", out.string()});
   ASSERT_EQ(r.code, 0) << r.err;
   const std::string h = read_all(out);
   const std::string comment = h.substr(0, h.find("*/") + 2);
@@ -282,15 +283,15 @@ TEST(ExportSafety, RefusesAFailingSetUnlessForcedAndRecordsTheRules) {
   TempDir dir;
   const fs::path preset = dir.write("k1zero.yaml", failing_preset_yaml());
   const fs::path out = dir.path() / "fw" / "decotune_params.h";
-  auto r = run_cli({"export", "--preset", preset.string(), "--format", "c-header", "--out",
-                    out.string()});
+  auto r = run_cli(
+      {"export", "--preset", preset.string(), "--format", "c-header", "--out", out.string()});
   EXPECT_EQ(r.code, 1);
   EXPECT_NE(r.err.find("x corrector.range.k1"), std::string::npos) << r.err;
   EXPECT_FALSE(fs::exists(dir.path() / "fw"));  // nothing left behind
   EXPECT_EQ(files_in(dir.path()), std::vector<std::string>{"k1zero.yaml"});
 
-  r = run_cli({"export", "--preset", preset.string(), "--format", "c-header", "--out",
-               out.string(), "--force"});
+  r = run_cli({"export", "--preset", preset.string(), "--format", "c-header", "--out", out.string(),
+               "--force"});
   ASSERT_EQ(r.code, 0) << r.err;
   const std::string h = read_all(out);
   EXPECT_NE(h.find("EXPORTED WITH --force: failed error-severity rules:"), std::string::npos);
@@ -313,8 +314,8 @@ TEST(ExportSafety, BadFlagsExitTwoNamingTheFlag) {
   r = run_cli({"export", "--format", "json", "--out", dir.path().string()});
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.err.find("--out"), std::string::npos) << r.err;
-  r = run_cli({"export", "--format", "c-header", "--out",
-               (dir.path() / "decotune_estimators.h").string()});
+  r = run_cli(
+      {"export", "--format", "c-header", "--out", (dir.path() / "decotune_estimators.h").string()});
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.err.find("--out"), std::string::npos) << r.err;
   r = run_cli({"export", "--preset", "no-such-preset", "--format", "json", "--out", out});
@@ -458,12 +459,12 @@ TEST(ExportArduino, ExampleSketchBuildsAndRunsOnAHostShim) {
   if (!have("gcc") || !have("g++")) GTEST_SKIP() << "gcc or g++ not found";
   TempDir dir;
   const fs::path sketch = dir.path() / "decotune_example";
-  const auto r = run_cli({"export", "--format", "c-header", "--out",
-                          (sketch / "decotune_params.h").string()});
+  const auto r =
+      run_cli({"export", "--format", "c-header", "--out", (sketch / "decotune_params.h").string()});
   ASSERT_EQ(r.code, 0) << r.err;
-  fs::copy_file(fs::path(DECOTUNE_SOURCE_DIR) / "firmware" / "examples" / "arduino" /
-                    "decotune_example.ino",
-                sketch / "decotune_example.ino");
+  fs::copy_file(
+      fs::path(DECOTUNE_SOURCE_DIR) / "firmware" / "examples" / "arduino" / "decotune_example.ino",
+      sketch / "decotune_example.ino");
   dir.write("Arduino.h", kArduinoShim);
   dir.write("main.cpp", kArduinoMain);
   // As the Arduino build does: the .c as C, the sketch as C++ with Arduino.h included first.
@@ -493,13 +494,14 @@ struct Deviation {
 TEST(ExportFirmware, CStepsFollowTheEnginesDoublePrecisionEstimators) {
   if (!have("gcc")) GTEST_SKIP() << "gcc not found";
   TempDir dir;
-  const auto r = run_cli({"export", "--format", "c-header", "--out",
-                          (dir.path() / "decotune_params.h").string()});
+  const auto r = run_cli(
+      {"export", "--format", "c-header", "--out", (dir.path() / "decotune_params.h").string()});
   ASSERT_EQ(r.code, 0) << r.err;
 
   // 60 s of gps-large-error's held measurements (100 Hz), as the simulator feeds the estimators.
   const presets::Preset paper = presets::load_preset("paper");
-  const auto scenario = std::get<DoubleIntegratorScenario>(presets::load_scenario("gps-large-error"));
+  const auto scenario =
+      std::get<DoubleIntegratorScenario>(presets::load_scenario("gps-large-error"));
   struct Input {
     float y1, y2, h;
   };

@@ -151,8 +151,7 @@ int run(int argc, const char* const* argv, std::ostream& out, std::ostream& err)
   export_cmd->add_option("--format", exp.format, "c-header, json, px4-params or ardupilot-param")
       ->required();
   export_cmd->add_option("--out", exp.out, "The file to write (written atomically)")->required();
-  export_cmd->add_flag("--force",
-                       exp.force,
+  export_cmd->add_flag("--force", exp.force,
                        "Export a set that fails error-severity rules of check, recording them "
                        "in the file");
 

@@ -1,11 +1,11 @@
 #include "export.hpp"
 
-#include "commands.hpp"
-
 #include <cmath>
 #include <cstdio>
 #include <nlohmann/json.hpp>
 #include <sstream>
+
+#include "commands.hpp"
 
 namespace decotune::cli {
 
@@ -85,8 +85,7 @@ void provenance_lines(std::ostream& o, const ExportProvenance& p, const Estimato
                       const char* prefix) {
   o << prefix << "decotune " << sanitise_comment(p.version) << '\n';
   o << prefix << "preset: " << sanitise_comment(p.preset_name) << " (from "
-    << sanitise_comment(p.preset_source) << ", content hash FNV-1a 64 " << p.preset_hash
-    << ")\n";
+    << sanitise_comment(p.preset_source) << ", content hash FNV-1a 64 " << p.preset_hash << ")\n";
   o << prefix << "description: " << sanitise_comment(p.description) << '\n';
   o << prefix << "scenario: " << sanitise_comment(p.scenario) << '\n';
   o << prefix << "discretisation: " << to_string(set.discretisation)
@@ -183,12 +182,11 @@ std::string c_header_text(const EstimatorSet& set, const ExportProvenance& prove
     const std::string code = header_code(ch);
     o << "\n/* channel " << to_string(ch) << " (" << position_unit(ch) << ") */\n";
     o << "#define DECO_" << code << "_CORRECTOR \\\n  { " << float_literal(c.k1) << ", "
-      << float_literal(c.k2) << ", " << float_literal(c.alpha_c) << ", "
-      << float_literal(c.eps_c) << ", \\\n    " << float_literal(k.rho) << ", "
-      << float_literal(k.c1) << ", " << float_literal(k.c2) << ", \\\n    "
-      << float_literal(k.inv_alpha) << ", " << float_literal(k.z_exp) << ", "
-      << float_literal(set.sample_period_s) << ", " << float_literal(k.z_star) << ", " << scheme
-      << " }\n";
+      << float_literal(c.k2) << ", " << float_literal(c.alpha_c) << ", " << float_literal(c.eps_c)
+      << ", \\\n    " << float_literal(k.rho) << ", " << float_literal(k.c1) << ", "
+      << float_literal(k.c2) << ", \\\n    " << float_literal(k.inv_alpha) << ", "
+      << float_literal(k.z_exp) << ", " << float_literal(set.sample_period_s) << ", "
+      << float_literal(k.z_star) << ", " << scheme << " }\n";
     o << "#define DECO_" << code << "_OBSERVER \\\n  { " << float_literal(ob.k3) << ", "
       << float_literal(ob.k4) << ", " << float_literal(ob.alpha_o) << ", "
       << float_literal(ob.eps_o) << ", \\\n    " << float_literal(observer.d3()) << ", "
@@ -206,24 +204,23 @@ std::string json_text(const EstimatorSet& set, const ExportProvenance& provenanc
     const ChannelEstimators& e = set[ch];
     const CorrectorConstants k = corrector_constants(e.corrector, set.sample_period_s);
     const UncertaintyObserver observer(e.observer);
-    channels[std::string(to_string(ch))] = {
-        {"corrector",
-         {{"k1", e.corrector.k1},
-          {"k2", e.corrector.k2},
-          {"alpha_c", e.corrector.alpha_c},
-          {"eps_c", e.corrector.eps_c},
-          {"rho", k.rho},
-          {"c1", k.c1},
-          {"c2", k.c2},
-          {"z_star", k.z_star}}},
-        {"observer",
-         {{"k3", e.observer.k3},
-          {"k4", e.observer.k4},
-          {"alpha_o", e.observer.alpha_o},
-          {"eps_o", e.observer.eps_o},
-          {"d3", observer.d3()},
-          {"d4", observer.d4()},
-          {"p", 0.5 * (e.observer.alpha_o + 1.0)}}}};
+    channels[std::string(to_string(ch))] = {{"corrector",
+                                             {{"k1", e.corrector.k1},
+                                              {"k2", e.corrector.k2},
+                                              {"alpha_c", e.corrector.alpha_c},
+                                              {"eps_c", e.corrector.eps_c},
+                                              {"rho", k.rho},
+                                              {"c1", k.c1},
+                                              {"c2", k.c2},
+                                              {"z_star", k.z_star}}},
+                                            {"observer",
+                                             {{"k3", e.observer.k3},
+                                              {"k4", e.observer.k4},
+                                              {"alpha_o", e.observer.alpha_o},
+                                              {"eps_o", e.observer.eps_o},
+                                              {"d3", observer.d3()},
+                                              {"d4", observer.d4()},
+                                              {"p", 0.5 * (e.observer.alpha_o + 1.0)}}}};
   }
   const json doc = {{"decotune_version", provenance.version},
                     {"preset", provenance.preset_name},

@@ -21,12 +21,12 @@ std::optional<ExportFormat> parse_export_format(std::string_view name) noexcept;
 
 /// Where an exported set comes from, for the comments of the header and the JSON document.
 struct ExportProvenance {
-  std::string version;      ///< decotune's
-  std::string preset_name;  ///< the preset's `name`
+  std::string version;        ///< decotune's
+  std::string preset_name;    ///< the preset's `name`
   std::string preset_source;  ///< what --preset said (a name or a path)
-  std::string description;  ///< the preset's description
-  std::string preset_hash;  ///< fnv1a64_hex(to_yaml(preset))
-  std::string scenario;     ///< the preset's scenario name
+  std::string description;    ///< the preset's description
+  std::string preset_hash;    ///< fnv1a64_hex(to_yaml(preset))
+  std::string scenario;       ///< the preset's scenario name
   /// Error-severity rules the set fails (exported with --force), one line each.
   std::vector<std::string> failed_rules;
 };
