@@ -9,6 +9,7 @@ packages=(
   libyaml-cpp-dev nlohmann-json3-dev libcli11-dev libeigen3-dev libnlopt-cxx-dev
   qt6-base-dev libqcustomplot-dev xvfb xauth
   parallel  # GNU parallel: the sharded batch test (docs/cluster.md)
+  gcc-avr avr-libc simavr  # the firmware on a simulated ATmega2560 (docs/firmware.md)
 )
 
 missing=()
