@@ -409,6 +409,26 @@ TEST(TuningEvaluator, DivergedRunsCostThePenalty) {
   EXPECT_EQ(simulate(short_gps(), c.estimators, options).status, SimulationStatus::kDiverged);
 }
 
+// A flight whose vehicle tumbles is cut short at the loss: its metrics up to then can look
+// better than a whole flight's, so a lost run must cost the penalty like a diverged one. With
+// ka1 = 13.8, ka2 = 0.108 (a gain set an unpenalised search once picked) the paper's vehicle
+// tumbles within its 120 s flight.
+TEST(TuningEvaluator, LostFlightsCostThePenalty) {
+  auto flight = std::get<QuadrotorScenario>(presets::load_scenario("paper-flight"));
+  flight.settle_after_s = 10.0;
+  Candidate c = paper();
+  c.control.ka1 = 13.8;
+  c.control.ka2 = 0.108;
+  const Evaluator ev(flight, paper(), DesignTolerances{}, small_spec(1, 0), 1);
+  FlightOptions options;
+  options.seed = ev.seeds(SeedRole::kTraining)[0];
+  ASSERT_EQ(simulate_flight(flight, c.estimators, c.control, options).status,
+            SimulationStatus::kLost);
+  const CostReport r = ev.evaluate(c, SeedRole::kTraining, Part::kAll);
+  EXPECT_TRUE(r.runs[0].diverged);
+  EXPECT_EQ(r.cost, 1e6);
+}
+
 TEST(TuningEvaluator, ChatterIsAPropertyOfTheParametersAddedToEveryRun) {
   TuningSpec spec = small_spec(2, 0);
   spec.objective.weights.chatter = 2.0;

@@ -61,11 +61,10 @@ int run_tune(const TuneArgs& args, std::ostream& out, std::ostream& err) {
     return reporter(part, p);
   };
   const TuneJob job{preset, scenario, spec};
-  TuneJobResult r;
-  {
-    const StopOnSignals stop_on_signals;
-    r = run_tune_job(job, options);
-  }
+  // Alive until the outputs are written: a signal during the writes is then noted, not fatal,
+  // and the folder is complete.
+  const StopOnSignals stop_on_signals;
+  const TuneJobResult r = run_tune_job(job, options);
   reporter.finish();
   const tuning::TuneResult& result = r.result;
   const std::vector<std::string>& after = r.violated_after;

@@ -24,7 +24,12 @@ using tuning::Part;
 
 // Set by SIGINT and SIGTERM while a tuning run is in progress.
 std::atomic<bool> g_stop_requested{false};
-extern "C" void request_stop(int) { g_stop_requested.store(true); }
+// The first signal asks the search to stop; it also restores the default action, so a second
+// Ctrl-C ends the program at once (signal() is async-signal-safe).
+extern "C" void request_stop(int sig) {
+  g_stop_requested.store(true);
+  std::signal(sig, SIG_DFL);
+}
 
 /// The name of a free parameter in params.json and the report: "k1" when tied, "x.k1" for a
 /// channel's own, "kp1" for a control gain.

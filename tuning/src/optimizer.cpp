@@ -330,10 +330,13 @@ StartResult run_start(Run& run, std::vector<double> x0, bool first_start, std::u
   try {
     nlopt::opt opt = wrap ? make_opt(Algorithm::kAuglag, algorithm, problem, options)
                           : make_opt(algorithm, options.local_algorithm, problem, options);
-    // NLopt counts every objective call, the ones the cache answers too; most algorithms first
-    // ask for the start point, which the first start has already evaluated (initial_cost).
+    // NLopt counts every objective call, the ones the cache answers too (the start point, which
+    // the first start has already evaluated, AUGLAG's repeated points, ESCH's revisits), so its
+    // own limit would stop a search short of the budget. The wrapper counts the real evaluations
+    // and force-stops at exactly max_evaluations; NLopt's limit is only a backstop, ten times the
+    // remainder, against an algorithm that would ask for cached points forever.
     const int remaining = options.max_evaluations - run.evaluations();
-    opt.set_maxeval(remaining + (first_start ? 1 : 0));
+    opt.set_maxeval(10 * remaining + (first_start ? 1 : 0));
     if (options.max_time_s > 0.0) opt.set_maxtime(run.remaining_time_s());
     opt.set_min_objective(&Run::objective, &run);
     if (problem.constraint_count > 0) {

@@ -471,7 +471,9 @@ RunMetrics Evaluator::Impl::fly(std::uint64_t seed, const Candidate& c) const {
   out.uncertainty_rms = m.uncertainty_norm_error.rms();
   out.tracking_rms = m.tracking_error.rms();
   out.control_effort = m.torque.rms();
-  out.diverged = r.status == SimulationStatus::kDiverged;
+  // A lost vehicle (it tumbled) counts as diverged: its metrics stop at the loss and can look
+  // better than a whole flight's.
+  out.diverged = r.status != SimulationStatus::kCompleted;
   return out;
 }
 
@@ -701,7 +703,11 @@ TuneResult tune(const Scenario& scenario, const Candidate& start,
   };
   std::vector<Sub> subs;
   const ObjectiveWeights& w = spec.objective.weights;
-  if (evaluator.open_loop() && spec.decoupled) {
+  // The split is exact for the mean only: the mean of a sum is the sum of the means, but the
+  // worst case, mean + k std and CVaR of the whole are not the sums of the parts', so with those
+  // the problem is searched whole.
+  if (evaluator.open_loop() && spec.decoupled &&
+      spec.objective.aggregation == Aggregation::kMean) {
     result.decoupled = true;
     Sub corrector{Part::kCorrector, {}}, observer{Part::kObserver, {}};
     for (std::size_t i = 0; i < spec.parameters.size(); ++i) {
@@ -720,11 +726,15 @@ TuneResult tune(const Scenario& scenario, const Candidate& start,
         "objective.weights");
   }
 
-  // The start, clamped into the bounds.
+  // The start, clamped into the bounds. A tied parameter starts from the value of the channel an
+  // open-loop scenario runs (the only one its cost sees), channel x's for a flight.
+  const auto* open_loop_scenario = std::get_if<DoubleIntegratorScenario>(&scenario);
   Candidate current = start;
   for (const FreeParameter& p : spec.parameters) {
+    FreeParameter read = p;
+    if (!read.channel && open_loop_scenario) read.channel = open_loop_scenario->channel;
     set(current.estimators, current.control, p,
-        std::clamp(get(start.estimators, start.control, p), p.lower, p.upper));
+        std::clamp(get(start.estimators, start.control, read), p.lower, p.upper));
   }
   Candidate tuned = current;
   result.initial = current;
@@ -784,7 +794,11 @@ TuneResult tune(const Scenario& scenario, const Candidate& start,
       }
     }
     if (sr.summary.termination == Termination::kStopped) stopped = true;
-    last = sr.summary.termination;
+    // A failure or a roundoff-limited search of any part is what the run reports, not hidden
+    // behind a later part's convergence.
+    if (last != Termination::kFailure && last != Termination::kRoundoffLimited) {
+      last = sr.summary.termination;
+    }
     result.evaluations += sr.summary.evaluations;
     result.sub_problems.push_back(std::move(sr));
   }

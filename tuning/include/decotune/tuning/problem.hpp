@@ -120,8 +120,9 @@ struct TuningSpec {
   int training_seeds{8};    ///< Monte-Carlo runs per evaluation, >= 1
   int validation_seeds{8};  ///< held-out runs the result is reported on, >= 0
   std::uint64_t base_seed{1};
-  /// In an open-loop scenario, tune the corrector and the observer as two independent
-  /// sub-problems (the paper's decoupling: neither's parameters move the other's metrics).
+  /// In an open-loop scenario with the mean aggregation, tune the corrector and the observer as
+  /// two independent sub-problems (the paper's decoupling: neither's parameters move the
+  /// other's metrics, and the mean of their sum is the sum of their means).
   bool decoupled{true};
   Algorithm algorithm{Algorithm::kSbplx};
   Algorithm local_algorithm{Algorithm::kSbplx};

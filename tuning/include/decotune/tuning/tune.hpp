@@ -150,7 +150,8 @@ struct TuneResult {
   CostReport initial_training, final_training, initial_validation, final_validation;
   std::vector<std::string> constraint_ids;  ///< of Part::kAll
   int evaluations{0};                       ///< over all sub-problems
-  /// The termination of the run: the last sub-problem's, or kStopped if any was stopped.
+  /// The termination of the run: kStopped if any sub-problem was stopped, else the first
+  /// kFailure or kRoundoffLimited of a sub-problem, else the last sub-problem's.
   Termination termination{Termination::kFailure};
   double elapsed_s{0.0};
 };
