@@ -81,7 +81,8 @@ TEST(CliTune, OutWritesAPresetEveryCommandLoads) {
   const CliRun r = run_cli({"tune", "--preset", preset.string(), "--out", out.string()});
   ASSERT_TRUE(r.code == kExitOk || r.code == kExitNegative) << r.err;
   for (const char* file :
-       {"tuned.yaml", "report.json", "report.md", "params.json", "cost_history.svg"}) {
+       {"tuned.yaml", "report.json", "report.md", "params.json", "cost_history.svg",
+        "decotune_params.h", "decotune_estimators.h", "decotune_estimators.c"}) {
     EXPECT_TRUE(fs::exists(out / file)) << file;
   }
   const presets::Preset tuned = presets::load_preset((out / "tuned.yaml").string());
@@ -104,6 +105,8 @@ TEST(CliTune, OutWritesAPresetEveryCommandLoads) {
   EXPECT_EQ(run_cli({"check", "--preset", preset.string(), "--strict"}).code, kExitNegative);
   EXPECT_LT(report["validation"]["final_cost"].get<double>(),
             report["validation"]["initial_cost"].get<double>());
+  // The firmware header is the tuned set's.
+  EXPECT_NE(read_all(out / "decotune_params.h").find("short-tuned"), std::string::npos);
   const std::string md = read_all(out / "report.md");
   EXPECT_NE(md.find("## Before and after"), std::string::npos);
   EXPECT_NE(md.find("validation after"), std::string::npos);

@@ -105,7 +105,8 @@ int run(int argc, const char* const* argv, std::ostream& out, std::ostream& err)
   tune_cmd->add_option("--threads", tune.threads, "Threads for the seeds; default: all cores");
   tune_cmd->add_option("--out", tune.out_dir,
                        "Folder for tuned.yaml (the tuned preset), report.json, report.md, "
-                       "params.json and cost_history.svg");
+                       "params.json, cost_history.svg and the firmware header "
+                       "decotune_params.h with decotune_estimators.h/.c");
   tune_cmd->add_flag("--json", tune.json, "Print one JSON document on stdout");
 
   BatchArgs batch;

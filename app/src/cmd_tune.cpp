@@ -10,8 +10,13 @@
 #include "commands.hpp"
 #include "decotune/presets/presets.hpp"
 #include "decotune/tuning/tune.hpp"
+#include "export.hpp"
 #include "out_folder.hpp"
 #include "tune_job.hpp"
+
+#ifndef DECOTUNE_VERSION
+#define DECOTUNE_VERSION "0.0.0"
+#endif
 
 namespace decotune::cli {
 
@@ -77,6 +82,19 @@ int run_tune(const TuneArgs& args, std::ostream& out, std::ostream& err) {
     presets::write_file_atomic(dir / "params.json", params_json_text(job, r));
     presets::write_file_atomic(dir / "report.md", markdown_report(job, r));
     presets::write_file_atomic(dir / "cost_history.svg", cost_history_svg(r));
+    // The firmware header of the tuned set, with the reference implementation beside it, as
+    // `decotune export --format c-header` writes them (docs/firmware.md).
+    ExportProvenance provenance{DECOTUNE_VERSION,
+                                r.tuned.name,
+                                args.preset,
+                                r.tuned.description,
+                                fnv1a64_hex(presets::to_yaml(r.tuned)),
+                                scenario_name,
+                                after};
+    presets::write_file_atomic(dir / "decotune_params.h",
+                               c_header_text(r.tuned.estimators, provenance));
+    presets::write_file_atomic(dir / "decotune_estimators.h", estimators_h_text());
+    presets::write_file_atomic(dir / "decotune_estimators.c", estimators_c_text());
     folder->keep();
   }
 
