@@ -120,5 +120,25 @@ TEST(CliCheck, StrictFailsOnWarningsAndErrorsFailAlways) {
   EXPECT_NE(r.out.find("FAIL error   corrector.range.k1"), std::string::npos) << r.out;
 }
 
+TEST(CliCheck, TargetAddsTheStepTimeRule) {
+  const Result plain = cli({"check", "--preset", "paper", "--json"});
+  EXPECT_EQ(plain.out.find("firmware.step_time"), std::string::npos);
+  const Result r = cli({"check", "--preset", "paper", "--target", "atmega2560", "--json"});
+  EXPECT_EQ(r.code, kExitOk) << r.err;  // a warning: only --strict makes it fail the check
+  const auto doc = nlohmann::json::parse(r.out);
+  bool found = false;
+  for (const auto& rule : doc["rules"]) {
+    if (rule["id"] != "firmware.step_time") continue;
+    found = true;
+    EXPECT_FALSE(rule["passed"].get<bool>());
+    EXPECT_EQ(rule["severity"], "warning");
+    EXPECT_EQ(rule["threshold"], 0.01);
+  }
+  EXPECT_TRUE(found);
+  const Result bad = cli({"check", "--preset", "paper", "--target", "avr"});
+  EXPECT_EQ(bad.code, kExitBadInput);
+  EXPECT_NE(bad.err.find("--target: expected atmega2560"), std::string::npos) << bad.err;
+}
+
 }  // namespace
 }  // namespace decotune::cli

@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <string>
 #include <variant>
 
@@ -307,6 +308,35 @@ TEST(Chatter, SemiImplicitHasNoBandAndRk4IsFarBelowEuler) {
   const ChatterBand rk4 = corrector_chatter(p, Discretisation::kRk4, 0.01);
   const ChatterBand euler = corrector_chatter(p, Discretisation::kForwardEuler, 0.01);
   EXPECT_LT(rk4.simulated, 0.01 * euler.simulated);
+}
+
+// firmware.step_time: only when a flight computer is named; the six-channel step measured on the
+// ATmega2560 (1213561 cycles semi-implicit, 122456 forward Euler at 16 MHz) against Ts.
+TEST(Rules, StepTimeOnTheTargetAgainstTs) {
+  const presets::Preset paper = presets::load_preset("paper");
+  const RuleContext ctx =
+      rule_context(std::get<DoubleIntegratorScenario>(presets::load_scenario("gps-large-error")));
+  auto step_rule = [&](const EstimatorSet& set, const TargetTiming* target) {
+    const CheckReport report = check(set, paper.tolerances, ctx, target);
+    const auto it = std::find_if(report.rules.begin(), report.rules.end(),
+                                 [](const Rule& r) { return r.id == "firmware.step_time"; });
+    return it == report.rules.end() ? std::optional<Rule>() : std::optional<Rule>(*it);
+  };
+  EXPECT_FALSE(step_rule(paper.estimators, nullptr));
+  const auto semi = step_rule(paper.estimators, &kAtmega2560);
+  ASSERT_TRUE(semi);
+  EXPECT_DOUBLE_EQ(semi->value, 1213561.0 / 16e6);
+  EXPECT_EQ(semi->threshold, 0.01);
+  EXPECT_EQ(semi->relation, "<=");
+  EXPECT_FALSE(semi->passed);
+  EXPECT_EQ(semi->severity, Severity::kWarning);
+  EXPECT_NE(semi->hint.find("0.0758"), std::string::npos) << semi->hint;
+  EstimatorSet euler = paper.estimators;
+  euler.discretisation = Discretisation::kForwardEuler;
+  EXPECT_TRUE(step_rule(euler, &kAtmega2560)->passed);  // 7.65 ms <= 10 ms
+  EstimatorSet slow = paper.estimators;
+  slow.sample_period_s = 0.08;
+  EXPECT_TRUE(step_rule(slow, &kAtmega2560)->passed);  // 75.8 ms <= 80 ms
 }
 
 }  // namespace

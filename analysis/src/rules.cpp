@@ -1,6 +1,7 @@
 #include "decotune/analysis/rules.hpp"
 
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <sstream>
 
@@ -173,13 +174,41 @@ ExistenceExponents existence_exponents(const ChannelEstimators& e, Channel chann
   return {channel, a > 0.0 ? (6.0 - 3.0 * a) / a : std::numeric_limits<double>::infinity(), 1.0};
 }
 
-CheckReport check(const EstimatorSet& set, const DesignTolerances& tol, const RuleContext& ctx) {
+double six_channel_step_s(const TargetTiming& target, Discretisation scheme) noexcept {
+  switch (scheme) {
+    case Discretisation::kForwardEuler:
+      return target.cycles_forward_euler / target.clock_hz;
+    case Discretisation::kRk4:
+      return target.cycles_rk4 / target.clock_hz;
+    case Discretisation::kSemiImplicit:
+      return target.cycles_semi_implicit / target.clock_hz;
+  }
+  return target.cycles_semi_implicit / target.clock_hz;
+}
+
+CheckReport check(const EstimatorSet& set, const DesignTolerances& tol, const RuleContext& ctx,
+                  const TargetTiming* target_or_none) {
   CheckReport report;
   for (Channel ch : kAllChannels) {
     auto rules = check_channel(set[ch], ch, set.discretisation, set.sample_period_s, tol, ctx);
     report.rules.insert(report.rules.end(), rules.begin(), rules.end());
     report.exponents.push_back(existence_exponents(set[ch], ch));
   }
+  if (target_or_none == nullptr) return report;
+  // The set's own rule: the flight code must finish a step of all six channels within Ts.
+  const TargetTiming& target = *target_or_none;
+  RuleList r{Channel::kX, {}};
+  const double step = six_channel_step_s(target, set.discretisation);
+  char hint[200];
+  std::snprintf(hint, sizeof hint,
+                "lengthen Ts to at least %.3g s, use forward Euler (%.3g s a step), or a faster "
+                "flight computer",
+                step, six_channel_step_s(target, Discretisation::kForwardEuler));
+  r.add("firmware.step_time", step, "<=", set.sample_period_s,
+        std::string("docs/firmware.md 6: worst six-channel ") +
+            std::string(to_string(set.discretisation)) + " step on the " + target.name,
+        Severity::kWarning, hint);
+  report.rules.insert(report.rules.end(), r.rules.begin(), r.rules.end());
   return report;
 }
 

@@ -81,6 +81,9 @@ int run(int argc, const char* const* argv, std::ostream& out, std::ostream& err)
   check_cmd->add_option("--scenario", check.scenario,
                         "Scenario whose error bounds and noise the rules use; default: the "
                         "preset's");
+  check_cmd->add_option("--target", check.target,
+                        "Flight computer whose measured step time Ts must allow "
+                        "(firmware.step_time): atmega2560");
   check_cmd->add_flag("--strict", check.strict, "Exit 1 when any rule fails, warnings included");
   check_cmd->add_flag("--json", check.json, "Print one JSON document on stdout");
 

@@ -222,8 +222,12 @@ int run_check(const CheckArgs& args, std::ostream& out) {
       args.scenario.empty()
           ? rule_scenario(loaded, "--preset", "a preset whose scenario is a double-integrator one")
           : rule_scenario(loaded, "--scenario", "a double-integrator scenario");
+  if (!args.target.empty() && args.target != "atmega2560") {
+    throw UsageError("--target: expected atmega2560, got '" + args.target + "'");
+  }
   const an::CheckReport report =
-      an::check(preset.estimators, preset.tolerances, an::rule_context(scenario));
+      an::check(preset.estimators, preset.tolerances, an::rule_context(scenario),
+                args.target.empty() ? nullptr : &an::kAtmega2560);
   const bool passed = args.strict ? report.passed_strict() : report.passed();
 
   if (args.json) {

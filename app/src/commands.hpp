@@ -62,6 +62,7 @@ int run_analyze(const AnalyzeArgs& args, std::ostream& out);
 struct CheckArgs {
   std::string preset{"paper"};
   std::string scenario;  ///< default: the preset's
+  std::string target;    ///< flight computer for firmware.step_time: "" (none) or "atmega2560"
   bool strict{false};
   bool json{false};
 };

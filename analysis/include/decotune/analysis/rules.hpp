@@ -85,7 +85,27 @@ struct CheckReport {
   [[nodiscard]] bool passed_strict() const;
 };
 
-/// Every rule for every channel of the set.
-CheckReport check(const EstimatorSet& set, const DesignTolerances& tol, const RuleContext& context);
+/// The measured cost of the flight code on a target: the worst cycles of one step of all six
+/// channels (corrector and observer each) of the reference C implementation, per
+/// discretisation. Measured over 200 steps with a transient (docs/firmware.md section 6).
+struct TargetTiming {
+  const char* name;
+  double clock_hz;
+  double cycles_forward_euler;
+  double cycles_rk4;
+  double cycles_semi_implicit;
+};
+/// The paper's flight computer: an ATmega2560 at 16 MHz, avr-gcc -Os, run under simavr
+/// (test FirmwareAvr.Atmega2560TraceMatchesTheHostAndSixChannelStepCyclesAreCounted).
+inline constexpr TargetTiming kAtmega2560{"ATmega2560 at 16 MHz", 16e6, 122456.0, 495077.0,
+                                          1213561.0};
+/// Seconds one six-channel step of `scheme` takes on `target` at worst.
+double six_channel_step_s(const TargetTiming& target, Discretisation scheme) noexcept;
+
+/// Every rule for every channel of the set and, when a flight computer is named, the set's own
+/// rule `firmware.step_time`: the six-channel step on `target` must fit in Ts (warning;
+/// reported on channel x).
+CheckReport check(const EstimatorSet& set, const DesignTolerances& tol, const RuleContext& context,
+                  const TargetTiming* target = nullptr);
 
 }  // namespace decotune::analysis
