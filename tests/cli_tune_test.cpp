@@ -106,7 +106,10 @@ TEST(CliTune, OutWritesAPresetEveryCommandLoads) {
   EXPECT_LT(report["validation"]["final_cost"].get<double>(),
             report["validation"]["initial_cost"].get<double>());
   // The firmware header is the tuned set's.
-  EXPECT_NE(read_all(out / "decotune_params.h").find("short-tuned"), std::string::npos);
+  const std::string header = read_all(out / "decotune_params.h");
+  EXPECT_NE(header.find("short-tuned"), std::string::npos);
+  EXPECT_NE(header.find("tuning: cost "), std::string::npos);
+  EXPECT_NE(header.find("every constraint met"), std::string::npos);
   const std::string md = read_all(out / "report.md");
   EXPECT_NE(md.find("## Before and after"), std::string::npos);
   EXPECT_NE(md.find("validation after"), std::string::npos);

@@ -23,28 +23,7 @@ namespace decotune::cli {
 
 namespace fs = std::filesystem;
 
-namespace {
-
-/// The error-severity rules the set fails, one line each: "x corrector.k1_range: value -1,
-/// expected > 0 (section 4.3)".
-std::vector<std::string> failed_error_rules(const presets::Preset& preset) {
-  analysis::RuleContext context;
-  if (const auto* di = std::get_if<DoubleIntegratorScenario>(&preset.scenario)) {
-    context = analysis::rule_context(*di);
-  }
-  const analysis::CheckReport report =
-      analysis::check(preset.estimators, preset.tolerances, context);
-  std::vector<std::string> failed;
-  for (const analysis::Rule& r : report.rules) {
-    if (r.passed || r.severity != analysis::Severity::kError) continue;
-    failed.push_back(std::string(to_string(r.channel)) + " " + r.id + ": value " + text(r.value) +
-                     ", expected " + r.relation + " " + text(r.threshold) + " (" + r.equation +
-                     ")");
-  }
-  return failed;
-}
-
-}  // namespace
+namespace {}  // namespace
 
 int run_export(const ExportArgs& args, std::ostream& out, std::ostream& err) {
   const std::optional<ExportFormat> format = parse_export_format(args.format);

@@ -84,13 +84,21 @@ int run_tune(const TuneArgs& args, std::ostream& out, std::ostream& err) {
     presets::write_file_atomic(dir / "cost_history.svg", cost_history_svg(r));
     // The firmware header of the tuned set, with the reference implementation beside it, as
     // `decotune export --format c-header` writes them (docs/firmware.md).
-    ExportProvenance provenance{DECOTUNE_VERSION,
-                                r.tuned.name,
-                                args.preset,
-                                r.tuned.description,
-                                fnv1a64_hex(presets::to_yaml(r.tuned)),
-                                scenario_name,
-                                after};
+    std::string tuning_line =
+        "cost " + text(result.initial_cost) + " -> " + text(result.final_cost) +
+        " on the training seeds, " + text(result.initial_validation_cost) + " -> " +
+        text(result.final_validation_cost) + " on the validation seeds; " +
+        (after.empty()
+             ? std::string("every constraint met")
+             : std::to_string(after.size()) + " constraints violated, first " + after.front());
+    const ExportProvenance provenance{DECOTUNE_VERSION,
+                                      r.tuned.name,
+                                      args.preset,
+                                      r.tuned.description,
+                                      fnv1a64_hex(presets::to_yaml(r.tuned)),
+                                      scenario_name,
+                                      failed_error_rules(r.tuned),
+                                      std::move(tuning_line)};
     presets::write_file_atomic(dir / "decotune_params.h",
                                c_header_text(r.tuned.estimators, provenance));
     presets::write_file_atomic(dir / "decotune_estimators.h", estimators_h_text());

@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "commands.hpp"
+#include "decotune/analysis/rules.hpp"
 
 namespace decotune::cli {
 
@@ -88,6 +89,7 @@ void provenance_lines(std::ostream& o, const ExportProvenance& p, const Estimato
     << sanitise_comment(p.preset_source) << ", content hash FNV-1a 64 " << p.preset_hash << ")\n";
   o << prefix << "description: " << sanitise_comment(p.description) << '\n';
   o << prefix << "scenario: " << sanitise_comment(p.scenario) << '\n';
+  if (!p.tuning.empty()) o << prefix << "tuning: " << sanitise_comment(p.tuning) << '\n';
   o << prefix << "discretisation: " << to_string(set.discretisation)
     << ", Ts = " << text(set.sample_period_s) << " s\n";
   if (p.failed_rules.empty()) {
@@ -120,6 +122,23 @@ std::optional<ExportFormat> parse_export_format(std::string_view name) noexcept 
     if (name == to_string(f)) return f;
   }
   return std::nullopt;
+}
+
+std::vector<std::string> failed_error_rules(const presets::Preset& preset) {
+  analysis::RuleContext context;
+  if (const auto* di = std::get_if<DoubleIntegratorScenario>(&preset.scenario)) {
+    context = analysis::rule_context(*di);
+  }
+  const analysis::CheckReport report =
+      analysis::check(preset.estimators, preset.tolerances, context);
+  std::vector<std::string> failed;
+  for (const analysis::Rule& r : report.rules) {
+    if (r.passed || r.severity != analysis::Severity::kError) continue;
+    failed.push_back(std::string(to_string(r.channel)) + " " + r.id + ": value " + text(r.value) +
+                     ", expected " + r.relation + " " + text(r.threshold) + " (" + r.equation +
+                     ")");
+  }
+  return failed;
 }
 
 std::string fnv1a64_hex(std::string_view text) {

@@ -29,7 +29,14 @@ struct ExportProvenance {
   std::string scenario;       ///< the preset's scenario name
   /// Error-severity rules the set fails (exported with --force), one line each.
   std::vector<std::string> failed_rules;
+  /// How the set was obtained when a tuning run wrote it (costs before and after, constraints
+  /// violated at the result); empty for a plain export.
+  std::string tuning;
 };
+
+/// The error-severity rules of decotune check the preset's set fails, one line each:
+/// "x corrector.range.k1: value 0, expected > 0 (section 4.3)".
+std::vector<std::string> failed_error_rules(const presets::Preset& preset);
 
 /// FNV-1a, 64 bit, of the bytes of `text`, as 16 lowercase hex digits.
 std::string fnv1a64_hex(std::string_view text);
