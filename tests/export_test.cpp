@@ -189,14 +189,48 @@ TEST(ExportCHeader, UserTextCannotEndACommentOrStartADirective) {
       ++directives;
       EXPECT_TRUE(line.rfind("#ifndef", 0) == 0 || line.rfind("#define DECO", 0) == 0 ||
                   line.rfind("#include \"decotune_estimators.h\"", 0) == 0 ||
-                  line.rfind("#endif", 0) == 0)
+                  line.rfind("#include <math.h>", 0) == 0 || line.rfind("#endif", 0) == 0)
           << line;
     }
   }
-  EXPECT_EQ(directives, 17);  // guards, include, Ts, 12 macros, endif
+  EXPECT_EQ(directives, 18);  // guards, two includes, Ts, 12 macros, endif
   if (!have("gcc")) GTEST_SKIP() << "gcc not found";
   dir.write("main.c", "#include \"decotune_params.h\"\nint main(void) { return 0; }\n");
   EXPECT_TRUE(run_in(dir.path(), "gcc -std=c99 -Wall -Wextra -Werror -pedantic -c main.c"));
+}
+
+// Constants beyond float's range: z* of an alpha_c near 1 (the semi-implicit corrector then
+// always takes its w-branch) is written as INFINITY and the header still compiles; a gain
+// constant that overflows (c2 = k2 / eps_c^3 with eps_c = 1e-14) is refused, naming it.
+TEST(ExportCHeader, ConstantsBeyondFloatRange) {
+  TempDir dir;
+  presets::Preset p = presets::load_preset("paper");
+  for (ChannelEstimators& e : p.estimators.channels) {
+    e.corrector.alpha_c = 0.99;
+    e.corrector.k2 = 300.0;
+  }
+  const fs::path near_one = dir.write("near-one.yaml", presets::to_yaml(p));
+  const fs::path out = dir.path() / "fw" / "decotune_params.h";
+  const auto r = run_cli(
+      {"export", "--preset", near_one.string(), "--format", "c-header", "--out", out.string()});
+  ASSERT_EQ(r.code, 0) << r.err;
+  const std::string h = read_all(out);
+  EXPECT_NE(h.find("INFINITY"), std::string::npos);
+  EXPECT_EQ(h.find("inf.0f"), std::string::npos);
+  p.estimators[Channel::kY].corrector.eps_c = 1e-14;
+  const fs::path tiny = dir.write("tiny.yaml", presets::to_yaml(p));
+  const fs::path out2 = dir.path() / "fw2" / "decotune_params.h";
+  const auto refused = run_cli(
+      {"export", "--preset", tiny.string(), "--format", "c-header", "--out", out2.string()});
+  EXPECT_EQ(refused.code, 2);
+  EXPECT_NE(refused.err.find("channel y corrector: the derived constant c2"), std::string::npos)
+      << refused.err;
+  EXPECT_FALSE(fs::exists(dir.path() / "fw2"));
+  if (!have("gcc")) GTEST_SKIP() << "gcc not found";
+  dir.write("fw/main.c",
+            "#include \"decotune_params.h\"\nstatic const deco_corrector_params_t c "
+            "= DECO_X_CORRECTOR;\nint main(void) { return (int)c.scheme - 2; }\n");
+  EXPECT_TRUE(run_in(dir.path() / "fw", "gcc -std=c99 -Wall -Wextra -Werror -pedantic -c main.c"));
 }
 
 TEST(ExportJson, PaperParametersPerChannel) {

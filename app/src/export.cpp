@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <nlohmann/json.hpp>
 #include <sstream>
+#include <stdexcept>
 
 #include "commands.hpp"
 #include "decotune/analysis/rules.hpp"
@@ -168,10 +169,28 @@ std::string sanitise_comment(std::string_view text) {
 }
 
 std::string float_literal(double value) {
+  const float f = static_cast<float>(value);
+  // A value beyond float's range (z* of an alpha_c near 1: the semi-implicit corrector then
+  // always takes its w-branch, as the engine does) is written as C99's INFINITY.
+  if (std::isinf(f)) return f > 0.0f ? "INFINITY" : "(-INFINITY)";
   std::string s = g9(value);
   if (s.find_first_of(".e") == std::string::npos) s += ".0";
   return s + "f";
 }
+
+namespace {
+
+// The derived constants the C code multiplies by must be finite floats: refuse a set whose
+// constants overflow, naming the channel and the constant, before anything is written.
+void require_float(double value, Channel ch, const char* estimator, const char* name) {
+  if (std::isfinite(static_cast<float>(value))) return;
+  throw std::invalid_argument("estimators: channel " + std::string(to_string(ch)) + " " +
+                              estimator + ": the derived constant " + name + " = " + text(value) +
+                              " is beyond float's range (about 3.4e38), so the firmware cannot "
+                              "run this set; raise eps or lower the gains");
+}
+
+}  // namespace
 
 std::string c_header_text(const EstimatorSet& set, const ExportProvenance& provenance) {
   std::ostringstream o;
@@ -185,6 +204,7 @@ std::string c_header_text(const EstimatorSet& set, const ExportProvenance& prove
   o << " */\n"
        "#ifndef DECOTUNE_PARAMS_H\n"
        "#define DECOTUNE_PARAMS_H\n\n"
+       "#include <math.h> /* INFINITY, for a z* beyond float's range */\n\n"
        "#include \"decotune_estimators.h\"\n\n"
        "/* The estimators' sample period Ts (s); the derived z* below are computed for it. */\n"
        "#define DECO_SAMPLE_PERIOD_S "
@@ -199,6 +219,10 @@ std::string c_header_text(const EstimatorSet& set, const ExportProvenance& prove
     const CorrectorConstants k = corrector_constants(c, set.sample_period_s);
     const UncertaintyObserver observer(ob);
     const std::string code = header_code(ch);
+    require_float(k.c1, ch, "corrector", "c1 = k1 eps_c^(rho-3)");
+    require_float(k.c2, ch, "corrector", "c2 = k2 / eps_c^3");
+    require_float(observer.d3(), ch, "observer", "d3 = k3 / eps_o^2");
+    require_float(observer.d4(), ch, "observer", "d4 = k4 / eps_o");
     o << "\n/* channel " << to_string(ch) << " (" << position_unit(ch) << ") */\n";
     o << "#define DECO_" << code << "_CORRECTOR \\\n  { " << float_literal(c.k1) << ", "
       << float_literal(c.k2) << ", " << float_literal(c.alpha_c) << ", " << float_literal(c.eps_c)
