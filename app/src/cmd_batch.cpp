@@ -32,6 +32,7 @@
 #include "commands.hpp"
 #include "decotune/presets/presets.hpp"
 #include "decotune/tuning/tune.hpp"
+#include "json_output.hpp"
 #include "tune_job.hpp"
 
 namespace decotune::cli {
@@ -552,10 +553,6 @@ int id_of(const std::string& name) {
   return id;
 }
 
-nlohmann::json number_or_null(double v) {
-  return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json();
-}
-
 }  // namespace
 
 int run_batch(const BatchArgs& args, std::ostream& out, std::ostream& err) {
@@ -781,9 +778,9 @@ int run_merge(const MergeArgs& args, std::ostream& out, std::ostream& err) {
          {"scenario", job["scenario"]},
          {"algorithm", job["algorithm"]},
          {"base_seed", job["base_seed"]},
-         {"initial_cost", number_or_null(cost_at(*r, {"initial_cost"}))},
-         {"final_cost", number_or_null(cost_at(*r, {"final_cost"}))},
-         {"validation_final_cost", number_or_null(cost_at(*r, {"validation", "final_cost"}))},
+         {"initial_cost", json_number(cost_at(*r, {"initial_cost"}))},
+         {"final_cost", json_number(cost_at(*r, {"final_cost"}))},
+         {"validation_final_cost", json_number(cost_at(*r, {"validation", "final_cost"}))},
          {"termination", r->doc["termination"]},
          {"constraints_satisfied", r->doc["constraints"]["satisfied"]},
          {"params", r->doc["params"]}});

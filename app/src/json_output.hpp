@@ -8,6 +8,10 @@
 
 namespace decotune::cli {
 
+/// A number for a JSON document: NaN and infinities become null, since JSON has no numbers for
+/// them.
+nlohmann::json json_number(double v);
+
 /// {"position_error_rms", "position_error_max", "velocity_error_rms", ...}: every figure of
 /// Metrics, errors in the channel's units, settling times in s (null when not settled), and
 /// "baseline_position_error_rms" etc. beside them when the scenario runs the Kalman baseline.

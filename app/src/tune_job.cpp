@@ -14,6 +14,7 @@
 #include <utility>
 
 #include "commands.hpp"
+#include "json_output.hpp"
 #include "svg_plot.hpp"
 
 namespace decotune::cli {
@@ -39,9 +40,6 @@ std::string parameter_name(const tuning::FreeParameter& p) {
   return std::string(to_string(*p.channel)) + "." + q;
 }
 
-/// NaN and infinities become null: JSON has no numbers for them.
-nlohmann::json number(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(); }
-
 struct MeanMetrics {
   double position_rms{0}, position_max{0}, velocity_rms{0}, settling_time{0}, uncertainty_rms{0},
       tracking_rms{0}, control_effort{0};
@@ -66,23 +64,23 @@ MeanMetrics mean_metrics(const tuning::CostReport& r) {
 
 nlohmann::json metrics_json(const tuning::CostReport& r) {
   const MeanMetrics m = mean_metrics(r);
-  return {{"cost", number(r.cost)},
-          {"position_rms", number(m.position_rms)},
-          {"position_max", number(m.position_max)},
-          {"velocity_rms", number(m.velocity_rms)},
-          {"settling_time", number(m.settling_time)},
-          {"uncertainty_rms", number(m.uncertainty_rms)},
-          {"tracking_rms", number(m.tracking_rms)},
-          {"control_effort", number(m.control_effort)},
+  return {{"cost", json_number(r.cost)},
+          {"position_rms", json_number(m.position_rms)},
+          {"position_max", json_number(m.position_max)},
+          {"velocity_rms", json_number(m.velocity_rms)},
+          {"settling_time", json_number(m.settling_time)},
+          {"uncertainty_rms", json_number(m.uncertainty_rms)},
+          {"tracking_rms", json_number(m.tracking_rms)},
+          {"control_effort", json_number(m.control_effort)},
           {"diverged_runs", m.diverged}};
 }
 
-/// The ids of the constraints a report violates (g > 0, with the optimiser's 1e-9 slack).
+/// The ids of the constraints a report violates (g above the optimiser's feasibility slack).
 std::vector<std::string> violated(const tuning::CostReport& r,
                                   const std::vector<std::string>& ids) {
   std::vector<std::string> out;
   for (std::size_t i = 0; i < r.constraints.size() && i < ids.size(); ++i) {
-    if (!(r.constraints[i] <= 1e-9)) out.push_back(ids[i]);
+    if (!(r.constraints[i] <= tuning::kFeasibilitySlack)) out.push_back(ids[i]);
   }
   return out;
 }
@@ -290,11 +288,11 @@ TuneJobResult run_tune_job(const TuneJob& job, const tuning::TuneOptions& option
   nlohmann::json doc = {
       {"preset", preset.name},
       {"scenario", out.scenario_name},
-      {"initial_cost", number(result.initial_cost)},
-      {"final_cost", number(result.final_cost)},
+      {"initial_cost", json_number(result.initial_cost)},
+      {"final_cost", json_number(result.final_cost)},
       {"validation",
-       {{"initial_cost", number(result.initial_validation_cost)},
-        {"final_cost", number(result.final_validation_cost)},
+       {{"initial_cost", json_number(result.initial_validation_cost)},
+        {"final_cost", json_number(result.final_validation_cost)},
         {"seeds", spec.validation_seeds}}},
       {"evaluations", result.evaluations},
       {"termination", to_string(result.termination)},
@@ -319,8 +317,8 @@ TuneJobResult run_tune_job(const TuneJob& job, const tuning::TuneOptions& option
                     {"termination", to_string(s.summary.termination)},
                     {"message", s.summary.message},
                     {"evaluations", s.summary.evaluations},
-                    {"initial_cost", number(s.summary.initial_cost)},
-                    {"final_cost", number(s.summary.final_cost)},
+                    {"initial_cost", json_number(s.summary.initial_cost)},
+                    {"final_cost", json_number(s.summary.final_cost)},
                     {"feasible", s.summary.feasible}});
   }
   doc["sub_problems"] = subs;

@@ -2,6 +2,7 @@
 #include <array>
 #include <utility>
 
+#include "decotune/engine/name_table.hpp"
 #include "decotune/engine/noise.hpp"
 #include "decotune/engine/parameters.hpp"
 #include "decotune/engine/scenario.hpp"
@@ -11,22 +12,8 @@
 namespace decotune {
 namespace {
 
-template <class E, std::size_t N>
-std::string_view name_of(const std::array<std::pair<E, std::string_view>, N>& table, E e) noexcept {
-  for (const auto& [value, name] : table) {
-    if (value == e) return name;
-  }
-  return table[0].second;
-}
-
-template <class E, std::size_t N>
-std::optional<E> value_of(const std::array<std::pair<E, std::string_view>, N>& table,
-                          std::string_view name) noexcept {
-  for (const auto& [value, n] : table) {
-    if (n == name) return value;
-  }
-  return std::nullopt;
-}
+using detail::name_of;
+using detail::value_of;
 
 constexpr std::array<std::pair<Channel, std::string_view>, 6> kChannelNames{
     {{Channel::kX, "x"},

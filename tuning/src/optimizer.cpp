@@ -18,10 +18,6 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-/// A constraint value counts as satisfied up to this slack (g_i <= 1e-9), so a point that NLopt
-/// leaves on the boundary with a rounding error is still feasible.
-constexpr double kFeasibilitySlack = 1e-9;
-
 struct AlgorithmInfo {
   Algorithm algorithm;
   std::string_view name;
@@ -49,11 +45,6 @@ const AlgorithmInfo* find_info(Algorithm a) noexcept {
     if (info.algorithm == a) return &info;
   }
   return nullptr;
-}
-
-bool is_local(Algorithm a) noexcept {
-  const AlgorithmInfo* info = find_info(a);
-  return info != nullptr && !info->global && a != Algorithm::kAuglag;
 }
 
 std::string format_double(double v) {
@@ -386,6 +377,11 @@ std::optional<Algorithm> parse_algorithm(std::string_view name) noexcept {
 bool handles_constraints(Algorithm a) noexcept {
   const AlgorithmInfo* info = find_info(a);
   return info != nullptr && info->handles_constraints;
+}
+
+bool is_local(Algorithm a) noexcept {
+  const AlgorithmInfo* info = find_info(a);
+  return info != nullptr && !info->global && a != Algorithm::kAuglag;
 }
 
 bool is_global(Algorithm a) noexcept {

@@ -5,6 +5,8 @@
 #include <stdexcept>
 #include <utility>
 
+#include "decotune/engine/name_table.hpp"
+
 namespace decotune::tuning {
 
 namespace {
@@ -31,22 +33,8 @@ constexpr std::array<std::pair<Aggregation, std::string_view>, 4> kAggregationNa
     {Aggregation::kCvar, "cvar"},
 }};
 
-template <class E, std::size_t N>
-std::string_view name_of(const std::array<std::pair<E, std::string_view>, N>& table, E e) noexcept {
-  for (const auto& [value, name] : table) {
-    if (value == e) return name;
-  }
-  return table[0].second;
-}
-
-template <class E, std::size_t N>
-std::optional<E> value_of(const std::array<std::pair<E, std::string_view>, N>& table,
-                          std::string_view name) noexcept {
-  for (const auto& [value, n] : table) {
-    if (n == name) return value;
-  }
-  return std::nullopt;
-}
+using decotune::detail::name_of;
+using decotune::detail::value_of;
 
 bool fail(std::string* why, std::string text) {
   if (why) *why = std::move(text);
@@ -59,11 +47,6 @@ bool is_gain(Quantity q) noexcept {
 }
 
 bool finite_non_negative(double v) noexcept { return std::isfinite(v) && v >= 0.0; }
-
-bool is_local(Algorithm a) noexcept {
-  return a == Algorithm::kCobyla || a == Algorithm::kBobyqa || a == Algorithm::kSbplx ||
-         a == Algorithm::kNelderMead;
-}
 
 // The channels a parameter writes: its own, or all six when tied (control gains: none).
 bool same_target(const FreeParameter& a, const FreeParameter& b) noexcept {

@@ -40,6 +40,13 @@ std::optional<Algorithm> parse_algorithm(std::string_view name) noexcept;
 bool handles_constraints(Algorithm a) noexcept;
 /// Whether it is a global algorithm (needs finite bounds, ignores the start point's locality).
 bool is_global(Algorithm a) noexcept;
+/// Whether it is a local algorithm, one MLSL or AUGLAG can run inside: cobyla, bobyqa, sbplx,
+/// nelder-mead.
+bool is_local(Algorithm a) noexcept;
+
+/// A constraint value counts as satisfied up to this slack (g_i <= 1e-9), so a point that NLopt
+/// leaves on the boundary with a rounding error is still feasible.
+inline constexpr double kFeasibilitySlack = 1e-9;
 
 /// Why the optimiser stopped.
 enum class Termination {
