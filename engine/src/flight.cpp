@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "geometry.hpp"
+#include "substeps.hpp"
 #include "validation.hpp"
 
 namespace decotune {
@@ -53,9 +54,9 @@ bool is_valid(const QuadrotorScenario& s, std::string* why) {
   if (!s.vehicle.is_valid(&reason)) return fail(why, "vehicle." + reason);
   if (!s.trajectory.is_valid(&reason)) return fail(why, "trajectory." + reason);
   const FlightSensors& n = s.sensors;
-  if (!detail::valid_signals({&s.delta[0], &s.delta[1], &s.delta[2], &s.delta[3], &s.delta[4],
-                              &s.delta[5]},
-                             "delta (the six signals together)", why)) {
+  if (!detail::valid_signals(
+          {&s.delta[0], &s.delta[1], &s.delta[2], &s.delta[3], &s.delta[4], &s.delta[5]},
+          "delta (the six signals together)", why)) {
     return false;
   }
   if (!detail::valid_sensor(n.gps, "sensors.gps", why) ||
@@ -87,12 +88,12 @@ FlightResult simulate_flight(const QuadrotorScenario& scenario, const EstimatorS
     throw std::invalid_argument("estimators: sample_period_s must be a finite number > 0");
   }
   for (const double k : {gains.kp1, gains.kp2, gains.ka1, gains.ka2}) {
-    if (!std::isfinite(k)) throw std::invalid_argument("control: kp1, kp2, ka1 and ka2 must be finite numbers");
+    if (!std::isfinite(k))
+      throw std::invalid_argument("control: kp1, kp2, ka1 and ka2 must be finite numbers");
   }
-  const double duration =
-      detail::checked_duration(options.duration_s.value_or(scenario.duration_s),
-                               flight_events(scenario, set.sample_period_s, 1.0),
-                               options.trace_decimation);
+  const double duration = detail::checked_duration(
+      options.duration_s.value_or(scenario.duration_s),
+      flight_events(scenario, set.sample_period_s, 1.0), options.trace_decimation);
 
   const QuadrotorParams& q = scenario.vehicle;
   const Quadrotor model(q);
@@ -177,11 +178,7 @@ FlightResult simulate_flight(const QuadrotorScenario& scenario, const EstimatorS
     // Plant: RK4 from t to t_next in equal sub-steps no longer than the plant step, with the
     // forces held and Delta taken at each sub-step's midpoint.
     if (t_next > t + tol) {
-      const double span = t_next - t;
-      const auto n = span <= h_max * (1.0 + 1e-9)
-                         ? std::int64_t{1}
-                         : static_cast<std::int64_t>(std::ceil(span / h_max - 1e-9));
-      const double hs = n == 1 ? span : span / static_cast<double>(n);
+      const auto [n, hs] = detail::substeps(t_next - t, h_max);
       for (std::int64_t i = 0; i < n; ++i) {
         const double t0 = t + static_cast<double>(i) * hs;
         model.step(x, forces, delta_at(t0 + 0.5 * hs), hs);
@@ -217,8 +214,8 @@ FlightResult simulate_flight(const QuadrotorScenario& scenario, const EstimatorS
     if (t_imu <= t + tol) {
       delta_now = delta_at(t);
       const QuadrotorState rate = model.derivative(x, forces, delta_now);
-      const auto tilt = accelerometer_tilt(x, rate.vx, rate.vy, rate.vz,
-                                           spec.imu_acceleration_coupling, q.g);
+      const auto tilt =
+          accelerometer_tilt(x, rate.vx, rate.vy, rate.vz, spec.imu_acceleration_coupling, q.g);
       const std::array<double, 3> angle{x.psi, tilt[0], tilt[1]};
       for (std::size_t i = 0; i < kAxes; ++i) {
         y1[3 + i] = imu[i].sample(t, angle[i] + imu_error[i](t));
@@ -270,8 +267,7 @@ FlightResult simulate_flight(const QuadrotorScenario& scenario, const EstimatorS
     const QuadrotorDelta u = model.uncertainty(x, delta_now);
     const std::array<double, 6> delta_true{u.x, u.y, u.z, u.psi, u.theta, u.phi};
     const auto truth = positions(x), truth_rate = rates(x);
-    const double e_pos =
-        std::hypot(c[0].x1 - truth[0], c[1].x1 - truth[1], c[2].x1 - truth[2]);
+    const double e_pos = std::hypot(c[0].x1 - truth[0], c[1].x1 - truth[1], c[2].x1 - truth[2]);
     settling.add(t, e_pos);
     if (t >= scenario.settle_after_s - tol) {
       for (std::size_t i = 0; i < 6; ++i) {
@@ -290,8 +286,8 @@ FlightResult simulate_flight(const QuadrotorScenario& scenario, const EstimatorS
                                               delta_hat[2] - delta_true[2]));
       if (baseline) {
         for (std::size_t i = 0; i < kAxes; ++i) m.baseline_error[i].add(kf[i].x[0] - truth[i]);
-        m.baseline_position_error.add(std::hypot(kf[0].x[0] - truth[0], kf[1].x[0] - truth[1],
-                                                 kf[2].x[0] - truth[2]));
+        m.baseline_position_error.add(
+            std::hypot(kf[0].x[0] - truth[0], kf[1].x[0] - truth[1], kf[2].x[0] - truth[2]));
       }
     }
     if (options.trace && k % options.trace_decimation == 0) {
@@ -322,10 +318,9 @@ FlightResult simulate_flight(const QuadrotorScenario& scenario, const EstimatorS
     if (!finite) {
       std::ostringstream msg;
       msg.precision(6);
-      msg << "diverged at t = " << t << " s (control step " << k << "): position (" << x.x
-          << ", " << x.y << ", " << x.z << ") m, attitude (" << x.psi << ", " << x.theta << ", "
-          << x.phi << ") rad, estimate (" << c[0].x1 << ", " << c[1].x1 << ", " << c[2].x1
-          << ") m";
+      msg << "diverged at t = " << t << " s (control step " << k << "): position (" << x.x << ", "
+          << x.y << ", " << x.z << ") m, attitude (" << x.psi << ", " << x.theta << ", " << x.phi
+          << ") rad, estimate (" << c[0].x1 << ", " << c[1].x1 << ", " << c[2].x1 << ") m";
       result.status = SimulationStatus::kDiverged;
       result.message = msg.str();
       result.end_time_s = t;

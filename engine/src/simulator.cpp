@@ -5,6 +5,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "substeps.hpp"
 #include "validation.hpp"
 
 namespace decotune {
@@ -70,10 +71,9 @@ SimulationResult simulate(const DoubleIntegratorScenario& scenario, const Estima
   if (!positive_finite(set.sample_period_s)) {
     throw std::invalid_argument("estimators: sample_period_s must be a finite number > 0");
   }
-  const double duration =
-      detail::checked_duration(options.duration_s.value_or(scenario.duration_s),
-                               simulation_events(scenario, set.sample_period_s, 1.0),
-                               options.trace_decimation);
+  const double duration = detail::checked_duration(
+      options.duration_s.value_or(scenario.duration_s),
+      simulation_events(scenario, set.sample_period_s, 1.0), options.trace_decimation);
 
   const ChannelEstimators& params = set[scenario.channel];
   const SignalCorrector corrector(params.corrector);
@@ -128,12 +128,7 @@ SimulationResult simulate(const DoubleIntegratorScenario& scenario, const Estima
 
     // Plant: RK4 from t to t_next in equal sub-steps no longer than the plant step.
     if (t_next > t + tol) {
-      const double span = t_next - t;
-      // One sub-step in the common case that events come once per plant step.
-      const auto n = span <= h_max * (1.0 + 1e-9)
-                         ? std::int64_t{1}
-                         : static_cast<std::int64_t>(std::ceil(span / h_max - 1e-9));
-      const double hs = n == 1 ? span : span / static_cast<double>(n);
+      const auto [n, hs] = detail::substeps(t_next - t, h_max);
       for (std::int64_t i = 0; i < n; ++i) {
         const double t0 = t + static_cast<double>(i) * hs;
         const double u_mid = input(t0 + 0.5 * hs);
