@@ -28,6 +28,9 @@ endfunction()
 find_package(yaml-cpp CONFIG REQUIRED)
 find_package(nlohmann_json CONFIG REQUIRED)
 find_package(CLI11 CONFIG REQUIRED)
+# Qt first, then QCustomPlot's Qt 6 build (find_package(QCustomPlot) is the Qt 5 one).
+find_package(Qt6 REQUIRED COMPONENTS Widgets PrintSupport Test)
+find_package(QCustomPlotQt6 CONFIG REQUIRED)
 
 add_subdirectory(engine)
 add_subdirectory(analysis)

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <sstream>
 #include <stdexcept>
 
@@ -185,7 +186,9 @@ SimulationResult simulate(const DoubleIntegratorScenario& scenario, const Estima
       }
       const double h = h_now;
       if (options.trace && k % options.trace_decimation == 0) {
-        options.trace({t, x.x1, x.x2, sigma, h, d, y1, y2, c.x1, c.x2, o.x3, o.x4});
+        constexpr double kNone = std::numeric_limits<double>::quiet_NaN();
+        options.trace({t, x.x1, x.x2, sigma, h, d, y1, y2, c.x1, c.x2, o.x3, o.x4,
+                       baseline ? kf.x[0] : kNone, baseline ? kf.x[1] : kNone});
       }
       corrector.step(c, y1, y2, ts, method);
       observer.step(o, y2, h, ts, method);

@@ -28,6 +28,8 @@ struct TraceSample {
   double y2;        ///< held velocity reading (m/s)
   double xh1, xh2;  ///< corrector estimates (m, m/s)
   double xh3, xh4;  ///< observer estimates (m/s, m/s^2)
+  /// The Kalman baseline's position and velocity estimates (m, m/s); NaN when it does not run.
+  double kf1, kf2;
 };
 
 using TraceCallback = std::function<void(const TraceSample&)>;

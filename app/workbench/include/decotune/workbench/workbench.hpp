@@ -1,0 +1,125 @@
+#pragma once
+// What the workbench (the `decotune-gui` window) and `decotune plot` show, computed without Qt:
+// one channel of a parameter set simulated on an open-loop scenario and analysed, and the
+// figures made from that, as plain data. Widgets and renderers draw these figures; they compute
+// nothing themselves.
+//
+// The work comes in two stages so that an edit redraws quickly: compute_live() (the simulation,
+// the quasi-linear analysis at the design amplitudes, the rules of every channel) and
+// compute_extended() (describing-function identification by simulation and the chatter sweep
+// over Ts), which takes longer and may be cancelled.
+#include <atomic>
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "decotune/analysis/channel_analysis.hpp"
+#include "decotune/analysis/rules.hpp"
+#include "decotune/engine/parameters.hpp"
+#include "decotune/engine/scenario.hpp"
+#include "decotune/engine/simulator.hpp"
+
+namespace decotune::workbench {
+
+/// What to compute: a parameter set on an open-loop scenario, one channel analysed.
+struct Request {
+  EstimatorSet estimators;
+  DesignTolerances tolerances;
+  /// Its channel is the one simulated and analysed.
+  DoubleIntegratorScenario scenario;
+  std::uint64_t seed{1};
+  /// Amplitudes of the Bode plots' quasi-linear models: A_c1 (m or rad) and A_o (m/s or rad/s).
+  double corrector_amplitude{1.0};
+  double observer_amplitude{0.1};
+  /// Frequencies of the describing-function identification (log-spaced, rad/s) and Ts values
+  /// of the chatter sweep (log-spaced around the set's Ts, 1/10 to 10 times it).
+  int identification_points{12};
+  int chatter_points{24};
+};
+
+/// The simulated time response, one entry per estimator sample (vectors of equal length).
+struct Trace {
+  std::vector<double> t;
+  std::vector<double> x1, y1, xh1, kf1;  ///< position: truth, reading, estimate, Kalman (or NaN)
+  std::vector<double> x2, y2, xh2, kf2;  ///< velocity likewise
+  std::vector<double> sigma, xh4;        ///< uncertainty and its estimate
+};
+
+/// The fast stage.
+struct LiveResult {
+  SimulationResult simulation;
+  Trace trace;
+  analysis::ChannelAnalysis analysis;  ///< the scenario's channel at the request's amplitudes
+  analysis::CheckReport check;         ///< every channel's rules, at the tolerances' amplitudes
+};
+
+/// One frequency of the describing-function comparison: the quasi-linear prediction (harmonic
+/// balance) against the discrete estimator driven by a sinusoid.
+struct IdentificationPoint {
+  double frequency_rad_s;
+  double predicted_gain_db, identified_gain_db;
+  double predicted_phase_deg, identified_phase_deg;
+};
+
+/// The chatter band of the corrector's velocity error (m/s) against the sample period.
+struct ChatterSweep {
+  std::vector<double> ts;
+  std::vector<double> predicted;     ///< period-2 orbit (NaN where the scheme has none)
+  std::vector<double> quasi_linear;  ///< describing-function boundary
+  std::vector<double> simulated;     ///< measured on the discrete corrector
+};
+
+/// The slow stage.
+struct ExtendedResult {
+  /// y1 -> xh1 of the corrector driven with amplitude corrector_amplitude, and y2 -> xh4 of the
+  /// observer (that path's identified gain is sigma -> xh4's with the derivative: b0 s / den).
+  std::vector<IdentificationPoint> corrector, observer;
+  ChatterSweep chatter;
+};
+
+/// Throws std::invalid_argument when the request cannot be computed (the message says why).
+LiveResult compute_live(const Request& request);
+/// Returns nullopt when `cancel` became true before it finished.
+std::optional<ExtendedResult> compute_extended(const Request& request,
+                                               const std::atomic<bool>* cancel = nullptr);
+
+// ---------------------------------------------------------------------------------------------
+// Figures
+
+enum class CurveStyle { kLine, kSteps, kDots };
+
+/// One curve in the data's units; x and y have equal length; NaN breaks the curve.
+struct Curve {
+  std::string label;
+  std::vector<double> x, y;
+  CurveStyle style{CurveStyle::kLine};
+  /// Drawn dashed: the compared set's curve in an overlay.
+  bool compared{false};
+};
+
+struct Figure {
+  std::string id;  ///< one of figure_ids()
+  std::string title, x_label, y_label;
+  bool log_x{false}, log_y{false};
+  std::vector<Curve> curves;
+};
+
+/// Every figure, in display order: "time-response", "estimate-errors", "uncertainty",
+/// "bode-magnitude", "bode-phase", "natural-frequency", "damping", "describing-function",
+/// "chatter".
+const std::vector<std::string>& figure_ids();
+/// Whether a figure needs the extended stage ("describing-function", "chatter").
+bool needs_extended(std::string_view id);
+
+/// The figure `id` of a result; `extended` may be null (the figure then has no curves when it
+/// needs it). Throws std::invalid_argument for an unknown id.
+Figure make_figure(std::string_view id, const LiveResult& live, const ExtendedResult* extended);
+
+/// `primary` with the curves of `other` added, marked compared and labelled "<label> (<tag>)";
+/// the primary's curves get " (<primary_tag>)" when primary_tag is not empty.
+Figure overlay(Figure primary, const Figure& other, std::string_view primary_tag,
+               std::string_view tag);
+
+}  // namespace decotune::workbench
