@@ -1,4 +1,13 @@
-# The `decotune` command-line program: thin, it calls the libraries and formats results.
+# The `decotune` command-line program and the `decotune-gui` window: thin, they call the
+# libraries and format results.
+
+add_subdirectory(workbench)
+# Transitional while the window is being assembled: each part joins once its folder exists.
+foreach(part qt gui)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${part}/CMakeLists.txt)
+    add_subdirectory(${part})
+  endif()
+endforeach()
 
 # The reference C implementation under firmware/, compiled in so `export` writes it beside the
 # parameter header.

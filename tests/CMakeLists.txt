@@ -3,7 +3,7 @@ include(GoogleTest)
 
 file(GLOB TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
 add_executable(decotune_tests ${TEST_SOURCES})
-target_link_libraries(decotune_tests PRIVATE decotune_cli decotune::presets decotune::engine
+target_link_libraries(decotune_tests PRIVATE decotune_cli decotune::workbench decotune::presets decotune::engine
                                              decotune::analysis decotune::tuning
                                              GTest::gtest_main)
 target_compile_definitions(decotune_tests PRIVATE

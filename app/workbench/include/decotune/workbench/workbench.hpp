@@ -49,16 +49,24 @@ struct Trace {
 
 /// The fast stage.
 struct LiveResult {
+  Channel channel{Channel::kX};  ///< the scenario's: the one simulated and analysed
   SimulationResult simulation;
   Trace trace;
   analysis::ChannelAnalysis analysis;  ///< the scenario's channel at the request's amplitudes
   analysis::CheckReport check;         ///< every channel's rules, at the tolerances' amplitudes
+  /// Natural frequency (rad/s) and damping of both quasi-linear models at the set's own alpha,
+  /// over analysis.map_amplitude (A_c1 for the corrector, A_o for the observer).
+  std::vector<double> corrector_omega_n, corrector_zeta, observer_omega_n, observer_zeta;
 };
 
-/// One frequency of the describing-function comparison: the quasi-linear prediction (harmonic
-/// balance) against the discrete estimator driven by a sinusoid.
+/// One frequency of the describing-function comparison: the discrete estimator driven by a
+/// sinusoid (analysis::identify_*) against its quasi-linear model evaluated at the error
+/// amplitudes that simulation measured. This isolates the describing-function approximation
+/// itself; the self-consistent harmonic balance (analysis::predict_*) can settle on another
+/// branch where the estimator is strongly nonlinear (alpha_c near 0), so it is not drawn.
 struct IdentificationPoint {
   double frequency_rad_s;
+  double error_amplitude;  ///< measured A_c1 (corrector) or A_o (observer)
   double predicted_gain_db, identified_gain_db;
   double predicted_phase_deg, identified_phase_deg;
 };
@@ -69,6 +77,8 @@ struct ChatterSweep {
   std::vector<double> predicted;     ///< period-2 orbit (NaN where the scheme has none)
   std::vector<double> quasi_linear;  ///< describing-function boundary
   std::vector<double> simulated;     ///< measured on the discrete corrector
+  double design_ts{0.0};             ///< the set's Ts, where the sweep is centred (s)
+  double chatter_max{0.0};           ///< the tolerance the corrector.chatter rule holds it to
 };
 
 /// The slow stage.
@@ -79,8 +89,37 @@ struct ExtendedResult {
   ChatterSweep chatter;
 };
 
+/// The rules of a channel depend on its estimators, the scheme, Ts, the tolerances and the
+/// scenario's rule context alone, so a channel nobody edited keeps its rules from the last
+/// computation. Holds the latest entry per distinct key (at most 12). Not thread-safe: one per
+/// worker.
+class RuleCache {
+ public:
+  struct Entry;
+  RuleCache();
+  ~RuleCache();
+  RuleCache(const RuleCache&) = delete;
+  RuleCache& operator=(const RuleCache&) = delete;
+  /// The rules of `estimators` as channel `channel` (from the cache or computed).
+  std::vector<analysis::Rule> rules(const ChannelEstimators& estimators, Channel channel,
+                                    Discretisation scheme, double ts,
+                                    const DesignTolerances& tolerances,
+                                    const analysis::RuleContext& context);
+  /// Records rules computed elsewhere (analyze_channel's) for the same key.
+  void store(const ChannelEstimators& estimators, Discretisation scheme, double ts,
+             const DesignTolerances& tolerances, const analysis::RuleContext& context,
+             const std::vector<analysis::Rule>& rules);
+  [[nodiscard]] int hits() const noexcept { return hits_; }
+
+ private:
+  std::vector<Entry> entries_;
+  int hits_{0};
+};
+
 /// Throws std::invalid_argument when the request cannot be computed (the message says why).
-LiveResult compute_live(const Request& request);
+/// `cache`, when given, saves recomputing the rules of unchanged channels; the result is the
+/// same with or without it.
+LiveResult compute_live(const Request& request, RuleCache* cache = nullptr);
 /// Returns nullopt when `cancel` became true before it finished.
 std::optional<ExtendedResult> compute_extended(const Request& request,
                                                const std::atomic<bool>* cancel = nullptr);
