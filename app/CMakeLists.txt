@@ -23,11 +23,14 @@ set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${FIRMWARE_H_FILE
 add_library(decotune_cli STATIC src/cli.cpp src/cmd_simulate.cpp src/cmd_analysis.cpp
                                src/csv_trace.cpp src/json_output.cpp src/svg_plot.cpp
                                src/cmd_tune.cpp src/tune_job.cpp src/cmd_batch.cpp
-                               src/cmd_export.cpp src/export.cpp ${FIRMWARE_CPP})
+                               src/cmd_export.cpp src/export.cpp qt/src/cmd_plot.cpp
+                               ${FIRMWARE_CPP})
 target_include_directories(decotune_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
+# `plot` draws with the QCustomPlot renderer (decotune::qt) and starts a QApplication.
 target_link_libraries(decotune_cli PUBLIC decotune::engine decotune::analysis decotune::tuning
                                           decotune::presets
-                                   PRIVATE CLI11::CLI11 nlohmann_json::nlohmann_json yaml-cpp)
+                                   PRIVATE decotune::workbench decotune::qt Qt6::Widgets
+                                           CLI11::CLI11 nlohmann_json::nlohmann_json yaml-cpp)
 target_compile_definitions(decotune_cli PRIVATE DECOTUNE_VERSION="${PROJECT_VERSION}")
 decotune_warnings(decotune_cli)
 

@@ -6,6 +6,9 @@ add_executable(decotune_tests ${TEST_SOURCES})
 target_link_libraries(decotune_tests PRIVATE decotune_cli decotune::workbench decotune::presets decotune::engine
                                              decotune::analysis decotune::tuning
                                              GTest::gtest_main)
+# cli_plot_test.cpp draws with the renderer on QCustomPlot widgets.
+target_link_libraries(decotune_tests PRIVATE decotune::qt Qt6::Widgets
+                                             QCustomPlotQt6::QCustomPlotQt6)
 target_compile_definitions(decotune_tests PRIVATE
   DECOTUNE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   DECOTUNE_CLI="$<TARGET_FILE:decotune>")

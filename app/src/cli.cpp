@@ -159,6 +159,45 @@ int run(int argc, const char* const* argv, std::ostream& out, std::ostream& err)
                        "Export a set that fails error-severity rules of check, recording them "
                        "in the file");
 
+  PlotArgs plot;
+  CLI::App* plot_cmd = app.add_subcommand(
+      "plot",
+      "Render the workbench's figures (time response, errors, uncertainty, Bode, natural "
+      "frequency and damping against amplitude, describing function, chatter) to PNG or PDF "
+      "without a display; see docs/gui.md");
+  plot_cmd->add_option("--preset", plot.preset, "Built-in preset name or preset file")
+      ->capture_default_str();
+  plot_cmd->add_option("--scenario", plot.scenario,
+                       "Double-integrator scenario (step, gps-large-error or a scenario file); "
+                       "default: the preset's");
+  plot_cmd->add_option("--compare", plot.compare,
+                       "A second preset drawn dashed over every figure, on the same scenario, "
+                       "seed and amplitudes");
+  plot_cmd
+      ->add_option("--figure", plot.figure,
+                   "all, or one of time-response, estimate-errors, uncertainty, bode-magnitude, "
+                   "bode-phase, natural-frequency, damping, describing-function, chatter")
+      ->capture_default_str();
+  plot_cmd->add_option("--format", plot.format,
+                       "png or pdf; default: pdf when --out ends in .pdf, else png");
+  plot_cmd
+      ->add_option("--out", plot.out,
+                   "The file for one figure; for --figure all, the folder that gets "
+                   "<figure>.png or .pdf for every figure (written whole or not at all)")
+      ->required();
+  plot_cmd->add_option("--seed", plot.seed, "Seed of every random process of the simulation")
+      ->capture_default_str();
+  plot_cmd->add_option("--corrector-amplitude", plot.corrector_amplitude,
+                       "A_c1 (m) of the corrector's quasi-linear model in the Bode and "
+                       "describing-function plots; default: the preset's tolerances");
+  plot_cmd->add_option("--observer-amplitude", plot.observer_amplitude,
+                       "A_o (m/s) of the observer's quasi-linear model; default: the preset's "
+                       "tolerances");
+  plot_cmd->add_option("--width", plot.width, "Width in pixels (png) or points (pdf)")
+      ->capture_default_str();
+  plot_cmd->add_option("--height", plot.height, "Height in pixels (png) or points (pdf)")
+      ->capture_default_str();
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -175,6 +214,7 @@ int run(int argc, const char* const* argv, std::ostream& out, std::ostream& err)
     if (batch_cmd->parsed()) return run_batch(batch, out, err);
     if (merge_cmd->parsed()) return run_merge(merge, out, err);
     if (export_cmd->parsed()) return run_export(exp, out, err);
+    if (plot_cmd->parsed()) return run_plot(plot, out, err);
   } catch (const presets::PresetError& e) {
     err << "decotune: " << e.what() << '\n';
     return kExitBadInput;

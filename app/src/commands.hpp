@@ -106,4 +106,22 @@ struct ExportArgs {
 };
 int run_export(const ExportArgs& args, std::ostream& out, std::ostream& err);
 
+struct PlotArgs {
+  std::string preset{"paper"};
+  std::string scenario;       ///< default: the preset's; double-integrator scenarios only
+  std::string compare;        ///< a second preset overlaid dashed on every figure; none: ""
+  std::string figure{"all"};  ///< one of workbench::figure_ids(), or "all"
+  std::string format;         ///< png or pdf; default: pdf for an --out ending in .pdf, else png
+  std::string out;            ///< the file for one figure; the folder for "all" (<id>.png/.pdf)
+  std::string seed{"1"};      ///< parsed as an unsigned 64-bit integer
+  /// Amplitudes of the quasi-linear models of the Bode plots: A_c1 (m or rad) and A_o (m/s or
+  /// rad/s); default: the preset's tolerances.
+  std::optional<double> corrector_amplitude;
+  std::optional<double> observer_amplitude;
+  int width{1000};  ///< pixels (png) or points (pdf)
+  int height{600};
+};
+/// Implemented in app/qt/src/cmd_plot.cpp (it draws with Qt).
+int run_plot(const PlotArgs& args, std::ostream& out, std::ostream& err);
+
 }  // namespace decotune::cli
