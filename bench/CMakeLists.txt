@@ -21,3 +21,10 @@ decotune_warnings(decotune_bench_flight)
 add_executable(decotune_bench_tuning tuning_bench.cpp)
 target_link_libraries(decotune_bench_tuning PRIVATE decotune::tuning decotune::presets benchmark::benchmark)
 decotune_warnings(decotune_bench_tuning)
+
+add_executable(decotune_bench_gui_redraw gui_redraw_bench.cpp)
+target_link_libraries(decotune_bench_gui_redraw PRIVATE decotune::workbench decotune::qt
+                                                        decotune::presets Qt6::Widgets
+                                                        QCustomPlotQt6::QCustomPlotQt6
+                                                        benchmark::benchmark)
+decotune_warnings(decotune_bench_gui_redraw)

@@ -38,7 +38,11 @@ const std::array<QColor, 7> kPalette{
     QColor(0, 114, 178),  QColor(213, 94, 0),  QColor(0, 158, 115), QColor(204, 121, 167),
     QColor(86, 180, 233), QColor(230, 159, 0), QColor(60, 60, 60)};
 
-constexpr double kLineWidth = 1.6;  // px
+// Curves are 1 px on screen: Qt's raster engine strokes those on its fast path, wider pens go
+// through the general stroker at about ten times the cost (docs/performance.md). Files, drawn
+// once, get the heavier line that reads better in documents.
+constexpr double kLineWidth = 1.0;      // px
+constexpr double kFileLineWidth = 1.5;  // px (PNG) or pt (PDF)
 constexpr int kLegendIconWidth = 28;
 constexpr int kLegendItemPadding = 24;  // icon-text gap, margins and room between columns (px)
 
@@ -186,9 +190,11 @@ QCPRange fitted_range(Extent e, bool log, double pad) {
     const double span = hi - lo;
     lo -= pad * span;
     hi += pad * span;
-    if (std::floor(hi) - std::ceil(lo) < 1.0) {  // fewer than two decade ticks inside
-      lo = std::floor(lo);
-      hi = std::max(std::ceil(hi), lo + 1.0);
+    if (std::floor(hi) - std::ceil(lo) < 1.0) {
+      // Fewer than two decade ticks inside: the enclosing decades, with data that sits on a
+      // decade (a tolerance of 0.01) kept off the frame.
+      lo = std::floor(lo - 0.05);
+      hi = std::max(std::ceil(hi + 0.05), lo + 1.0);
     }
     return {std::pow(10.0, lo), std::pow(10.0, hi)};
   }
@@ -260,6 +266,25 @@ int legend_columns(const QCustomPlot& plot, const Figure& figure) {
   return columns;
 }
 
+/// `text` broken at spaces into lines no wider than `width_px` (at most three; the last one
+/// elided if the text needs more), so that a long title fits a small plot.
+QString wrapped(const QString& text, const QFont& font, int width_px) {
+  constexpr int kMaxLines = 3;
+  const QFontMetrics metrics(font);
+  if (width_px <= 0 || metrics.horizontalAdvance(text) <= width_px) return text;
+  const QStringList words = text.split(' ', Qt::SkipEmptyParts);
+  QStringList lines;
+  qsizetype start = 0;  // the first word of the line being filled
+  for (qsizetype i = 1; i < words.size() && lines.size() < kMaxLines - 1; ++i) {
+    if (metrics.horizontalAdvance(words.mid(start, i + 1 - start).join(' ')) > width_px) {
+      lines.push_back(words.mid(start, i - start).join(' '));
+      start = i;
+    }
+  }
+  lines.push_back(metrics.elidedText(words.mid(start).join(' '), Qt::ElideRight, width_px));
+  return lines.join('\n');
+}
+
 QCPScatterStyle dot_style(const QColor& colour, bool compared) {
   // A compared set's points are hollow: dashes mean nothing on a dot.
   return compared ? QCPScatterStyle(QCPScatterStyle::ssCircle, QPen(colour, 1.2), Qt::white, 6.0)
@@ -274,7 +299,7 @@ void draw_figure(QCustomPlot& plot, const workbench::Figure& figure) {
   plot.clearItems();
   plot.legend->clearItems();
 
-  title->setText(QString::fromStdString(figure.title));
+  title->setText(wrapped(QString::fromStdString(figure.title), title->font(), plot.width() - 16));
   plot.xAxis->setLabel(QString::fromStdString(figure.x_label));
   plot.yAxis->setLabel(QString::fromStdString(figure.y_label));
   set_scale(plot.xAxis, plot.xAxis2, figure.log_x);
@@ -364,6 +389,11 @@ void save_figure(const workbench::Figure& figure, const std::filesystem::path& p
   QCustomPlot plot;
   plot.resize(width, height);
   draw_figure(plot, figure);
+  for (int i = 0; i < plot.graphCount(); ++i) {
+    QPen pen = plot.graph(i)->pen();
+    pen.setWidthF(kFileLineWidth);
+    plot.graph(i)->setPen(pen);
+  }
 
   // Rendered into memory, then written through AtomicFile (a temporary file beside the target,
   // synced and renamed), so a failure leaves neither a partial file nor a stray temporary one.
