@@ -2,12 +2,21 @@
 
 #include <cmath>
 #include <cstdio>
+#include <memory>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <stdexcept>
+#include <system_error>
+#include <utility>
 
 #include "commands.hpp"
 #include "decotune/analysis/rules.hpp"
+#include "decotune/presets/atomic_file.hpp"
+#include "out_folder.hpp"
+
+#ifndef DECOTUNE_VERSION
+#define DECOTUNE_VERSION "0.0.0"
+#endif
 
 namespace decotune::cli {
 
@@ -318,6 +327,111 @@ std::string ardupilot_param_text(const EstimatorSet& set, const ExportProvenance
       << '\n';
   }
   return o.str();
+}
+
+ExportProvenance export_provenance(const presets::Preset& preset, std::string preset_source) {
+  return {DECOTUNE_VERSION,
+          preset.name,
+          std::move(preset_source),
+          preset.description,
+          fnv1a64_hex(presets::to_yaml(preset)),
+          presets::scenario_name(preset.scenario),
+          failed_error_rules(preset),
+          {}};
+}
+
+bool export_refused(const ExportProvenance& provenance, bool force) noexcept {
+  return !force && !provenance.failed_rules.empty();
+}
+
+namespace {
+namespace fs = std::filesystem;
+constexpr const char* kImplementationH = "decotune_estimators.h";
+constexpr const char* kImplementationC = "decotune_estimators.c";
+}  // namespace
+
+std::string export_target_problem(ExportFormat format, const fs::path& target) {
+  if (target.empty()) return "expected a file name, got ''";
+  std::error_code ec;
+  if (!target.has_filename() || fs::is_directory(target, ec)) {
+    return "expected a file name, got the folder '" + target.string() + "'";
+  }
+  if (format == ExportFormat::kCHeader &&
+      (target.filename() == kImplementationH || target.filename() == kImplementationC)) {
+    return "expected a name other than " + target.filename().string() +
+           ", which the export writes beside the parameter header";
+  }
+  return {};
+}
+
+std::vector<ExportFile> export_files(const EstimatorSet& set, const ExportProvenance& provenance,
+                                     ExportFormat format, const fs::path& target) {
+  std::vector<ExportFile> files;
+  switch (format) {
+    case ExportFormat::kCHeader:
+      files.push_back({target.parent_path() / kImplementationH, std::string(estimators_h_text())});
+      files.push_back({target.parent_path() / kImplementationC, std::string(estimators_c_text())});
+      files.push_back({target, c_header_text(set, provenance)});
+      break;
+    case ExportFormat::kJson:
+      files.push_back({target, json_text(set, provenance)});
+      break;
+    case ExportFormat::kPx4Params:
+      files.push_back({target, px4_params_text(set, provenance)});
+      break;
+    case ExportFormat::kArduPilotParam:
+      files.push_back({target, ardupilot_param_text(set, provenance)});
+      break;
+  }
+  return files;
+}
+
+namespace {
+std::string refusal_text(const std::vector<std::string>& failed_rules) {
+  std::string s = "refusing to export a set that fails " + std::to_string(failed_rules.size()) +
+                  " error-severity rule(s):";
+  for (std::size_t i = 0; i < failed_rules.size(); ++i) s += (i ? "; " : " ") + failed_rules[i];
+  return s;
+}
+}  // namespace
+
+ExportRefused::ExportRefused(std::vector<std::string> failed_rules)
+    : std::runtime_error(refusal_text(failed_rules)), failed_rules_(std::move(failed_rules)) {}
+
+std::vector<fs::path> export_set(const EstimatorSet& set, const ExportProvenance& provenance,
+                                 ExportFormat format, const fs::path& target, bool force) {
+  if (const std::string problem = export_target_problem(format, target); !problem.empty()) {
+    throw std::invalid_argument(problem);
+  }
+  if (export_refused(provenance, force)) throw ExportRefused(provenance.failed_rules);
+  const std::vector<ExportFile> files = export_files(set, provenance, format, target);
+
+  // All or nothing: the folder (if this export creates it) goes again on failure, every file is
+  // written to a temporary file first, and a file this export created is removed when a later
+  // one cannot be committed.
+  const fs::path parent = target.parent_path();
+  OutFolder folder(parent.empty() ? std::string(".") : parent.string());
+  std::vector<std::unique_ptr<presets::AtomicFile>> pending;
+  for (const ExportFile& f : files) {
+    pending.push_back(std::make_unique<presets::AtomicFile>(f.path));
+    pending.back()->stream() << f.text;
+  }
+  std::vector<fs::path> created;
+  std::error_code ec;
+  try {
+    for (std::size_t i = 0; i < files.size(); ++i) {
+      const bool existed = fs::exists(files[i].path, ec);
+      pending[i]->commit();
+      if (!existed) created.push_back(files[i].path);
+    }
+  } catch (...) {
+    for (const fs::path& p : created) fs::remove(p, ec);
+    throw;
+  }
+  folder.keep();
+  std::vector<fs::path> written;
+  for (const ExportFile& f : files) written.push_back(f.path);
+  return written;
 }
 
 }  // namespace decotune::cli

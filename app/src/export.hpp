@@ -1,10 +1,13 @@
 #pragma once
 // The exporters of `decotune export` (docs/firmware.md): a parameter set as a C header for the
 // reference C99 implementation under firmware/, as JSON, as a PX4 (QGroundControl) .params file
-// and as an ArduPilot .param file. Pure functions of their arguments: writing is cmd_export's.
+// and as an ArduPilot .param file; and the export itself, all files or none, which `decotune
+// export` and the workbench's export dialog both run.
 
 #include <cstdint>
+#include <filesystem>
 #include <optional>
+#include <stdexcept>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -78,5 +81,59 @@ std::string ardupilot_param_text(const EstimatorSet& set, const ExportProvenance
 /// firmware/decotune_estimators.h and .c as compiled in.
 std::string_view estimators_h_text() noexcept;
 std::string_view estimators_c_text() noexcept;
+
+// ---------------------------------------------------------------------------------------------
+// The export
+
+/// The provenance `decotune export` records for `preset`, named `preset_source` (what --preset
+/// said, or the file the workbench loaded): decotune's version, the preset's name, description,
+/// content hash and scenario, and the error-severity rules its set fails.
+ExportProvenance export_provenance(const presets::Preset& preset, std::string preset_source);
+
+/// Whether an export with this provenance is refused: the set fails an error-severity rule and
+/// the export is not forced (`--force`, the dialog's Force).
+[[nodiscard]] bool export_refused(const ExportProvenance& provenance, bool force) noexcept;
+
+/// Why `target` cannot be the file an export in `format` writes ("expected a file name, got
+/// the folder 'fw'"; for c-header, a name other than the two files written beside it); empty
+/// when it can be.
+std::string export_target_problem(ExportFormat format, const std::filesystem::path& target);
+
+/// One file an export writes.
+struct ExportFile {
+  std::filesystem::path path;
+  std::string text;
+};
+
+/// What an export of `set` in `format` to `target` writes, in the order it writes them: for
+/// c-header decotune_estimators.h and decotune_estimators.c beside `target`, then the parameter
+/// header; otherwise `target` alone. The last file is always `target`. Writes nothing; throws
+/// std::invalid_argument for a set the format cannot carry (a constant beyond float's range).
+std::vector<ExportFile> export_files(const EstimatorSet& set, const ExportProvenance& provenance,
+                                     ExportFormat format, const std::filesystem::path& target);
+
+/// An export refused because the set fails error-severity rules (export_refused).
+class ExportRefused : public std::runtime_error {
+ public:
+  explicit ExportRefused(std::vector<std::string> failed_rules);
+  [[nodiscard]] const std::vector<std::string>& failed_rules() const noexcept {
+    return failed_rules_;
+  }
+
+ private:
+  std::vector<std::string> failed_rules_;
+};
+
+/// Exports `set` as `decotune export` does and returns the paths written, in order. All or
+/// nothing: the folder of `target` is created if need be (and removed again on failure), every
+/// file goes to a temporary file first and is renamed into place, and a file this export
+/// created is removed when a later one cannot be committed. Throws std::invalid_argument for a
+/// target export_target_problem refuses or a set export_files refuses, ExportRefused when
+/// export_refused(provenance, force), and std::runtime_error naming the path when a file or
+/// the folder cannot be written; nothing is left behind then.
+std::vector<std::filesystem::path> export_set(const EstimatorSet& set,
+                                              const ExportProvenance& provenance,
+                                              ExportFormat format,
+                                              const std::filesystem::path& target, bool force);
 
 }  // namespace decotune::cli
