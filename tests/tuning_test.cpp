@@ -628,6 +628,44 @@ TEST(TuningTune, AProgressCallbackThatSaysStopStopsTheRun) {
   }
 }
 
+TEST(TuningTune, ProgressCarriesTheBestSetSoFar) {
+  TuningSpec spec = small_spec(2, 1);
+  spec.max_evaluations = 12;
+  std::vector<std::pair<Part, Progress>> seen;
+  TuneOptions options;
+  options.threads = 2;
+  options.progress = [&](Part part, const Progress& p) {
+    seen.emplace_back(part, p);
+    return true;
+  };
+  const TuneResult r = tune(short_gps(), paper(), DesignTolerances{}, spec, options);
+  ASSERT_EQ(r.sub_problems.size(), 2u);
+  ASSERT_EQ(seen.size(), static_cast<std::size_t>(r.evaluations));
+  for (const auto& [part, p] : seen) {
+    ASSERT_EQ(p.parameters.size(), spec.parameters.size());
+    EXPECT_EQ(p.best_x.size(), 4u);  // four free parameters per estimator
+  }
+  // The first call of each search: its start, the earlier search's result for the rest.
+  const std::size_t corrector_evaluations = r.sub_problems[0].summary.evaluations;
+  const Progress& observer_first = seen[corrector_evaluations].second;
+  EXPECT_EQ(seen[corrector_evaluations].first, Part::kObserver);
+  for (std::size_t i = 0; i < spec.parameters.size(); ++i) {
+    const FreeParameter& p = spec.parameters[i];
+    const double start = get(r.initial.estimators, r.initial.control, p);
+    EXPECT_DOUBLE_EQ(seen.front().second.parameters[i], start) << to_string(p.quantity);
+    if (is_corrector(p.quantity)) {
+      EXPECT_EQ(observer_first.parameters[i], get(r.tuned.estimators, r.tuned.control, p));
+    }
+  }
+  // The last call: the tuned set, the cost history's last value.
+  for (std::size_t i = 0; i < spec.parameters.size(); ++i) {
+    const FreeParameter& p = spec.parameters[i];
+    const double tuned = get(r.tuned.estimators, r.tuned.control, p);
+    EXPECT_DOUBLE_EQ(seen.back().second.parameters[i], tuned) << to_string(p.quantity);
+  }
+  EXPECT_EQ(seen.back().second.best_cost, r.sub_problems[1].summary.history.back());
+}
+
 TEST(TuningTune, CoupledOpenLoopRunsOneProblemAndStartIsClamped) {
   TuningSpec spec = small_spec(2, 0);
   spec.decoupled = false;

@@ -128,7 +128,8 @@ class Run {
       const Progress progress{.evaluations = evaluations_,
                               .best_cost = best_->evaluation.cost,
                               .last_cost = last_cost,
-                              .elapsed_s = elapsed_s()};
+                              .elapsed_s = elapsed_s(),
+                              .best_x = best_->x};
       bool go_on = false;
       try {
         go_on = options_.progress(progress);

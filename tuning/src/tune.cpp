@@ -776,7 +776,18 @@ TuneResult tune(const Scenario& scenario, const Candidate& start,
     opt.penalty = kPenalty;
     if (options.progress) {
       opt.progress = [&](const Progress& p) {
-        const bool go_on = options.progress(sub.part, p);
+        // The best set so far: this search's best point over the results of the earlier ones.
+        Candidate best = tuned;
+        for (std::size_t j = 0; j < sub.params.size() && j < p.best_x.size(); ++j) {
+          const FreeParameter& fp = spec.parameters[sub.params[j]];
+          set(best.estimators, best.control, fp, to_value(fp, p.best_x[j]));
+        }
+        Progress with_parameters = p;
+        with_parameters.parameters.reserve(spec.parameters.size());
+        for (const FreeParameter& fp : spec.parameters) {
+          with_parameters.parameters.push_back(get(best.estimators, best.control, fp));
+        }
+        const bool go_on = options.progress(sub.part, with_parameters);
         stopped = stopped || !go_on;
         return go_on;
       };

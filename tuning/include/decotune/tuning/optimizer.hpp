@@ -65,6 +65,13 @@ struct Progress {
   double best_cost{0.0};  ///< the best feasible cost so far (the best cost when none is feasible)
   double last_cost{0.0};
   double elapsed_s{0.0};
+  /// The point best_cost is of, in the optimiser's variables.
+  std::vector<double> best_x;
+  /// Filled by tune() only (empty from minimize()): the value of each of the spec's free
+  /// parameters, in spec.parameters order and in its own unit (not its log), in the run's best
+  /// set so far: the current search's best point, the results of the searches before it, the
+  /// start for the rest. What a live parameter trace draws.
+  std::vector<double> parameters;
 };
 
 struct OptimizerOptions {

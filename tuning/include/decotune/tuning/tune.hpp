@@ -132,8 +132,9 @@ struct TuneOptions {
   std::optional<Algorithm> algorithm;
   std::optional<int> max_evaluations;
   std::optional<int> training_seeds;
-  /// After each evaluation: the sub-problem, its progress. Returning false stops the run; the
-  /// best candidate so far is still returned.
+  /// After each evaluation: the sub-problem, its progress (with Progress::parameters, the free
+  /// parameters' values in the best set so far). Returning false stops the run; the best
+  /// candidate so far is still returned.
   std::function<bool(Part, const Progress&)> progress;
 };
 
