@@ -32,14 +32,6 @@ extern "C" void request_stop(int sig) {
   std::signal(sig, SIG_DFL);
 }
 
-/// The name of a free parameter in params.json and the report: "k1" when tied, "x.k1" for a
-/// channel's own, "kp1" for a control gain.
-std::string parameter_name(const tuning::FreeParameter& p) {
-  const std::string q(to_string(p.quantity));
-  if (tuning::is_control(p.quantity) || !p.channel) return q;
-  return std::string(to_string(*p.channel)) + "." + q;
-}
-
 struct MeanMetrics {
   double position_rms{0}, position_max{0}, velocity_rms{0}, settling_time{0}, uncertainty_rms{0},
       tracking_rms{0}, control_effort{0};
@@ -177,6 +169,12 @@ PlotSpec history_plot(const tuning::TuneResult& r) {
 }  // namespace
 
 bool stop_requested() noexcept { return g_stop_requested.load(); }
+
+std::string parameter_name(const tuning::FreeParameter& p) {
+  const std::string q(to_string(p.quantity));
+  if (tuning::is_control(p.quantity) || !p.channel) return q;
+  return std::string(to_string(*p.channel)) + "." + q;
+}
 
 StopOnSignals::StopOnSignals() {
   g_stop_requested.store(false);

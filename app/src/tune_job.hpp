@@ -100,6 +100,10 @@ std::string markdown_report(const TuneJob& job, const TuneJobResult& r);
 /// cost_history.svg.
 std::string cost_history_svg(const TuneJobResult& r);
 
+/// The name of a free parameter in params.json, the report and the workbench: "k1" when tied,
+/// "x.k1" for a channel's own, "kp1" for a control gain.
+std::string parameter_name(const tuning::FreeParameter& p);
+
 /// {"k1": value, ...}: the free parameters of `spec` in `c`.
 nlohmann::json parameters_json(const tuning::TuningSpec& spec, const tuning::Candidate& c);
 
