@@ -71,5 +71,29 @@ TEST(Identification, ObserverFollowsTheQuasiLinearModel) {
   }
 }
 
+// The scheme overloads: RK4 is the default, step for step; with the flight code's scheme the
+// measured response includes what that scheme does at Ts. The paper's corrector (alpha_c =
+// 0.1) driven by y1 alone: semi-implicit, xh2 stays on y2 = 0 and xh1 does not follow (about
+// -280 dB, as the quasi-linear model says); RK4 at Ts chatters and the chatter carries xh1
+// along, by 20 dB less per decade of Ts (it vanishes as Ts -> 0).
+TEST(Identification, SchemeOverloadsMeasureTheFlightCodesDiscretisation) {
+  const CorrectorParams c{1.0, 30.0, 0.1, 1.0 / 1.2};
+  const ObserverParams o{20.0, 4.0, 0.6, 1.0 / 1.1};
+  const double w = 1.46;
+  EXPECT_EQ(identify_corrector(c, 1.0, w, 0.01).gain,
+            identify_corrector(c, 1.0, w, 0.01, Discretisation::kRk4).gain);
+  EXPECT_EQ(identify_observer(o, 0.1, 5.0, 0.01).gain,
+            identify_observer(o, 0.1, 5.0, 0.01, Discretisation::kRk4).gain);
+  const auto db = [](std::complex<double> g) { return 20.0 * std::log10(std::abs(g)); };
+  const SineResponse si = identify_corrector(c, 1.0, w, 0.01, Discretisation::kSemiImplicit);
+  const SecondOrder model = corrector_quasi_linear(c, si.error_amplitude, w * std::abs(si.gain));
+  EXPECT_LT(db(si.gain), -250.0);
+  EXPECT_NEAR(db(si.gain), db(position_to_estimate(model).at(w)), 0.1);
+  const double rk4_10ms = db(identify_corrector(c, 1.0, w, 0.01).gain);
+  const double rk4_1ms = db(identify_corrector(c, 1.0, w, 0.001).gain);
+  EXPECT_GT(rk4_10ms, -40.0);
+  EXPECT_NEAR(rk4_10ms - rk4_1ms, 20.0, 1.0);
+}
+
 }  // namespace
 }  // namespace decotune::analysis

@@ -120,32 +120,34 @@ TEST(Workbench, BodeFiguresFollowTheRequestedAmplitude) {
   EXPECT_NEAR(std::log(ratio), (rho - 1.0) / 2.0 * std::log(0.01), 1e-12);
 }
 
-// Describing function against simulation: the discrete estimator's measured gain against its
-// quasi-linear model at the error amplitudes the simulation measured. The approximation is
-// good where the fractional terms are mild: with alpha_c = 0.8 the corrector agrees within
-// 0.3 dB (identification_test: 0.9% at comparable points), and the paper's observer
-// (alpha_o = 0.6, 1.2%) within 0.35 dB over the whole grid. With the paper's alpha_c = 0.1, a
-// near-relay velocity term, the model is 26 dB below the simulated gain at every frequency:
-// that is what the figure shows the engineer, and this test pins it so a change is noticed.
+// Describing function against simulation: the discrete estimator, stepped by the set's scheme
+// at Ts, against its quasi-linear model at the error amplitudes the simulation measured. With
+// the paper's semi-implicit set both agree closely: the observer within 0.8 dB over the grid
+// (0.66 dB measured at its resonance, 7-15 rad/s: backward Euler's numerical damping there is
+// of order w Ts / 2 = 5%, which lowers a peak of zeta_o = 0.45 by about that), and the corrector within 0.1 dB at about -280 dB (its near-relay velocity term, alpha_c =
+// 0.1, holds xh2 to y2 = 0, so xh1 does not follow y1 at all: the estimate is the velocity
+// integrated). Run as RK4 instead, the same corrector chatters at Ts and its simulated gain
+// rises 200 dB above the model: the figure shows what the scheme does, not only the model.
 TEST(Workbench, DescribingFunctionModelAgainstIdentification) {
   Request r = paper_request();
+  ASSERT_EQ(r.estimators.discretisation, Discretisation::kSemiImplicit);
   const auto paper = compute_extended(r);
   ASSERT_TRUE(paper.has_value());
   ASSERT_EQ(paper->corrector.size(), static_cast<std::size_t>(r.identification_points));
   ASSERT_EQ(paper->observer.size(), static_cast<std::size_t>(r.identification_points));
   for (const IdentificationPoint& p : paper->observer) {
-    EXPECT_NEAR(p.identified_gain_db, p.predicted_gain_db, 0.35) << p.frequency_rad_s;
+    EXPECT_NEAR(p.identified_gain_db, p.predicted_gain_db, 0.8) << p.frequency_rad_s;
   }
   for (const IdentificationPoint& p : paper->corrector) {
-    EXPECT_GT(p.identified_gain_db - p.predicted_gain_db, 20.0) << p.frequency_rad_s;
+    EXPECT_NEAR(p.identified_gain_db, p.predicted_gain_db, 0.1) << p.frequency_rad_s;
+    EXPECT_LT(p.identified_gain_db, -250.0) << p.frequency_rad_s;
     EXPECT_LT(p.frequency_rad_s, M_PI / r.estimators.sample_period_s / 3.0 * (1 + 1e-12));
   }
-  r.estimators[Channel::kX].corrector.alpha_c = 0.8;
-  const auto mild = compute_extended(r);
-  ASSERT_TRUE(mild.has_value());
-  for (const IdentificationPoint& p : mild->corrector) {
-    EXPECT_NEAR(p.identified_gain_db, p.predicted_gain_db, 0.3) << p.frequency_rad_s;
-    EXPECT_NEAR(p.identified_phase_deg, p.predicted_phase_deg, 3.0) << p.frequency_rad_s;
+  r.estimators.discretisation = Discretisation::kRk4;
+  const auto rk4 = compute_extended(r);
+  ASSERT_TRUE(rk4.has_value());
+  for (const IdentificationPoint& p : rk4->corrector) {
+    EXPECT_GT(p.identified_gain_db - p.predicted_gain_db, 20.0) << p.frequency_rad_s;
   }
 }
 
@@ -194,8 +196,13 @@ TEST(Workbench, ChatterSweepFollowsThePeriodTwoScalingLaw) {
   const auto si = compute_extended(r);
   ASSERT_TRUE(si.has_value());
   for (double v : si->chatter.predicted) EXPECT_TRUE(std::isnan(v));
+  // The semi-implicit step contracts: the simulated band is rounding (under 1e-12 m/s) at
+  // every Ts, so the figure draws only the tolerance and the set's Ts, and says so.
+  for (double v : si->chatter.simulated) EXPECT_LT(v, 1e-12);
   const Figure f = make_figure("chatter", compute_live(r), &*si);
-  for (const Curve& curve : f.curves) EXPECT_NE(curve.label, "period-2 orbit");
+  ASSERT_EQ(f.curves.size(), 2u);
+  EXPECT_EQ(f.curves[0].label, "tolerance chatter_max");
+  EXPECT_NE(f.title.find("none above 1e-12"), std::string::npos);
 }
 
 TEST(Workbench, ExtendedStageStopsWhenCancelled) {

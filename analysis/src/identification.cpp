@@ -86,21 +86,31 @@ SineResponse measure_response(double amplitude, double w, double ts, int settle_
 
 SineResponse identify_corrector(const CorrectorParams& p, double amplitude, double w, double ts,
                                 int settle_periods, int periods) {
+  return identify_corrector(p, amplitude, w, ts, Discretisation::kRk4, settle_periods, periods);
+}
+
+SineResponse identify_corrector(const CorrectorParams& p, double amplitude, double w, double ts,
+                                Discretisation scheme, int settle_periods, int periods) {
   const SignalCorrector c(p);
   CorrectorState s;
   return measure_response(
       amplitude, w, ts, settle_periods, periods,
-      [&](double y1, double h) { c.step_rk4(s, y1, 0.0, h); }, [&] { return s.x1; },
+      [&](double y1, double h) { c.step(s, y1, 0.0, h, scheme); }, [&] { return s.x1; },
       [&](double y1) { return s.x1 - y1; });
 }
 
 SineResponse identify_observer(const ObserverParams& p, double amplitude, double w, double ts,
                                int settle_periods, int periods) {
+  return identify_observer(p, amplitude, w, ts, Discretisation::kRk4, settle_periods, periods);
+}
+
+SineResponse identify_observer(const ObserverParams& p, double amplitude, double w, double ts,
+                               Discretisation scheme, int settle_periods, int periods) {
   const UncertaintyObserver o(p);
   ObserverState s;
   return measure_response(
       amplitude, w, ts, settle_periods, periods,
-      [&](double y2, double h) { o.step_rk4(s, y2, 0.0, h); }, [&] { return s.x4; },
+      [&](double y2, double h) { o.step(s, y2, 0.0, h, scheme); }, [&] { return s.x4; },
       [&](double y2) { return s.x3 - y2; });
 }
 

@@ -150,6 +150,7 @@ std::optional<ExtendedResult> compute_extended(const Request& request,
                                                const std::atomic<bool>* cancel) {
   const ChannelEstimators& e = channel_of(request);
   const double ts = request.estimators.sample_period_s;
+  const Discretisation scheme = request.estimators.discretisation;
   const auto cancelled = [cancel] { return cancel && cancel->load(std::memory_order_relaxed); };
   ExtendedResult x;
 
@@ -158,7 +159,7 @@ std::optional<ExtendedResult> compute_extended(const Request& request,
   const double wc = analysis::corrector_at_amplitude(e.corrector, a_c).natural_frequency();
   for (double w : identification_grid(wc, ts, request.identification_points)) {
     if (cancelled()) return std::nullopt;
-    const auto m = analysis::identify_corrector(e.corrector, a_c, w, ts);
+    const auto m = analysis::identify_corrector(e.corrector, a_c, w, ts, scheme);
     // y2 = 0, so A_c2 = |xh2| = w |xh1|.
     const double a_c2 = w * std::abs(m.gain) * a_c;
     const std::complex<double> p =
@@ -172,7 +173,7 @@ std::optional<ExtendedResult> compute_extended(const Request& request,
   const double wo = analysis::observer_quasi_linear(e.observer, a_o).natural_frequency();
   for (double w : identification_grid(wo, ts, request.identification_points)) {
     if (cancelled()) return std::nullopt;
-    const auto m = analysis::identify_observer(e.observer, a_o, w, ts);
+    const auto m = analysis::identify_observer(e.observer, a_o, w, ts, scheme);
     const std::complex<double> p =
         m.error_amplitude > 0.0
             ? analysis::noise_to_uncertainty_estimate(
@@ -221,10 +222,11 @@ bool any_finite(const std::vector<double>& v) {
   return std::any_of(v.begin(), v.end(), [](double x) { return std::isfinite(x); });
 }
 
-/// On a log axis a value <= 0 cannot be drawn: it breaks the curve instead.
-std::vector<double> positive_or_nan(std::vector<double> v) {
+/// On a log axis a value <= 0 cannot be drawn: it breaks the curve instead. So does a band
+/// below `floor`, which is rounding, not chatter (a contracting step settles to 1e-30).
+std::vector<double> positive_or_nan(std::vector<double> v, double floor = 0.0) {
   for (double& x : v) {
-    if (!(x > 0.0)) x = kNaN;
+    if (!(x > floor)) x = kNaN;
   }
   return v;
 }
@@ -324,7 +326,7 @@ Figure make_figure(std::string_view id, const LiveResult& live, const ExtendedRe
     if (extended) {
       const auto add = [&f](const std::string& name, const std::vector<IdentificationPoint>& pts) {
         Curve predicted{name + " quasi-linear", {}, {}};
-        Curve identified{name + " simulated", {}, {}, CurveStyle::kDots};
+        Curve identified{name + " simulated at Ts", {}, {}, CurveStyle::kDots};
         for (const IdentificationPoint& p : pts) {
           predicted.x.push_back(p.frequency_rad_s);
           predicted.y.push_back(p.predicted_gain_db);
@@ -345,11 +347,18 @@ Figure make_figure(std::string_view id, const LiveResult& live, const ExtendedRe
     f.log_y = true;
     if (extended) {
       const ChatterSweep& c = extended->chatter;
-      if (any_finite(c.predicted)) {
-        f.curves.push_back({"period-2 orbit", c.ts, positive_or_nan(c.predicted)});
-      }
-      f.curves.push_back({"describing function", c.ts, positive_or_nan(c.quasi_linear)});
-      f.curves.push_back({"simulated", c.ts, positive_or_nan(c.simulated), CurveStyle::kDots});
+      constexpr double kNoBand = 1e-12;  // m/s
+      int drawn = 0;
+      const auto add = [&](const char* label, const std::vector<double>& v, CurveStyle style) {
+        Curve curve{label, c.ts, positive_or_nan(v, kNoBand), style};
+        if (!any_finite(curve.y)) return;
+        f.curves.push_back(std::move(curve));
+        ++drawn;
+      };
+      add("period-2 orbit", c.predicted, CurveStyle::kLine);
+      add("describing function", c.quasi_linear, CurveStyle::kLine);
+      add("simulated", c.simulated, CurveStyle::kDots);
+      if (drawn == 0) f.title += ": none above 1e-12 m/s at any Ts";
       f.curves.push_back({"tolerance chatter_max", {c.ts.front(), c.ts.back()},
                           positive_or_nan({c.chatter_max, c.chatter_max})});
       const auto [lo, hi] = positive_y_range(f);

@@ -31,6 +31,12 @@ SineResponse identify_corrector(const CorrectorParams& p, double amplitude, doub
                                 int settle_periods = 30, int periods = 10);
 SineResponse identify_observer(const ObserverParams& p, double amplitude, double w, double ts,
                                int settle_periods = 30, int periods = 10);
+/// The same with the estimator stepped by `scheme` (the flight code's discretisation), so the
+/// measured response includes what that scheme does at Ts (chatter, for instance).
+SineResponse identify_corrector(const CorrectorParams& p, double amplitude, double w, double ts,
+                                Discretisation scheme, int settle_periods = 30, int periods = 10);
+SineResponse identify_observer(const ObserverParams& p, double amplitude, double w, double ts,
+                               Discretisation scheme, int settle_periods = 30, int periods = 10);
 
 /// Predicted by the quasi-linear model with self-consistent amplitudes. `eps_exponent_shift`
 /// adds to the exponent of eps_c in a0 (0 for the derivation, rho - 3; the misprinted eq. (15)

@@ -59,11 +59,11 @@ struct LiveResult {
   std::vector<double> corrector_omega_n, corrector_zeta, observer_omega_n, observer_zeta;
 };
 
-/// One frequency of the describing-function comparison: the discrete estimator driven by a
-/// sinusoid (analysis::identify_*) against its quasi-linear model evaluated at the error
-/// amplitudes that simulation measured. This isolates the describing-function approximation
-/// itself; the self-consistent harmonic balance (analysis::predict_*) can settle on another
-/// branch where the estimator is strongly nonlinear (alpha_c near 0), so it is not drawn.
+/// One frequency of the describing-function comparison: the discrete estimator, stepped by the
+/// set's own scheme at its Ts, driven by a sinusoid (analysis::identify_*), against its
+/// quasi-linear model evaluated at the error amplitudes that simulation measured (so the
+/// comparison shows the describing-function approximation and what the scheme adds at Ts,
+/// such as RK4's chatter lifting the corrector's gain, not a fixed-point search).
 struct IdentificationPoint {
   double frequency_rad_s;
   double error_amplitude;  ///< measured A_c1 (corrector) or A_o (observer)
