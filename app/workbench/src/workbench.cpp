@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <complex>
+#include <cstdio>
 #include <limits>
 #include <numbers>
 #include <stdexcept>
@@ -231,6 +232,13 @@ std::vector<double> positive_or_nan(std::vector<double> v, double floor = 0.0) {
   return v;
 }
 
+/// 6 significant digits, shortest form ("1", "0.05", "1e-05").
+std::string short_number(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%g", v);
+  return buf;
+}
+
 /// The smallest and largest finite positive y of the figure's curves so far (1, 1 if none).
 std::pair<double, double> positive_y_range(const Figure& f) {
   double lo = std::numeric_limits<double>::infinity();
@@ -285,8 +293,8 @@ Figure make_figure(std::string_view id, const LiveResult& live, const ExtendedRe
     const analysis::ChannelAnalysis& a = live.analysis;
     f.title = std::string(magnitude ? "Bode magnitude" : "Bode phase") +
               " of the quasi-linear paths, channel " + ch + " (A_c1 = " +
-              std::to_string(a.corrector_amplitude) + ", A_o = " +
-              std::to_string(a.observer_amplitude) + ")";
+              short_number(a.corrector_amplitude) + " " + unit + ", A_o = " +
+              short_number(a.observer_amplitude) + " " + rate_unit + ")";
     f.x_label = "frequency (rad/s)";
     f.y_label = magnitude ? "magnitude (dB)" : "phase (deg)";
     f.log_x = true;
