@@ -12,8 +12,11 @@
 #include <filesystem>
 #include <limits>
 #include <memory>
+#include <optional>
+#include <ostream>
 #include <set>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "cli.hpp"
@@ -166,6 +169,9 @@ struct Refusal {
   const char* flag;               ///< what the message must name
 };
 
+// What a failing test prints for its parameter.
+void PrintTo(const Refusal& r, std::ostream* os) { *os << r.name; }
+
 class CliPlotRefuses : public ::testing::TestWithParam<Refusal> {};
 
 TEST_P(CliPlotRefuses, WithExitTwoAMessageNamingTheFlagAndNoFile) {
@@ -218,6 +224,42 @@ INSTANTIATE_TEST_SUITE_P(
                 {"--observer-amplitude", "nan", "--out", "OUT_DIR"},
                 "--observer-amplitude"}),
     [](const ::testing::TestParamInfo<Refusal>& param) { return param.param.name; });
+
+// The programs choose the offscreen platform themselves without a display, and only then.
+TEST(ChoosePlatform, OffscreenOnlyWithoutADisplayAndWithoutAChoiceMade) {
+  const char* const names[] = {"QT_QPA_PLATFORM", "DISPLAY", "WAYLAND_DISPLAY"};
+  std::vector<std::pair<const char*, std::optional<QByteArray>>> saved;
+  for (const char* n : names) {
+    saved.emplace_back(n, qEnvironmentVariableIsSet(n) ? std::optional(qgetenv(n)) : std::nullopt);
+    qunsetenv(n);
+  }
+  const auto platform = [] { return qgetenv("QT_QPA_PLATFORM").toStdString(); };
+
+  qt::choose_platform();
+  EXPECT_EQ(platform(), "offscreen");
+
+  qputenv("QT_QPA_PLATFORM", "minimal");
+  qt::choose_platform();
+  EXPECT_EQ(platform(), "minimal");
+
+  qunsetenv("QT_QPA_PLATFORM");
+  qputenv("DISPLAY", ":0");
+  qt::choose_platform();
+  EXPECT_FALSE(qEnvironmentVariableIsSet("QT_QPA_PLATFORM"));
+
+  qunsetenv("DISPLAY");
+  qputenv("WAYLAND_DISPLAY", "wayland-0");
+  qt::choose_platform();
+  EXPECT_FALSE(qEnvironmentVariableIsSet("QT_QPA_PLATFORM"));
+
+  for (const auto& [n, v] : saved) {
+    if (v) {
+      qputenv(n, *v);
+    } else {
+      qunsetenv(n);
+    }
+  }
+}
 
 // draw_figure on a widget, as the window's panels call it.
 class FigureView : public ::testing::Test {
