@@ -335,6 +335,22 @@ TEST_F(FigureView, ComparedCurvesAreDashedInTheColourOfTheirTwin) {
   EXPECT_TRUE(is_log(plot.yAxis));  // natural-frequency: log on both axes
 }
 
+// On a plot too narrow for each twin under its primary, the legend names each quantity once in
+// its colour and each set once with its line style.
+TEST_F(FigureView, ANarrowOverlayGetsTheCompactLegend) {
+  const TempDir dir;
+  const workbench::LiveResult a = live_of(presets::load_preset("paper"));
+  const workbench::LiveResult b = live_of(presets::load_preset(variant_preset(dir).string()));
+  const workbench::Figure f =
+      workbench::overlay(workbench::make_figure("time-response", a, nullptr),
+                         workbench::make_figure("time-response", b, nullptr), "paper", "softer");
+  QCustomPlot plot;
+  plot.resize(320, 400);
+  qt::draw_figure(plot, f);
+  EXPECT_EQ(plot.graphCount(), static_cast<int>(f.curves.size()));
+  EXPECT_EQ(plot.legend->itemCount(), static_cast<int>(f.curves.size() / 2 + 2));
+}
+
 TEST_F(FigureView, LogAxesShowTheDataWithATickAtEveryDecade) {
   const workbench::LiveResult live = live_of(presets::load_preset("paper"));
   QCustomPlot plot;

@@ -121,9 +121,10 @@ QCPTextElement* prepare_layout(QCustomPlot& plot) {
   plot.legend->setBorderPen(Qt::NoPen);
   plot.legend->setBrush(Qt::NoBrush);
   plot.legend->setIconSize(kLegendIconWidth, 12);
-  plot.legend->setMargins(QMargins(4, 0, 4, 4));
+  plot.legend->setMargins(QMargins(4, 0, 4, 6));
   plot.legend->setColumnSpacing(18);
   plot.legend->setFillOrder(QCPLayoutGrid::foColumnsFirst, false);
+  plot.setAutoAddPlottableToLegend(false);  // fill_legend chooses the entries
   return title;
 }
 
@@ -245,27 +246,6 @@ void set_range(QCPAxis* axis, const QCPRange& range, int length_px) {
   }
 }
 
-/// Legend columns: one per primary curve when every curve has a compared twin (each twin then
-/// sits under its primary), else as many as fit the plot's width.
-int legend_columns(const QCustomPlot& plot, const Figure& figure) {
-  const auto n = static_cast<int>(figure.curves.size());
-  if (n == 0) return 1;
-  const auto compared = static_cast<int>(std::count_if(figure.curves.begin(), figure.curves.end(),
-                                                       [](const Curve& c) { return c.compared; }));
-  const QFontMetrics metrics(plot.legend->font());
-  int widest = 0;
-  for (const Curve& c : figure.curves) {
-    widest = std::max(widest, metrics.horizontalAdvance(QString::fromStdString(c.label)));
-  }
-  const int item = widest + kLegendIconWidth + kLegendItemPadding;
-  const int fit = std::max(1, (plot.width() - 20) / std::max(1, item));
-  int columns = (compared > 0 && 2 * compared == n) ? n - compared : n;
-  while (columns > fit && columns > 1) {
-    columns = (compared > 0 && 2 * compared == n && columns % 2 == 0) ? columns / 2 : columns - 1;
-  }
-  return columns;
-}
-
 /// `text` broken at spaces into lines no wider than `width_px` (at most three; the last one
 /// elided if the text needs more), so that a long title fits a small plot.
 QString wrapped(const QString& text, const QFont& font, int width_px) {
@@ -291,9 +271,122 @@ QCPScatterStyle dot_style(const QColor& colour, bool compared) {
                   : QCPScatterStyle(QCPScatterStyle::ssDisc, QPen(colour, 1.0), colour, 5.0);
 }
 
-}  // namespace
+/// A legend entry that stands for no one graph: a line (and marker) sample and a text. The
+/// compact legend of an overlay uses it for each quantity's colour and each set's line style.
+class KeyItem : public QCPAbstractLegendItem {
+ public:
+  KeyItem(QCPLegend* legend, QString text, QPen pen, QCPScatterStyle scatter = {})
+      : QCPAbstractLegendItem(legend),
+        text_(std::move(text)),
+        pen_(std::move(pen)),
+        scatter_(std::move(scatter)) {}
 
-void draw_figure(QCustomPlot& plot, const workbench::Figure& figure) {
+ protected:
+  // As QCPPlottableLegendItem lays out and draws its icon and text.
+  void draw(QCPPainter* painter) override {
+    const QSize icon = mParentLegend->iconSize();
+    painter->setFont(mFont);
+    painter->setPen(QPen(mTextColor));
+    const QRect text =
+        painter->fontMetrics().boundingRect(0, 0, 0, icon.height(), Qt::TextDontClip, text_);
+    painter->drawText(mRect.x() + icon.width() + mParentLegend->iconTextPadding(), mRect.y(),
+                      text.width(), std::max(text.height(), icon.height()), Qt::TextDontClip,
+                      text_);
+    const QRectF box(mRect.topLeft(), icon);
+    painter->save();
+    painter->setClipRect(box, Qt::IntersectClip);
+    painter->setAntialiasing(true);
+    if (pen_.style() != Qt::NoPen) {
+      painter->setPen(pen_);
+      // Past the right edge, or a dashed pen's last dash goes missing (as QCPGraph does).
+      painter->drawLine(QLineF(box.left(), box.center().y(), box.right() + 5, box.center().y()));
+    }
+    if (!scatter_.isNone()) {
+      scatter_.applyTo(painter, pen_);
+      scatter_.drawShape(painter, box.center());
+    }
+    painter->restore();
+  }
+  QSize minimumOuterSizeHint() const override {
+    const QSize icon = mParentLegend->iconSize();
+    const QRect text =
+        QFontMetrics(mFont).boundingRect(0, 0, 0, icon.height(), Qt::TextDontClip, text_);
+    return {icon.width() + mParentLegend->iconTextPadding() + text.width() + mMargins.left() +
+                mMargins.right(),
+            std::max(text.height(), icon.height()) + mMargins.top() + mMargins.bottom()};
+  }
+
+ private:
+  QString text_;
+  QPen pen_;
+  QCPScatterStyle scatter_;
+};
+
+/// The tag overlay() put at the end of `label` ("paper" of "corrector (paper)"), or "".
+std::string tag_of(const std::string& label) {
+  const std::string base = without_tag(label);
+  return base.size() == label.size()
+             ? std::string()
+             : label.substr(base.size() + 2, label.size() - base.size() - 3);
+}
+
+/// Fills the legend below the plot with as many columns as fit its width. Without a compared
+/// set: one entry per graph. With one, each compared entry under its primary twin when the
+/// primaries fit side by side; else the compact form: one entry per quantity in its colour
+/// (the tag dropped), and one per set showing its line style.
+void fill_legend(QCustomPlot& plot, const Figure& figure, const std::vector<QCPGraph*>& graphs) {
+  QCPLegend& legend = *plot.legend;
+  const QFontMetrics metrics(legend.font());
+  const int available = std::max(1, plot.width() - 20);
+  const auto columns_for = [&](const std::vector<QString>& texts, std::size_t wanted) {
+    int widest = 0;
+    for (const QString& t : texts) widest = std::max(widest, metrics.horizontalAdvance(t));
+    const int fit = std::max(1, available / (widest + kLegendIconWidth + kLegendItemPadding));
+    return std::clamp(static_cast<int>(wanted), 1, fit);
+  };
+
+  std::vector<std::size_t> primary, compared;
+  std::vector<QString> labels;
+  for (std::size_t k = 0; k < figure.curves.size(); ++k) {
+    (figure.curves[k].compared ? compared : primary).push_back(k);
+    labels.push_back(QString::fromStdString(figure.curves[k].label));
+  }
+  if (compared.empty() ||
+      (compared.size() == primary.size() &&
+       columns_for(labels, primary.size()) == static_cast<int>(primary.size()))) {
+    legend.setWrap(compared.empty() ? columns_for(labels, labels.size())
+                                    : static_cast<int>(primary.size()));
+    for (QCPGraph* g : graphs) g->addToLegend();
+    return;
+  }
+
+  // The primaries' common tag, if overlay() gave them one: only then is it theirs to drop.
+  std::string primary_tag =
+      primary.empty() ? std::string() : tag_of(figure.curves[primary[0]].label);
+  for (std::size_t k : primary) {
+    if (tag_of(figure.curves[k].label) != primary_tag) primary_tag.clear();
+  }
+  std::vector<QString> texts;
+  for (std::size_t k : primary) {
+    const std::string& label = figure.curves[k].label;
+    texts.push_back(QString::fromStdString(primary_tag.empty() ? label : without_tag(label)));
+  }
+  texts.push_back(QString::fromStdString(primary_tag.empty() ? "current set" : primary_tag));
+  texts.push_back(QString::fromStdString(tag_of(figure.curves[compared.front()].label)));
+  legend.setWrap(columns_for(texts, texts.size()));
+  for (std::size_t i = 0; i < primary.size(); ++i) {
+    const QCPGraph* g = graphs[primary[i]];
+    const QPen pen = g->lineStyle() == QCPGraph::lsNone ? QPen(Qt::NoPen) : g->pen();
+    legend.addItem(new KeyItem(&legend, texts[i], pen, g->scatterStyle()));
+  }
+  const QColor grey(90, 90, 90);
+  const double width = graphs.front()->pen().widthF();
+  legend.addItem(new KeyItem(&legend, texts[texts.size() - 2], QPen(grey, width, Qt::SolidLine)));
+  legend.addItem(new KeyItem(&legend, texts.back(), QPen(grey, width, Qt::DashLine)));
+}
+
+/// draw_figure with curves `line_width` wide.
+void draw(QCustomPlot& plot, const workbench::Figure& figure, double line_width) {
   QCPTextElement* title = prepare_layout(plot);
   plot.clearPlottables();
   plot.clearItems();
@@ -305,10 +398,8 @@ void draw_figure(QCustomPlot& plot, const workbench::Figure& figure) {
   set_scale(plot.xAxis, plot.xAxis2, figure.log_x);
   set_scale(plot.yAxis, plot.yAxis2, figure.log_y);
 
-  plot.legend->setWrap(legend_columns(plot, figure));
-  plot.legend->setFillOrder(QCPLayoutGrid::foColumnsFirst, false);
-
   const std::vector<std::size_t> colours = colour_indices(figure.curves);
+  std::vector<QCPGraph*> graphs;
   Extent x_extent, y_extent;
   for (std::size_t k = 0; k < figure.curves.size(); ++k) {
     const Curve& curve = figure.curves[k];
@@ -334,10 +425,11 @@ void draw_figure(QCustomPlot& plot, const workbench::Figure& figure) {
     }
 
     QCPGraph* graph = plot.addGraph(plot.xAxis, plot.yAxis);
+    graphs.push_back(graph);
     graph->setName(QString::fromStdString(curve.label));
     graph->data()->set(data, sorted);
     const QColor colour = kPalette[colours[k]];
-    QPen pen(colour, kLineWidth, curve.compared ? Qt::DashLine : Qt::SolidLine);
+    QPen pen(colour, line_width, curve.compared ? Qt::DashLine : Qt::SolidLine);
     pen.setCapStyle(Qt::FlatCap);
     pen.setJoinStyle(Qt::RoundJoin);
     graph->setPen(pen);
@@ -354,6 +446,7 @@ void draw_figure(QCustomPlot& plot, const workbench::Figure& figure) {
         break;
     }
   }
+  fill_legend(plot, figure, graphs);
 
   // Time starts at the left edge; dots, and points on a log axis, get room so that none sits
   // half outside the frame.
@@ -376,6 +469,12 @@ void draw_figure(QCustomPlot& plot, const workbench::Figure& figure) {
   plot.replot();
 }
 
+}  // namespace
+
+void draw_figure(QCustomPlot& plot, const workbench::Figure& figure) {
+  draw(plot, figure, kLineWidth);
+}
+
 void save_figure(const workbench::Figure& figure, const std::filesystem::path& path,
                  ImageFormat format, int width, int height) {
   if (qobject_cast<QApplication*>(QCoreApplication::instance()) == nullptr) {
@@ -388,12 +487,7 @@ void save_figure(const workbench::Figure& figure, const std::filesystem::path& p
 
   QCustomPlot plot;
   plot.resize(width, height);
-  draw_figure(plot, figure);
-  for (int i = 0; i < plot.graphCount(); ++i) {
-    QPen pen = plot.graph(i)->pen();
-    pen.setWidthF(kFileLineWidth);
-    plot.graph(i)->setPen(pen);
-  }
+  draw(plot, figure, kFileLineWidth);
 
   // Rendered into memory, then written through AtomicFile (a temporary file beside the target,
   // synced and renamed), so a failure leaves neither a partial file nor a stray temporary one.
