@@ -15,3 +15,6 @@ target_compile_definitions(decotune_tests PRIVATE
 add_dependencies(decotune_tests decotune)
 decotune_warnings(decotune_tests)
 gtest_discover_tests(decotune_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+
+# The window (Qt Test, offscreen).
+add_subdirectory(gui)

@@ -1,0 +1,343 @@
+// The workbench window driven through its widgets: an edit reaches the rules and the plots, fast
+// edits give one result for the last of them, undo/redo restores values and results, presets
+// round-trip through files, a compared set is overlaid dashed, and bad files change nothing.
+#include "main_window.hpp"
+
+#include <qcustomplot.h>
+
+#include <QCheckBox>
+#include <QDoubleSpinBox>
+#include <QFile>
+#include <QFileInfo>
+#include <QLabel>
+#include <QLineEdit>
+#include <QMessageBox>
+#include <QSettings>
+#include <QSlider>
+#include <QTemporaryDir>
+#include <QTest>
+#include <QUndoStack>
+#include <memory>
+#include <vector>
+
+#include "decotune/presets/presets.hpp"
+#include "parameter_editor.hpp"
+#include "plot_area.hpp"
+#include "plot_panel.hpp"
+#include "rule_panel.hpp"
+
+using decotune::Channel;
+using decotune::gui::Field;
+using decotune::gui::MainWindow;
+
+namespace {
+
+constexpr int kTimeoutMs = 120000;
+
+/// Waits until the latest edit's fast and slow stages are drawn and nothing is pending.
+#define SETTLE(w) \
+  QTRY_VERIFY_WITH_TIMEOUT((w).controller().is_idle() && (w).extended_drawn(), kTimeoutMs)
+
+/// Every point of every graph of a figure's panel, in order.
+std::vector<double> plotted(const MainWindow& w, const std::string& figure_id) {
+  std::vector<double> values;
+  QCustomPlot* plot = w.plots()->panel(figure_id)->plot();
+  for (int g = 0; g < plot->graphCount(); ++g) {
+    for (auto it = plot->graph(g)->data()->constBegin(); it != plot->graph(g)->data()->constEnd();
+         ++it) {
+      values.push_back(it->key);
+      values.push_back(it->value);
+    }
+  }
+  return values;
+}
+
+int dashed_graphs(const QCustomPlot& plot) {
+  int n = 0;
+  for (int g = 0; g < plot.graphCount(); ++g) {
+    if (plot.graph(g)->pen().style() == Qt::DashLine) ++n;
+  }
+  return n;
+}
+
+/// The value shown for a rule, read back from the table.
+double shown_value(const MainWindow& w, const char* id, Channel c) {
+  const int row = w.rules()->row_of(id, c);
+  if (row < 0) return -1.0;
+  return w.rules()->table()->item(row, decotune::gui::RulePanel::kValue)->text().toDouble();
+}
+
+}  // namespace
+
+class MainWindowTest : public QObject {
+  Q_OBJECT
+
+ private:
+  QTemporaryDir settings_dir_;
+  QTemporaryDir files_;
+  std::unique_ptr<MainWindow> w_;
+
+  static double k(MainWindow& w, Channel c, Field f) {
+    return decotune::gui::get(w.document().preset().estimators, c, f);
+  }
+
+ private slots:
+  void initTestCase() {
+    QVERIFY(settings_dir_.isValid());
+    QVERIFY(files_.isValid());
+    QCoreApplication::setOrganizationName("decotune-test");
+    QCoreApplication::setApplicationName("decotune-gui-test");
+    QSettings::setDefaultFormat(QSettings::IniFormat);
+    QSettings::setPath(QSettings::IniFormat, QSettings::UserScope, settings_dir_.path());
+  }
+
+  void init() {
+    w_ = std::make_unique<MainWindow>();
+    w_->show();
+    SETTLE(*w_);
+  }
+  void cleanup() { w_.reset(); }
+
+  void opensThePaperPresetAndDrawsEveryFigure() {
+    QCOMPARE(QString::fromStdString(w_->document().preset().name), QString("paper"));
+    for (decotune::gui::PlotPanel* panel : w_->plots()->panels()) {
+      QVERIFY2(panel->plot()->graphCount() > 0, panel->figure_id().c_str());
+    }
+    QVERIFY(w_->rules()->table()->rowCount() > 0);
+    QCOMPARE(w_->rules()->verdict_text("corrector.no_oscillation", Channel::kX), QString("pass"));
+  }
+
+  void typingK2FlipsNoOscillationAndChangesThePlots() {
+    const std::vector<double> before = plotted(*w_, "time-response");
+    const std::vector<double> bode_before = plotted(*w_, "bode-magnitude");
+    QDoubleSpinBox* k2 = w_->editor()->spin_box(Field::kK2);
+    k2->selectAll();
+    QTest::keyClicks(k2, "0.5");
+    QTest::keyClick(k2, Qt::Key_Return);
+    QCOMPARE(k(*w_, Channel::kX, Field::kK2), 0.5);
+    SETTLE(*w_);
+    // k2^2 >= 4 eps_c^(4 alpha_c) k1 no longer holds for x, and only there.
+    QCOMPARE(w_->rules()->verdict_text("corrector.no_oscillation", Channel::kX), QString("FAIL"));
+    QCOMPARE(w_->rules()->verdict_text("corrector.no_oscillation", Channel::kY), QString("pass"));
+    QCOMPARE(shown_value(*w_, "corrector.no_oscillation", Channel::kX), 0.5);
+    QVERIFY(plotted(*w_, "time-response") != before);
+    QVERIFY(plotted(*w_, "bode-magnitude") != bode_before);
+  }
+
+  void alphaCOfOneFailsItsRangeRule() {
+    QCOMPARE(w_->rules()->verdict_text("corrector.range.alpha_c.upper", Channel::kX),
+             QString("pass"));
+    w_->editor()->spin_box(Field::kAlphaC)->setValue(1.0);
+    SETTLE(*w_);
+    QCOMPARE(w_->rules()->verdict_text("corrector.range.alpha_c.upper", Channel::kX),
+             QString("FAIL"));
+    QVERIFY(w_->rules()->summary()->text().contains("error"));
+  }
+
+  void aValueTheEngineRefusesIsNotAppliedAndSaysWhy() {
+    const auto before = w_->document().preset();
+    const int commands = w_->document().undo_stack().count();
+    QDoubleSpinBox* k1 = w_->editor()->spin_box(Field::kK1);
+    k1->setValue(-1.0);
+    QLabel* refusal = w_->editor()->refusal_label(Field::kK1);
+    QVERIFY(!refusal->isHidden());
+    std::string why;
+    decotune::CorrectorParams bad = before.estimators[Channel::kX].corrector;
+    bad.k1 = -1.0;
+    QVERIFY(!bad.is_valid(&why));
+    QVERIFY2(refusal->text().contains(QString::fromStdString(why)), qPrintable(refusal->text()));
+    QCOMPARE(k1->value(), 1.0);
+    QVERIFY(w_->document().preset() == before);
+    QCOMPARE(w_->document().undo_stack().count(), commands);
+  }
+
+  void fastEditsGiveOneResultForTheLastEdit() {
+    const int jobs = w_->controller().jobs_started();
+    const int delivered = w_->controller().live_delivered();
+    QDoubleSpinBox* k2 = w_->editor()->spin_box(Field::kK2);
+    for (double v : {10.0, 11.0, 12.0, 13.0, 14.0}) k2->setValue(v);
+    SETTLE(*w_);
+    QCOMPARE(w_->controller().jobs_started() - jobs, 1);
+    QCOMPARE(w_->controller().live_delivered() - delivered, 1);
+    QCOMPARE(shown_value(*w_, "corrector.no_oscillation", Channel::kX), 14.0);
+
+    // Edits while a job runs: whatever finishes in between, the last edit is what is shown.
+    k2->setValue(20.0);
+    QTRY_VERIFY_WITH_TIMEOUT(w_->controller().jobs_started() > jobs + 1, kTimeoutMs);
+    k2->setValue(21.0);
+    k2->setValue(22.0);
+    SETTLE(*w_);
+    QCOMPARE(shown_value(*w_, "corrector.no_oscillation", Channel::kX), 22.0);
+    QVERIFY(w_->controller().jobs_started() - jobs <= 3);
+    const std::vector<double> shown = plotted(*w_, "time-response");
+
+    // The same set computed from scratch draws the same curves.
+    MainWindow fresh;
+    SETTLE(fresh);
+    fresh.editor()->spin_box(Field::kK2)->setValue(22.0);
+    SETTLE(fresh);
+    QVERIFY(plotted(fresh, "time-response") == shown);
+  }
+
+  void undoAndRedoRestoreValuesAndResults() {
+    const std::vector<double> original = plotted(*w_, "time-response");
+    w_->editor()->spin_box(Field::kK2)->setValue(0.5);
+    SETTLE(*w_);
+    const std::vector<double> edited = plotted(*w_, "time-response");
+    QVERIFY(edited != original);
+
+    w_->document().undo_stack().undo();
+    QCOMPARE(k(*w_, Channel::kX, Field::kK2), 30.0);
+    QCOMPARE(w_->editor()->spin_box(Field::kK2)->value(), 30.0);
+    SETTLE(*w_);
+    QCOMPARE(w_->rules()->verdict_text("corrector.no_oscillation", Channel::kX), QString("pass"));
+    QVERIFY(plotted(*w_, "time-response") == original);
+
+    w_->document().undo_stack().redo();
+    QCOMPARE(k(*w_, Channel::kX, Field::kK2), 0.5);
+    SETTLE(*w_);
+    QCOMPARE(w_->rules()->verdict_text("corrector.no_oscillation", Channel::kX), QString("FAIL"));
+    QVERIFY(plotted(*w_, "time-response") == edited);
+  }
+
+  void aSliderDragIsOneUndoStep() {
+    QSlider* slider = w_->editor()->slider(Field::kK1);
+    const int commands = w_->document().undo_stack().count();
+    const int start = slider->value();
+    slider->setSliderDown(true);
+    for (int step = 1; step <= 5; ++step) slider->setValue(start + 10 * step);
+    slider->setSliderDown(false);
+    QCOMPARE(w_->document().undo_stack().count(), commands + 1);
+    const double dragged = decotune::gui::ParameterEditor::slider_value(Field::kK1, start + 50);
+    QCOMPARE(k(*w_, Channel::kX, Field::kK1), dragged);
+    QCOMPARE(w_->editor()->spin_box(Field::kK1)->value(), dragged);
+    SETTLE(*w_);
+    w_->document().undo_stack().undo();
+    QCOMPARE(k(*w_, Channel::kX, Field::kK1), 1.0);
+  }
+
+  void allChannelsEditsEverySixAtOnce() {
+    w_->editor()->all_channels_box()->setChecked(true);
+    w_->editor()->spin_box(Field::kK4)->setValue(9.0);
+    for (Channel c : decotune::kAllChannels) QCOMPARE(k(*w_, c, Field::kK4), 9.0);
+    QCOMPARE(w_->document().undo_stack().count(), 1);
+    SETTLE(*w_);
+  }
+
+  void saveAndOpenRoundTrip() {
+    w_->editor()->spin_box(Field::kK1)->setValue(2.0);
+    w_->editor()->spin_box(Field::kAlphaO)->setValue(0.55);
+    QVERIFY(w_->isWindowModified());
+    const QString path = files_.filePath("edited.yaml");
+    QVERIFY(w_->save_preset(path));
+    QVERIFY(QFile::exists(path));
+    QVERIFY(w_->document().undo_stack().isClean());
+    QVERIFY(!w_->isWindowModified());
+
+    MainWindow other;
+    SETTLE(other);
+    QVERIFY(other.open_preset(path));
+    QVERIFY(other.document().preset() == w_->document().preset());
+    QCOMPARE(k(other, Channel::kX, Field::kK1), 2.0);
+    QCOMPARE(other.document().source(), path);
+    SETTLE(other);
+    QVERIFY(plotted(other, "time-response") == plotted(*w_, "time-response"));
+    QVERIFY(QSettings()
+                .value("recent_files")
+                .toStringList()
+                .contains(QFileInfo(path).absoluteFilePath()));
+  }
+
+  void compareOverlaysDashedCurvesOnEveryPlot() {
+    for (decotune::gui::PlotPanel* panel : w_->plots()->panels()) {
+      QCOMPARE(dashed_graphs(*panel->plot()), 0);
+    }
+    QVERIFY(w_->load_reference("paper"));
+    w_->editor()->spin_box(Field::kK2)->setValue(5.0);
+    SETTLE(*w_);
+    for (decotune::gui::PlotPanel* panel : w_->plots()->panels()) {
+      QCustomPlot* plot = panel->plot();
+      QVERIFY2(dashed_graphs(*plot) > 0, panel->figure_id().c_str());
+      bool tagged = false;
+      for (int g = 0; g < plot->graphCount(); ++g) {
+        if (plot->graph(g)->pen().style() == Qt::DashLine) {
+          tagged = tagged || plot->graph(g)->name().contains("(paper)");
+        }
+      }
+      QVERIFY2(tagged, panel->figure_id().c_str());
+    }
+    w_->clear_reference();
+    SETTLE(*w_);
+    for (decotune::gui::PlotPanel* panel : w_->plots()->panels()) {
+      QCOMPARE(dashed_graphs(*panel->plot()), 0);
+    }
+  }
+
+  void currentAsReferenceIsOverlaidAsItWas() {
+    w_->set_current_as_reference();
+    w_->editor()->spin_box(Field::kK3)->setValue(40.0);
+    SETTLE(*w_);
+    QVERIFY(dashed_graphs(*w_->plots()->panel("uncertainty")->plot()) > 0);
+    QCOMPARE(w_->document().current_tag(), QString("current"));
+  }
+
+  void aBadPresetFileShowsTheLoadersMessageAndChangesNothing() {
+    const QString path = files_.filePath("bad.yaml");
+    {
+      QFile f(path);
+      QVERIFY(f.open(QIODevice::WriteOnly));
+      f.write("name: bad\nestimators:\n  corrector:\n    k11: 1\n");
+    }
+    QString expected;
+    try {
+      decotune::presets::load_preset(path.toStdString());
+    } catch (const decotune::presets::PresetError& e) {
+      expected = QString::fromStdString(e.what());
+    }
+    QVERIFY(expected.contains("did you mean 'k1'"));
+    w_->editor()->spin_box(Field::kK2)->setValue(7.0);
+    const auto before = w_->document().preset();
+    const QString source = w_->document().source();
+    const int commands = w_->document().undo_stack().count();
+    QVERIFY(!w_->open_preset(path));
+    QCOMPARE(w_->last_error(), expected);
+    auto* box = w_->findChild<QMessageBox*>("error_box");
+    QVERIFY(box != nullptr);
+    QVERIFY(box->isVisible());
+    QCOMPARE(box->text(), expected);
+    QVERIFY(w_->document().preset() == before);
+    QCOMPARE(w_->document().source(), source);
+    QCOMPARE(w_->document().undo_stack().count(), commands);
+    QCOMPARE(w_->editor()->spin_box(Field::kK2)->value(), 7.0);
+  }
+
+  void quadrotorScenariosAreRefusedAndStepIsSimulated() {
+    const std::string before = w_->document().scenario().name;
+    QVERIFY(!w_->select_scenario("paper-flight"));
+    QVERIFY(w_->last_error().contains("open-loop"));
+    QCOMPARE(w_->document().scenario().name, before);
+
+    QVERIFY(w_->select_scenario("step"));
+    SETTLE(*w_);
+    QCOMPARE(QString::fromStdString(w_->document().scenario().name), QString("step"));
+    // The step scenario runs 20 s: the time axis of the response ends there.
+    QCustomPlot* plot = w_->plots()->panel("time-response")->plot();
+    QVERIFY(plot->graphCount() > 0);
+    bool found = false;
+    const double last = plot->graph(0)->data()->at(plot->graph(0)->dataCount() - 1)->key;
+    found = last <= 20.0 + 1e-9 && last > 19.0;
+    QVERIFY2(found, qPrintable(QString::number(last)));
+  }
+
+  void theAmplitudeSliderMovesTheBodePlots() {
+    const std::vector<double> before = plotted(*w_, "bode-magnitude");
+    QSlider* slider = w_->plots()->corrector_amplitude_slider();
+    slider->setValue(slider->value() - 20);  // one decade lower
+    QVERIFY(w_->document().corrector_amplitude() < 0.2);
+    SETTLE(*w_);
+    QVERIFY(plotted(*w_, "bode-magnitude") != before);
+  }
+};
+
+QTEST_MAIN(MainWindowTest)
+#include "main_window_test.moc"
