@@ -1,6 +1,6 @@
 // decotune-gui: the workbench window.
 //
-//   decotune-gui [--preset P] [--scenario S] [--screenshot FILE [--tab NAME]]
+//   decotune-gui [--preset P] [--scenario S] [--compare R] [--screenshot FILE [--tab NAME]]
 //
 // --screenshot renders the window at 1280x800 to a PNG once the first live and extended results
 // are drawn, then exits (0 when written, 1 when the set could not be computed or the file not
@@ -26,7 +26,7 @@ int fail(const QString& message, int code) {
   return code;
 }
 
-/// Writes `image` as a PNG at the highest compression, atomically.
+/// Writes `image` as an 8-bit palette PNG at the highest compression, atomically.
 bool write_png(const QImage& image, const QString& path, QString* why) {
   QSaveFile file(path);
   if (!file.open(QIODevice::WriteOnly)) {
@@ -36,7 +36,11 @@ bool write_png(const QImage& image, const QString& path, QString* why) {
   QImageWriter writer(&file, "png");
   writer.setQuality(0);  // PNG: quality 0 is the strongest zlib compression
   writer.setOptimizedWrite(true);
-  if (!writer.write(image)) {
+  // An 8-bit palette: a window of flat colours and thin curves keeps its look at a quarter of
+  // the size of 32-bit pixels.
+  const QImage palette = image.convertToFormat(
+      QImage::Format_Indexed8, Qt::ThresholdDither | Qt::AvoidDither | Qt::PreferDither);
+  if (!writer.write(palette)) {
     *why = QString("cannot write '%1': %2").arg(path, writer.errorString());
     file.cancelWriting();
     return false;
@@ -87,7 +91,9 @@ int main(int argc, char** argv) {
                                "With --screenshot: the tab to show, by the start of its "
                                "title (time, frequency, describing, tuning).",
                                "NAME");
-  parser.addOptions({preset, scenario, screenshot, tab});
+  const QCommandLineOption compare(
+      "compare", "Compare with the preset R (a built-in name or a file) on every plot.", "R");
+  parser.addOptions({preset, scenario, compare, screenshot, tab});
   if (!parser.parse(QCoreApplication::arguments())) return fail(parser.errorText(), 2);
   if (parser.isSet("help")) {
     std::fputs(parser.helpText().toLocal8Bit().constData(), stdout);
@@ -110,6 +116,10 @@ int main(int argc, char** argv) {
     if (auto why = window.document().select_scenario(parser.value(scenario))) {
       return fail(*why, 2);
     }
+  }
+
+  if (parser.isSet(compare)) {
+    if (auto why = window.document().load_reference(parser.value(compare))) return fail(*why, 2);
   }
 
   if (!parser.isSet(screenshot)) {

@@ -179,6 +179,41 @@ class MainWindowTest : public QObject {
     QVERIFY(plotted(fresh, "time-response") == shown);
   }
 
+  void aNewerEditDropsTheSlowStageOfTheOlderOne() {
+    QDoubleSpinBox* k3 = w_->editor()->spin_box(Field::kK3);
+    // Catch the moment between an edit's fast stage and its slow stage (which takes several
+    // times longer); an edit then makes that slow stage stale.
+    bool caught = false;
+    for (int attempt = 0; attempt < 5 && !caught; ++attempt) {
+      k3->setValue(10.0 + attempt);
+      QTRY_VERIFY_WITH_TIMEOUT(w_->live_drawn(), kTimeoutMs);
+      if (w_->extended_drawn()) {
+        SETTLE(*w_);
+        continue;
+      }
+      caught = true;
+      const int extended = w_->controller().extended_delivered();
+      k3->setValue(42.0);
+      SETTLE(*w_);
+      QCOMPARE(w_->controller().extended_delivered() - extended, 1);
+      // k4 >= 2 sqrt(k3) with k3 = 42.
+      const int row = w_->rules()->row_of("observer.no_oscillation", Channel::kX);
+      QCOMPARE(w_->rules()->table()->item(row, decotune::gui::RulePanel::kThreshold)->text(),
+               QString(">= 12.961"));
+      QCOMPARE(k(*w_, Channel::kX, Field::kK3), 42.0);
+    }
+    if (!caught) QSKIP("every slow stage finished before the next poll");
+  }
+
+  void closingWhileComputingEndsCleanly() {
+    const int jobs = w_->controller().jobs_started();
+    w_->editor()->spin_box(Field::kK2)->setValue(3.0);
+    QTRY_VERIFY_WITH_TIMEOUT(w_->controller().jobs_started() > jobs, kTimeoutMs);
+    QVERIFY(!w_->controller().is_idle());
+    w_.reset();  // cancels the slow stage and joins the worker thread
+    QVERIFY(!w_);
+  }
+
   void undoAndRedoRestoreValuesAndResults() {
     const std::vector<double> original = plotted(*w_, "time-response");
     w_->editor()->spin_box(Field::kK2)->setValue(0.5);

@@ -71,6 +71,7 @@ class ScreenshotTest : public QObject {
     const QList<std::pair<QStringList, QString>> cases = {
         {{"--preset", "no-such-preset", "--screenshot", png}, "no-such-preset"},
         {{"--preset", "paper", "--scenario", "paper-flight", "--screenshot", png}, "open-loop"},
+        {{"--compare", "no-such-preset", "--screenshot", png}, "no-such-preset"},
         {{"--no-such-option"}, "no-such-option"},
         {{"--tab", "time"}, "--screenshot"},
     };
