@@ -1,0 +1,243 @@
+// The Tuning tab (app/gui/tuning_panel.hpp): it is configured from the preset's tuning section,
+// a short run advances the progress bar and the plots and Accept gives what tuning::tune gives,
+// Cancel stops a long run with the best set so far, invalid configurations are refused with the
+// reason, and the panel can be destroyed while a run is under way.
+#include "tuning_panel.hpp"
+
+#include <qcustomplot.h>
+
+#include <QLabel>
+#include <QLineEdit>
+#include <QProgressBar>
+#include <QPushButton>
+#include <QSignalSpy>
+#include <QTableWidget>
+#include <QtTest>
+#include <optional>
+#include <string>
+#include <variant>
+
+#include "decotune/presets/presets.hpp"
+#include "decotune/tuning/tune.hpp"
+#include "tune_job.hpp"
+
+using decotune::gui::TuningPanel;
+namespace presets = decotune::presets;
+namespace tuning = decotune::tuning;
+
+namespace {
+
+/// The paper preset with a small budget: `evaluations` per search over `seeds` training seeds
+/// and one validation seed.
+presets::Preset paper_with_budget(int evaluations, int seeds) {
+  presets::Preset p = presets::load_preset("paper");
+  p.tuning.max_evaluations = evaluations;
+  p.tuning.training_seeds = seeds;
+  p.tuning.validation_seeds = 1;
+  return p;
+}
+
+/// gps-large-error cut to 20 s (metrics over 10-20 s).
+presets::Scenario short_gps() {
+  auto s = std::get<decotune::DoubleIntegratorScenario>(presets::load_scenario("gps-large-error"));
+  s.duration_s = 20.0;
+  return s;
+}
+
+constexpr int kRunTimeoutMs = 120'000;  // generous: two shared cores, a debug build
+
+}  // namespace
+
+class TuningPanelTest : public QObject {
+  Q_OBJECT
+
+ private slots:
+  void editorsShowThePresetsTuningSection() {
+    TuningPanel panel;
+    presets::Preset p = paper_with_budget(20, 2);
+    p.tuning.parameters[0] = {tuning::Quantity::kK1, decotune::Channel::kY, 0.5, 50.0, false};
+    p.tuning.objective.weights.velocity_rms = 0.25;
+    p.tuning.algorithm = tuning::Algorithm::kCobyla;
+    p.tuning.base_seed = 12345678901234ULL;
+    panel.set_problem(p, short_gps());
+    QCOMPARE(panel.parameter_table()->rowCount(), static_cast<int>(p.tuning.parameters.size()));
+    QCOMPARE(panel.weight_edit("velocity_rms")->text(), QString("0.25"));
+    std::string why;
+    const std::optional<tuning::TuningSpec> spec = panel.configured_spec(&why);
+    QVERIFY2(spec.has_value(), why.c_str());
+    QVERIFY(*spec == p.tuning);  // every field round-trips through the editors
+    QVERIFY(panel.message_label()->text().isEmpty());
+    QVERIFY(panel.start_button()->isEnabled());
+    QVERIFY(!panel.cancel_button()->isEnabled());
+    QVERIFY(!panel.accept_button()->isEnabled());
+  }
+
+  void aShortRunAdvancesTheProgressAndAcceptGivesTheTunedSet() {
+    TuningPanel panel;
+    const presets::Preset p = paper_with_budget(20, 2);
+    const presets::Scenario scenario = short_gps();
+    panel.set_problem(p, scenario);
+    QSignalSpy progress(panel.progress_bar(), &QProgressBar::valueChanged);
+    QSignalSpy finished(&panel, &TuningPanel::finished);
+
+    panel.start_button()->click();
+    QVERIFY(panel.is_running());
+    QVERIFY(!panel.start_button()->isEnabled());
+    QVERIFY(panel.cancel_button()->isEnabled());
+    QTRY_COMPARE_WITH_TIMEOUT(finished.count(), 1, kRunTimeoutMs);
+    QVERIFY(!panel.is_running());
+    QVERIFY2(panel.message_label()->text().isEmpty(), qPrintable(panel.message_label()->text()));
+    QVERIFY(progress.count() > 0);
+    QVERIFY(panel.progress_bar()->value() > 0);
+    QCOMPARE(panel.progress_bar()->maximum(), 20);
+
+    const decotune::cli::TuneJobResult* r = panel.result();
+    QVERIFY(r != nullptr);
+    const tuning::TuneResult& result = r->result;
+    // The plots: one cost history per search, with the searches' numbers; a trace per free
+    // parameter over every evaluation of the run.
+    QCOMPARE(panel.cost_plot()->graphCount(), static_cast<int>(result.sub_problems.size()));
+    for (int i = 0; i < panel.cost_plot()->graphCount(); ++i) {
+      const auto& history = result.sub_problems[static_cast<std::size_t>(i)].summary.history;
+      QCOMPARE(panel.cost_plot()->graph(i)->dataCount(), static_cast<int>(history.size()));
+      QCOMPARE(panel.cost_plot()->graph(i)->data()->at(0)->value, history.front());
+    }
+    QCOMPARE(panel.parameter_plot()->graphCount(), static_cast<int>(p.tuning.parameters.size()));
+    for (int i = 0; i < panel.parameter_plot()->graphCount(); ++i) {
+      QCOMPARE(panel.parameter_plot()->graph(i)->dataCount(), result.evaluations);
+    }
+
+    // The same spec run by tuning::tune directly gives the same tuned set.
+    const tuning::TuneResult direct =
+        tuning::tune(scenario, {p.estimators, p.control}, p.tolerances, p.tuning, {.threads = 1});
+    QVERIFY(direct.tuned == result.tuned);
+    QCOMPARE(result.evaluations, direct.evaluations);
+
+    // Before and after, training and validation, as the run computed them.
+    QCOMPARE(panel.results_table()->item(0, 0)->text(),
+             QString::number(direct.initial_cost, 'g', 6));
+    QCOMPARE(panel.results_table()->item(0, 1)->text(), QString::number(direct.final_cost, 'g', 6));
+    QCOMPARE(panel.results_table()->item(1, 1)->text(),
+             QString::number(direct.final_validation_cost, 'g', 6));
+    QVERIFY(panel.verdict_label()->text().contains("Constraints after"));
+
+    std::optional<presets::Preset> accepted, reverted;
+    connect(&panel, &TuningPanel::accept_requested, this,
+            [&](const presets::Preset& tuned) { accepted = tuned; });
+    connect(&panel, &TuningPanel::revert_requested, this,
+            [&](const presets::Preset& original) { reverted = original; });
+    QVERIFY(panel.accept_button()->isEnabled());
+    panel.accept_button()->click();
+    QVERIFY(accepted.has_value());
+    QVERIFY(accepted->estimators == direct.tuned.estimators);
+    QVERIFY(!(accepted->estimators == p.estimators));
+    QVERIFY(accepted->control == direct.tuned.control);
+    panel.revert_button()->click();
+    QVERIFY(reverted.has_value());
+    QVERIFY(*reverted == p);
+    QVERIFY(panel.start_button()->isEnabled());
+  }
+
+  void cancelStopsALongRunWithTheBestSetSoFar() {
+    TuningPanel panel;
+    panel.set_problem(paper_with_budget(100'000, 2), short_gps());
+    QSignalSpy finished(&panel, &TuningPanel::finished);
+    panel.start();
+    QTRY_VERIFY_WITH_TIMEOUT(panel.progress_bar()->value() >= 3, kRunTimeoutMs);
+    panel.cancel_button()->click();
+    QVERIFY(!panel.cancel_button()->isEnabled());
+    QTRY_COMPARE_WITH_TIMEOUT(finished.count(), 1, kRunTimeoutMs);
+    QVERIFY(!panel.is_running());
+    QVERIFY(panel.start_button()->isEnabled());
+
+    const decotune::cli::TuneJobResult* r = panel.result();
+    QVERIFY(r != nullptr);
+    QVERIFY(r->stopped);
+    QCOMPARE(r->result.termination, tuning::Termination::kStopped);
+    QCOMPARE(r->result.sub_problems.size(), std::size_t{1});  // the observer's never started
+    QVERIFY(r->result.evaluations < 100'000);
+    QVERIFY(std::isfinite(r->result.final_cost));
+    QVERIFY(panel.status_label()->text().contains("stopped"));
+    QVERIFY(panel.accept_button()->isEnabled());  // the best set so far can be accepted
+  }
+
+  void invalidConfigurationsAreRefusedWithTheReason() {
+    TuningPanel panel;
+    panel.set_problem(paper_with_budget(20, 2), short_gps());
+    QTableWidget* table = panel.parameter_table();
+
+    // lower >= upper: TuningSpec::is_valid's reason.
+    table->item(0, TuningPanel::kLowerColumn)->setText("2000");
+    QVERIFY2(panel.message_label()->text().contains("parameters[0].upper must be > lower"),
+             qPrintable(panel.message_label()->text()));
+    QVERIFY(!panel.start_button()->isEnabled());
+    panel.start();
+    QVERIFY(!panel.is_running());
+    QVERIFY(panel.result() == nullptr);
+
+    // Not a number.
+    table->item(0, TuningPanel::kLowerColumn)->setText("small");
+    QVERIFY2(panel.message_label()->text().contains("parameters[0].lower: expected a number"),
+             qPrintable(panel.message_label()->text()));
+    table->item(0, TuningPanel::kLowerColumn)->setText("0.01");
+    QVERIFY(panel.message_label()->text().isEmpty());
+    QVERIFY(panel.start_button()->isEnabled());
+
+    // All weights zero.
+    for (const char* w : {"position_rms", "uncertainty_rms"}) panel.weight_edit(w)->setText("0");
+    QVERIFY(panel.message_label()->text().contains("at least one weight"));
+    panel.weight_edit("position_rms")->setText("1");
+    QVERIFY(panel.message_label()->text().isEmpty());
+
+    // Valid as a spec, but the tuning refuses it: a control gain on an open-loop scenario.
+    panel.add_parameter_button()->click();
+    const int row = table->rowCount() - 1;
+    auto* quantity = qobject_cast<QComboBox*>(table->cellWidget(row, TuningPanel::kQuantityColumn));
+    QVERIFY(quantity != nullptr);
+    quantity->setCurrentText("kp1");
+    QVERIFY(panel.message_label()->text().isEmpty());
+    QSignalSpy finished(&panel, &TuningPanel::finished);
+    panel.start();
+    QTRY_COMPARE_WITH_TIMEOUT(finished.count(), 1, kRunTimeoutMs);
+    QVERIFY2(panel.message_label()->text().contains("control gain"),
+             qPrintable(panel.message_label()->text()));
+    QVERIFY(panel.result() == nullptr);
+    QVERIFY(panel.start_button()->isEnabled());
+  }
+
+  void destroyingThePanelDuringARunEndsTheRun() {
+    auto* panel = new TuningPanel;
+    panel->set_problem(paper_with_budget(100'000, 2), short_gps());
+    panel->start();
+    QTRY_VERIFY_WITH_TIMEOUT(panel->progress_bar()->value() >= 1, kRunTimeoutMs);
+    QVERIFY(panel->is_running());
+    delete panel;  // cancels, waits for the worker; its queued progress is dropped
+    QCoreApplication::processEvents();
+
+    // A new problem on a fresh panel runs as usual afterwards.
+    TuningPanel again;
+    again.set_problem(paper_with_budget(5, 1), short_gps());
+    QSignalSpy finished(&again, &TuningPanel::finished);
+    again.start();
+    QTRY_COMPARE_WITH_TIMEOUT(finished.count(), 1, kRunTimeoutMs);
+    QVERIFY(again.result() != nullptr);
+  }
+
+  void aNewProblemDuringARunDropsTheRun() {
+    TuningPanel panel;
+    panel.set_problem(paper_with_budget(100'000, 2), short_gps());
+    QSignalSpy finished(&panel, &TuningPanel::finished);
+    panel.start();
+    QTRY_VERIFY_WITH_TIMEOUT(panel.progress_bar()->value() >= 1, kRunTimeoutMs);
+    presets::Preset other = paper_with_budget(5, 1);
+    other.name = "other";
+    panel.set_problem(other, short_gps());
+    QTRY_COMPARE_WITH_TIMEOUT(finished.count(), 1, kRunTimeoutMs);
+    QVERIFY(panel.result() == nullptr);  // the dropped run's result is not shown
+    QCOMPARE(panel.max_evaluations_box()->value(), 5);
+    QVERIFY(panel.start_button()->isEnabled());
+  }
+};
+
+QTEST_MAIN(TuningPanelTest)
+#include "tuning_panel_test.moc"
