@@ -1,0 +1,243 @@
+#include "export_dialog.hpp"
+
+#include <QCheckBox>
+#include <QComboBox>
+#include <QDialogButtonBox>
+#include <QDir>
+#include <QFileDialog>
+#include <QFileInfo>
+#include <QFontDatabase>
+#include <QFormLayout>
+#include <QHBoxLayout>
+#include <QLabel>
+#include <QLineEdit>
+#include <QPlainTextEdit>
+#include <QPushButton>
+#include <QScrollArea>
+#include <QVBoxLayout>
+#include <exception>
+#include <filesystem>
+#include <string>
+
+namespace decotune::gui {
+
+namespace {
+
+using cli::ExportFormat;
+
+constexpr ExportFormat kFormats[] = {ExportFormat::kCHeader, ExportFormat::kJson,
+                                     ExportFormat::kPx4Params, ExportFormat::kArduPilotParam};
+
+/// The file name the dialog proposes for a format.
+QString default_file_name(ExportFormat f) {
+  switch (f) {
+    case ExportFormat::kCHeader:
+      return "decotune_params.h";
+    case ExportFormat::kJson:
+      return "decotune_params.json";
+    case ExportFormat::kPx4Params:
+      return "decotune.params";
+    case ExportFormat::kArduPilotParam:
+      return "decotune.param";
+  }
+  return "decotune_params.h";
+}
+
+QString file_filter(ExportFormat f) {
+  switch (f) {
+    case ExportFormat::kCHeader:
+      return "C headers (*.h)";
+    case ExportFormat::kJson:
+      return "JSON (*.json)";
+    case ExportFormat::kPx4Params:
+      return "QGroundControl parameters (*.params)";
+    case ExportFormat::kArduPilotParam:
+      return "ArduPilot parameters (*.param)";
+  }
+  return {};
+}
+
+QString format_description(ExportFormat f) {
+  switch (f) {
+    case ExportFormat::kCHeader:
+      return "the parameter header; decotune_estimators.h and decotune_estimators.c, the "
+             "reference C implementation, are written beside it";
+    case ExportFormat::kJson:
+      return "the set as one JSON document";
+    case ExportFormat::kPx4Params:
+      return "a PX4 parameter file for QGroundControl";
+    case ExportFormat::kArduPilotParam:
+      return "an ArduPilot parameter file";
+  }
+  return {};
+}
+
+std::filesystem::path to_path(const QString& path) {
+  return std::filesystem::path(path.toStdString());
+}
+
+}  // namespace
+
+ExportDialog::ExportDialog(const presets::Preset& preset, const QString& preset_source,
+                           QWidget* parent)
+    : QDialog(parent),
+      preset_(preset),
+      provenance_(cli::export_provenance(preset, preset_source.toStdString())) {
+  setWindowTitle("Export the estimators");
+
+  format_ = new QComboBox;
+  for (ExportFormat f : kFormats) {
+    format_->addItem(
+        QString::fromLatin1(to_string(f).data(), static_cast<qsizetype>(to_string(f).size())),
+        static_cast<int>(f));
+  }
+  auto* format_help = new QLabel;
+  format_help->setWordWrap(true);
+
+  path_ = new QLineEdit(QDir::current().filePath(default_file_name(ExportFormat::kCHeader)));
+  browse_ = new QPushButton("Browse...");
+  auto* path_row = new QHBoxLayout;
+  path_row->addWidget(path_, 1);
+  path_row->addWidget(browse_);
+
+  preview_ = new QPlainTextEdit;
+  preview_->setReadOnly(true);
+  preview_->setLineWrapMode(QPlainTextEdit::NoWrap);
+  preview_->setFont(QFontDatabase::systemFont(QFontDatabase::FixedFont));
+  preview_->setMinimumSize(640, 240);
+
+  refusal_ = new QLabel;
+  refusal_->setWordWrap(true);
+  refusal_->setStyleSheet("color: #b00020;");
+  refusal_->setTextInteractionFlags(Qt::TextSelectableByMouse);
+  force_ = new QCheckBox("Force: export anyway and record the failed rules in the file");
+
+  status_ = new QLabel;
+  status_->setWordWrap(true);
+  status_->setTextInteractionFlags(Qt::TextSelectableByMouse);
+
+  auto* buttons = new QDialogButtonBox;
+  export_ = buttons->addButton("Export", QDialogButtonBox::AcceptRole);
+  buttons->addButton(QDialogButtonBox::Close);
+
+  auto* form = new QFormLayout;
+  form->addRow("Format", format_);
+  form->addRow("", format_help);
+  form->addRow("Output file", path_row);
+  auto* layout = new QVBoxLayout(this);
+  layout->addLayout(form);
+  layout->addWidget(new QLabel("Preview of the output file:"));
+  layout->addWidget(preview_, 1);
+  // The rules can be many (two per channel): the refusal scrolls rather than push the rest off.
+  auto* refusal_area = new QScrollArea;
+  refusal_area->setWidgetResizable(true);
+  refusal_area->setFrameShape(QFrame::NoFrame);
+  refusal_area->setWidget(refusal_);
+  refusal_area->setMaximumHeight(160);
+  layout->addWidget(refusal_area);
+  layout->addWidget(force_);
+  layout->addWidget(status_);
+  layout->addWidget(buttons);
+
+  const bool refused = !provenance_.failed_rules.empty();
+  if (refused) {
+    QString text = QString(
+                       "Refusing to export: the set fails %1 error-severity rule(s) of "
+                       "decotune check (the estimator is undefined or unstable). Force "
+                       "exports it anyway and records them in the file:")
+                       .arg(provenance_.failed_rules.size());
+    for (const std::string& r : provenance_.failed_rules) {
+      text += "\n  " + QString::fromStdString(r);
+    }
+    refusal_->setText(text);
+  }
+  refusal_->setVisible(refused);
+  refusal_area->setVisible(refused);
+  force_->setVisible(refused);
+
+  connect(format_, &QComboBox::currentIndexChanged, this, [this, format_help](int) {
+    // A proposed name follows the format; a name the user chose stays.
+    const QFileInfo info(path_->text());
+    for (ExportFormat f : kFormats) {
+      if (info.fileName() == default_file_name(f) && f != format()) {
+        path_->setText(info.dir().filePath(default_file_name(format())));
+        break;
+      }
+    }
+    format_help->setText(format_description(format()));
+    update_preview();
+  });
+  connect(path_, &QLineEdit::textChanged, this, [this] { update_state(); });
+  connect(force_, &QCheckBox::toggled, this, [this] { update_state(); });
+  connect(browse_, &QPushButton::clicked, this, &ExportDialog::browse);
+  connect(export_, &QPushButton::clicked, this, [this] {
+    if (export_to(path_->text())) accept();
+  });
+  connect(buttons, &QDialogButtonBox::rejected, this, &QDialog::reject);
+
+  format_help->setText(format_description(format()));
+  update_preview();
+}
+
+ExportFormat ExportDialog::format() const {
+  return static_cast<ExportFormat>(format_->currentData().toInt());
+}
+
+void ExportDialog::set_format(ExportFormat f) {
+  format_->setCurrentIndex(format_->findData(static_cast<int>(f)));
+}
+
+void ExportDialog::update_preview() {
+  // The text does not depend on where it goes, so the preview needs no valid path.
+  try {
+    const std::vector<cli::ExportFile> files = cli::export_files(
+        preset_.estimators, provenance_, format(), to_path(default_file_name(format())));
+    preview_->setPlainText(QString::fromStdString(files.back().text));
+    preview_ok_ = true;
+  } catch (const std::exception& e) {
+    preview_->setPlainText(QString());
+    status_->setText(QString::fromStdString(e.what()));
+    preview_ok_ = false;
+  }
+  update_state();
+}
+
+void ExportDialog::update_state() {
+  const std::string problem = cli::export_target_problem(format(), to_path(path_->text()));
+  if (preview_ok_) {
+    status_->setText(problem.empty() ? QString()
+                                     : "Output file: " + QString::fromStdString(problem));
+  }
+  export_->setEnabled(preview_ok_ && problem.empty() &&
+                      !cli::export_refused(provenance_, force_->isChecked()));
+}
+
+void ExportDialog::browse() {
+  const QString chosen =
+      QFileDialog::getSaveFileName(this, "Export to", path_->text(), file_filter(format()));
+  if (!chosen.isEmpty()) path_->setText(chosen);
+}
+
+bool ExportDialog::export_to(const QString& path, QString* error) {
+  written_.clear();
+  QString message;
+  try {
+    for (const std::filesystem::path& p : cli::export_set(preset_.estimators, provenance_, format(),
+                                                          to_path(path), force_->isChecked())) {
+      written_.push_back(QString::fromStdString(p.string()));
+    }
+    QStringList names;
+    for (const QString& p : written_) names << p;
+    status_->setText("Wrote " + names.join(", ") + ".");
+    return true;
+  } catch (const cli::ExportRefused&) {
+    message = refusal_->text();
+  } catch (const std::exception& e) {
+    message = "Not exported: " + QString::fromStdString(e.what());
+  }
+  status_->setText(message);
+  if (error != nullptr) *error = message;
+  return false;
+}
+
+}  // namespace decotune::gui

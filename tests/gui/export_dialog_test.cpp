@@ -1,0 +1,214 @@
+// The export dialog (app/gui/export_dialog.hpp): every format writes the bytes `decotune export`
+// writes, c-header with the implementation beside it; the preview is the text written; a set
+// failing an error-severity rule is refused (nothing written) unless Force; a path that cannot
+// be written reports why and leaves nothing.
+#include "export_dialog.hpp"
+
+#include <QCheckBox>
+#include <QComboBox>
+#include <QDir>
+#include <QFile>
+#include <QLabel>
+#include <QLineEdit>
+#include <QPlainTextEdit>
+#include <QPushButton>
+#include <QTemporaryDir>
+#include <QtTest>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "cli.hpp"
+#include "decotune/presets/presets.hpp"
+#include "export.hpp"
+
+using decotune::cli::ExportFormat;
+using decotune::gui::ExportDialog;
+namespace presets = decotune::presets;
+
+namespace {
+
+struct CliRun {
+  int code;
+  std::string out, err;
+};
+
+/// `decotune args...` run in process.
+CliRun run_cli(std::vector<std::string> args) {
+  args.insert(args.begin(), "decotune");
+  std::vector<const char*> argv;
+  for (const auto& a : args) argv.push_back(a.c_str());
+  std::ostringstream out, err;
+  const int code = decotune::cli::run(static_cast<int>(argv.size()), argv.data(), out, err);
+  return {code, out.str(), err.str()};
+}
+
+QByteArray read_all(const QString& path) {
+  QFile f(path);
+  if (!f.open(QIODevice::ReadOnly)) return {};
+  return f.readAll();
+}
+
+QStringList entries(const QString& dir) {
+  return QDir(dir).entryList(QDir::AllEntries | QDir::NoDotAndDotDot | QDir::Hidden, QDir::Name);
+}
+
+const ExportFormat kFormats[] = {ExportFormat::kCHeader, ExportFormat::kJson,
+                                 ExportFormat::kPx4Params, ExportFormat::kArduPilotParam};
+
+const char* file_name(ExportFormat f) {
+  switch (f) {
+    case ExportFormat::kCHeader:
+      return "params.h";
+    case ExportFormat::kJson:
+      return "params.json";
+    case ExportFormat::kPx4Params:
+      return "vehicle.params";
+    case ExportFormat::kArduPilotParam:
+      return "vehicle.param";
+  }
+  return "out";
+}
+
+/// The paper preset with k1 = 0: fails corrector.range.k1 and corrector.hurwitz (errors).
+std::string failing_preset_yaml() {
+  presets::Preset p = presets::load_preset("paper");
+  p.name = "k1-zero";
+  for (auto& ch : p.estimators.channels) ch.corrector.k1 = 0.0;
+  return presets::to_yaml(p);
+}
+
+}  // namespace
+
+class ExportDialogTest : public QObject {
+  Q_OBJECT
+
+ private slots:
+  void everyFormatWritesWhatTheCommandLineWrites() {
+    const presets::Preset paper = presets::load_preset("paper");
+    for (ExportFormat f : kFormats) {
+      const std::string format(to_string(f));
+      QTemporaryDir gui_dir, cli_dir;
+      QVERIFY(gui_dir.isValid() && cli_dir.isValid());
+      // Into a folder that does not exist yet, as --out may name one.
+      const QString gui_path = gui_dir.filePath(QString("fw/") + file_name(f));
+      const QString cli_path = cli_dir.filePath(QString("fw/") + file_name(f));
+
+      ExportDialog dialog(paper, "paper");
+      dialog.set_format(f);
+      QCOMPARE(dialog.format_box()->currentText(), QString::fromStdString(format));
+      QVERIFY(dialog.refusal_label()->isHidden());
+      QString error;
+      QVERIFY2(dialog.export_to(gui_path, &error), qPrintable(error));
+      const CliRun r = run_cli(
+          {"export", "--preset", "paper", "--format", format, "--out", cli_path.toStdString()});
+      QVERIFY2(r.code == 0, r.err.c_str());
+
+      const QStringList expected =
+          f == ExportFormat::kCHeader
+              ? QStringList{"decotune_estimators.c", "decotune_estimators.h", file_name(f)}
+              : QStringList{file_name(f)};
+      QCOMPARE(entries(gui_dir.filePath("fw")), expected);  // no temporary file left
+      QCOMPARE(entries(cli_dir.filePath("fw")), expected);
+      for (const QString& name : expected) {
+        const QByteArray written = read_all(gui_dir.filePath("fw/" + name));
+        QVERIFY(!written.isEmpty());
+        QCOMPARE(written, read_all(cli_dir.filePath("fw/" + name)));
+      }
+      // The dialog reports the paths the command line prints, in its order.
+      QString cli_lines;
+      for (const QString& p : dialog.written()) {
+        cli_lines += "wrote " + QString(p).replace(gui_dir.path(), cli_dir.path()) + "\n";
+      }
+      QCOMPARE(cli_lines, QString::fromStdString(r.out));
+      // The preview is what went into the output file (for c-header the parameter header).
+      QCOMPARE(dialog.preview()->toPlainText().toUtf8(), read_all(gui_path));
+    }
+  }
+
+  void thePreviewFollowsTheFormatAndTheProposedNameToo() {
+    ExportDialog dialog(presets::load_preset("paper"), "paper");
+    QVERIFY(dialog.path_edit()->text().endsWith("decotune_params.h"));
+    QVERIFY(dialog.preview()->toPlainText().contains("#define DECO_X_CORRECTOR"));
+    QVERIFY(dialog.export_button()->isEnabled());
+    dialog.set_format(ExportFormat::kArduPilotParam);
+    QVERIFY(dialog.path_edit()->text().endsWith("decotune.param"));
+    QVERIFY(dialog.preview()->toPlainText().contains("DECO_X_K1,1\n"));
+    dialog.path_edit()->setText("/tmp/my-own.param");
+    dialog.set_format(ExportFormat::kJson);
+    QCOMPARE(dialog.path_edit()->text(), QString("/tmp/my-own.param"));  // the user's name stays
+    QVERIFY(dialog.preview()->toPlainText().startsWith("{"));
+    // A folder is not a file name: said, and Export is off.
+    dialog.path_edit()->setText(QDir::tempPath());
+    QVERIFY(!dialog.export_button()->isEnabled());
+    QVERIFY2(dialog.status_label()->text().contains("expected a file name"),
+             qPrintable(dialog.status_label()->text()));
+  }
+
+  void aFailingSetIsRefusedUnlessForced() {
+    QTemporaryDir dir;
+    QVERIFY(dir.isValid());
+    const QString preset_path = dir.filePath("k1zero.yaml");
+    {
+      QFile f(preset_path);
+      QVERIFY(f.open(QIODevice::WriteOnly));
+      f.write(QByteArray::fromStdString(failing_preset_yaml()));
+    }
+    const presets::Preset failing = presets::load_preset(preset_path.toStdString());
+    ExportDialog dialog(failing, preset_path);
+    QVERIFY(!dialog.refusal_label()->isHidden());
+    QVERIFY2(dialog.refusal_label()->text().contains("x corrector.range.k1: value 0, expected > 0"),
+             qPrintable(dialog.refusal_label()->text()));
+    QVERIFY(!dialog.force_box()->isHidden());
+    QVERIFY(!dialog.export_button()->isEnabled());
+
+    const QString out = dir.filePath("fw/decotune_params.h");
+    QString error;
+    QVERIFY(!dialog.export_to(out, &error));
+    QVERIFY2(error.contains("corrector.hurwitz"), qPrintable(error));
+    QCOMPARE(entries(dir.path()), QStringList{"k1zero.yaml"});  // nothing written, no folder
+
+    dialog.force_box()->setChecked(true);
+    QVERIFY(dialog.export_button()->isEnabled());
+    QVERIFY(dialog.preview()->toPlainText().contains("EXPORTED WITH --force"));
+    QVERIFY2(dialog.export_to(out, &error), qPrintable(error));
+    QTemporaryDir cli_dir;
+    const QString cli_out = cli_dir.filePath("decotune_params.h");
+    const CliRun r = run_cli({"export", "--preset", preset_path.toStdString(), "--format",
+                              "c-header", "--out", cli_out.toStdString(), "--force"});
+    QVERIFY2(r.code == 0, r.err.c_str());
+    QCOMPARE(read_all(out), read_all(cli_out));
+  }
+
+  void aPathThatCannotBeWrittenReportsWhyAndLeavesNothing() {
+    QTemporaryDir dir;
+    QVERIFY(dir.isValid());
+    const QString blocker = dir.filePath("not-a-folder");
+    {
+      QFile f(blocker);
+      QVERIFY(f.open(QIODevice::WriteOnly));
+      f.write("a file where the export wants a folder\n");
+    }
+    ExportDialog dialog(presets::load_preset("paper"), "paper");
+    for (ExportFormat f : kFormats) {
+      dialog.set_format(f);
+      for (const QString& path : {blocker + "/decotune_params.h", blocker + "/deeper/out.h"}) {
+        QString error;
+        QVERIFY(!dialog.export_to(path, &error));
+        QVERIFY2(error.contains("not-a-folder"), qPrintable(error));
+        QCOMPARE(dialog.status_label()->text(), error);
+        QVERIFY(dialog.written().empty());
+        QCOMPARE(entries(dir.path()), QStringList{"not-a-folder"});
+      }
+    }
+    // The implementation files' own names cannot take the parameter header.
+    dialog.set_format(ExportFormat::kCHeader);
+    QString error;
+    QVERIFY(!dialog.export_to(dir.filePath("decotune_estimators.h"), &error));
+    QVERIFY2(error.contains("decotune_estimators.h"), qPrintable(error));
+    QCOMPARE(entries(dir.path()), QStringList{"not-a-folder"});
+  }
+};
+
+QTEST_MAIN(ExportDialogTest)
+#include "export_dialog_test.moc"
