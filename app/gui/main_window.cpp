@@ -16,10 +16,12 @@
 #include <QToolBar>
 #include <QUndoStack>
 
+#include "export_dialog.hpp"
 #include "parameter_editor.hpp"
 #include "plot_area.hpp"
 #include "recent_files.hpp"
 #include "rule_panel.hpp"
+#include "tuning_panel.hpp"
 
 namespace decotune::gui {
 namespace {
@@ -33,6 +35,9 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
   setObjectName("main_window");
   plots_ = new PlotArea;
   setCentralWidget(plots_);
+  tuning_ = new TuningPanel;
+  tuning_->setObjectName("tuning_panel");
+  plots_->addTab(tuning_, tr("Tuning"));
 
   editor_ = new ParameterEditor;
   auto* scroll = new QScrollArea;
@@ -84,6 +89,10 @@ void MainWindow::build_menus() {
   file->addAction(tr("&Save"), this, &MainWindow::save)->setShortcut(QKeySequence::Save);
   file->addAction(tr("Save &as..."), this, &MainWindow::save_as_dialog)
       ->setShortcut(QKeySequence::SaveAs);
+  file->addSeparator();
+  export_action_ =
+      file->addAction(tr("&Export for firmware..."), this, &MainWindow::open_export_dialog);
+  export_action_->setShortcut(tr("Ctrl+E"));
   file->addSeparator();
   file->addAction(tr("&Quit"), this, &QWidget::close)->setShortcut(QKeySequence::Quit);
 
@@ -152,6 +161,7 @@ void MainWindow::wire() {
 
   connect(&document_, &Document::parameters_changed, this, [this] {
     editor_->set_estimators(document_.preset().estimators);
+    tuning_stale_ = true;
     recompute();
   });
   connect(&document_, &Document::preset_replaced, this, [this] {
@@ -163,7 +173,21 @@ void MainWindow::wire() {
     editor_->set_simulated_channel(document_.scenario().channel);
     editor_->set_channel(document_.scenario().channel);
     update_scenario_box();
+    // A new preset or scenario is a new problem: a run under way for the old one is dropped.
+    tuning_->set_problem(document_.preset(), presets::Scenario{document_.scenario()});
+    tuning_stale_ = false;
     recompute();
+  });
+  // Parameters edited since (an accepted result too) are picked up when the tab is shown again:
+  // not while it runs, and not while it is in use, which would reset its editors and results.
+  connect(plots_, &QTabWidget::currentChanged, this, [this] {
+    if (plots_->currentWidget() == tuning_ && tuning_stale_) refresh_tuning_problem();
+  });
+  connect(tuning_, &TuningPanel::accept_requested, this, [this](const presets::Preset& tuned) {
+    document_.apply_parameters(tuned, tr("Accept the tuned parameters"));
+  });
+  connect(tuning_, &TuningPanel::revert_requested, this, [this](const presets::Preset& original) {
+    document_.apply_parameters(original, tr("Revert to the parameters before tuning"));
   });
   connect(&document_, &Document::amplitudes_changed, this, [this] {
     plots_->set_amplitudes(document_.corrector_amplitude(), document_.observer_amplitude(),
@@ -223,6 +247,19 @@ void MainWindow::on_failed(const FailedUpdate& update) {
   if (update.check) rules_->show_report(*update.check, true);
   status_->setText(tr("Cannot compute: %1").arg(update.message));
   emit computation_failed(update.message);
+}
+
+void MainWindow::refresh_tuning_problem() {
+  if (tuning_->is_running()) return;
+  tuning_->set_problem(document_.preset(), presets::Scenario{document_.scenario()});
+  tuning_stale_ = false;
+}
+
+void MainWindow::open_export_dialog() {
+  auto* dialog = new ExportDialog(document_.preset(), document_.source(), this);
+  dialog->setObjectName("export_dialog");
+  dialog->setAttribute(Qt::WA_DeleteOnClose);
+  dialog->open();
 }
 
 void MainWindow::show_error(const QString& title, const QString& message) {

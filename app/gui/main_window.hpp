@@ -1,6 +1,7 @@
 #pragma once
 // The workbench window: the parameter editor (left), the plots (centre, with the tuning tab),
-// the rules (bottom); the menus for files, undo/redo, the scenario and the compared set. It
+// the rules (bottom); the menus for files (export included), undo/redo, the scenario and the
+// compared set. It
 // wires the panels to the document and to the live controller and computes nothing itself.
 #include <QMainWindow>
 #include <QString>
@@ -19,6 +20,7 @@ class ParameterEditor;
 class PlotArea;
 class RecentFiles;
 class RulePanel;
+class TuningPanel;
 
 class MainWindow : public QMainWindow {
   Q_OBJECT
@@ -45,6 +47,10 @@ class MainWindow : public QMainWindow {
   ParameterEditor* editor() const noexcept { return editor_; }
   RulePanel* rules() const noexcept { return rules_; }
   PlotArea* plots() const noexcept { return plots_; }
+  /// The "Tuning" tab (of the plot area).
+  TuningPanel* tuning() const noexcept { return tuning_; }
+  /// File > Export: opens the export dialog for the current set (non-modal).
+  QAction* export_action() const noexcept { return export_action_; }
   /// The last error shown ("" when none was).
   const QString& last_error() const noexcept { return last_error_; }
   /// Whether the latest generation's fast (and slow) stage has been drawn.
@@ -76,6 +82,9 @@ class MainWindow : public QMainWindow {
   void on_live(const LiveUpdate& update);
   void on_extended(const ExtendedUpdate& update);
   void on_failed(const FailedUpdate& update);
+  /// Gives the tuning tab the current set and scenario, unless a run is under way.
+  void refresh_tuning_problem();
+  void open_export_dialog();
 
   Document document_;
   LiveController controller_;
@@ -83,6 +92,10 @@ class MainWindow : public QMainWindow {
   RulePanel* rules_{nullptr};
   PlotArea* plots_{nullptr};
   RecentFiles* recent_{nullptr};
+  TuningPanel* tuning_{nullptr};
+  /// The parameters changed since the tuning tab was given its problem.
+  bool tuning_stale_{false};
+  QAction* export_action_{nullptr};
   QComboBox* scenario_box_{nullptr};
   QLabel* status_{nullptr};
   QLabel* compare_label_{nullptr};

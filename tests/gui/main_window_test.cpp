@@ -12,8 +12,12 @@
 #include <QLabel>
 #include <QLineEdit>
 #include <QMessageBox>
+#include <QPlainTextEdit>
+#include <QPushButton>
 #include <QSettings>
+#include <QSignalSpy>
 #include <QSlider>
+#include <QSpinBox>
 #include <QTemporaryDir>
 #include <QTest>
 #include <QUndoStack>
@@ -21,10 +25,12 @@
 #include <vector>
 
 #include "decotune/presets/presets.hpp"
+#include "export_dialog.hpp"
 #include "parameter_editor.hpp"
 #include "plot_area.hpp"
 #include "plot_panel.hpp"
 #include "rule_panel.hpp"
+#include "tuning_panel.hpp"
 
 using decotune::Channel;
 using decotune::gui::Field;
@@ -257,6 +263,53 @@ class MainWindowTest : public QObject {
     for (Channel c : decotune::kAllChannels) QCOMPARE(k(*w_, c, Field::kK4), 9.0);
     QCOMPARE(w_->document().undo_stack().count(), 1);
     SETTLE(*w_);
+  }
+
+  void acceptingATuningResultIsOneUndoableEdit() {
+    decotune::gui::TuningPanel* panel = w_->tuning();
+    QCOMPARE(w_->plots()->tabText(w_->plots()->indexOf(panel)), QString("Tuning"));
+    // The tab tunes the set as edited, on the scenario the window simulates.
+    w_->editor()->spin_box(Field::kK2)->setValue(12.0);
+    QVERIFY(w_->select_scenario("step"));
+    SETTLE(*w_);
+    w_->plots()->setCurrentWidget(panel);
+    panel->max_evaluations_box()->setValue(6);
+    panel->training_seeds_box()->setValue(1);
+    panel->validation_seeds_box()->setValue(0);
+    QSignalSpy finished(panel, &decotune::gui::TuningPanel::finished);
+    QSignalSpy accepted(panel, &decotune::gui::TuningPanel::accept_requested);
+    panel->start_button()->click();
+    QTRY_VERIFY_WITH_TIMEOUT(finished.count() == 1, kTimeoutMs);
+    QVERIFY(panel->accept_button()->isEnabled());
+
+    const decotune::EstimatorSet before = w_->document().preset().estimators;
+    const int commands = w_->document().undo_stack().count();
+    panel->accept_button()->click();
+    QCOMPARE(accepted.count(), 1);
+    const auto tuned = qvariant_cast<decotune::presets::Preset>(accepted.at(0).at(0));
+    QVERIFY(w_->document().preset().estimators == tuned.estimators);
+    if (tuned.estimators == before) QSKIP("six evaluations found nothing better than the start");
+    QCOMPARE(w_->document().undo_stack().count(), commands + 1);
+    QCOMPARE(w_->document().undo_stack().undoText(), QString("Accept the tuned parameters"));
+    SETTLE(*w_);
+    w_->document().undo_stack().undo();
+    QVERIFY(w_->document().preset().estimators == before);
+    QCOMPARE(k(*w_, Channel::kX, Field::kK2), 12.0);
+  }
+
+  void fileExportOpensTheDialogOnTheCurrentSet() {
+    w_->editor()->spin_box(Field::kK1)->setValue(0.0);  // fails corrector.range.k1, an error
+    w_->export_action()->trigger();
+    decotune::gui::ExportDialog* dialog = nullptr;
+    QTRY_VERIFY((dialog = w_->findChild<decotune::gui::ExportDialog*>("export_dialog")) &&
+                dialog->isVisible());
+    bool names_k1 = false;
+    for (const std::string& rule : dialog->failed_rules()) {
+      names_k1 = names_k1 || rule.find("corrector.range.k1") != std::string::npos;
+    }
+    QVERIFY(names_k1);
+    dialog->close();
+    QTRY_VERIFY(w_->findChild<decotune::gui::ExportDialog*>("export_dialog") == nullptr);
   }
 
   void saveAndOpenRoundTrip() {
