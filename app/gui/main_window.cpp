@@ -37,7 +37,13 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
   setCentralWidget(plots_);
   tuning_ = new TuningPanel;
   tuning_->setObjectName("tuning_panel");
-  plots_->addTab(tuning_, tr("Tuning"));
+  // Scrolled, so that the panel's many editors do not make the whole window taller.
+  tuning_tab_ = new QScrollArea;
+  tuning_tab_->setObjectName("tuning_tab");
+  tuning_tab_->setWidget(tuning_);
+  tuning_tab_->setWidgetResizable(true);
+  tuning_tab_->setFrameShape(QFrame::NoFrame);
+  plots_->addTab(tuning_tab_, tr("Tuning"));
 
   editor_ = new ParameterEditor;
   auto* scroll = new QScrollArea;
@@ -181,7 +187,7 @@ void MainWindow::wire() {
   // Parameters edited since (an accepted result too) are picked up when the tab is shown again:
   // not while it runs, and not while it is in use, which would reset its editors and results.
   connect(plots_, &QTabWidget::currentChanged, this, [this] {
-    if (plots_->currentWidget() == tuning_ && tuning_stale_) refresh_tuning_problem();
+    if (plots_->currentWidget() == tuning_tab_ && tuning_stale_) refresh_tuning_problem();
   });
   connect(tuning_, &TuningPanel::accept_requested, this, [this](const presets::Preset& tuned) {
     document_.apply_parameters(tuned, tr("Accept the tuned parameters"));

@@ -13,6 +13,7 @@ class QAction;
 class QComboBox;
 class QLabel;
 class QMessageBox;
+class QScrollArea;
 
 namespace decotune::gui {
 
@@ -47,8 +48,9 @@ class MainWindow : public QMainWindow {
   ParameterEditor* editor() const noexcept { return editor_; }
   RulePanel* rules() const noexcept { return rules_; }
   PlotArea* plots() const noexcept { return plots_; }
-  /// The "Tuning" tab (of the plot area).
+  /// The panel of the "Tuning" tab (of the plot area), and the tab itself.
   TuningPanel* tuning() const noexcept { return tuning_; }
+  QScrollArea* tuning_tab() const noexcept { return tuning_tab_; }
   /// File > Export: opens the export dialog for the current set (non-modal).
   QAction* export_action() const noexcept { return export_action_; }
   /// The last error shown ("" when none was).
@@ -93,6 +95,7 @@ class MainWindow : public QMainWindow {
   PlotArea* plots_{nullptr};
   RecentFiles* recent_{nullptr};
   TuningPanel* tuning_{nullptr};
+  QScrollArea* tuning_tab_{nullptr};
   /// The parameters changed since the tuning tab was given its problem.
   bool tuning_stale_{false};
   QAction* export_action_{nullptr};

@@ -14,6 +14,7 @@
 #include <QMessageBox>
 #include <QPlainTextEdit>
 #include <QPushButton>
+#include <QScrollArea>
 #include <QSettings>
 #include <QSignalSpy>
 #include <QSlider>
@@ -267,12 +268,13 @@ class MainWindowTest : public QObject {
 
   void acceptingATuningResultIsOneUndoableEdit() {
     decotune::gui::TuningPanel* panel = w_->tuning();
-    QCOMPARE(w_->plots()->tabText(w_->plots()->indexOf(panel)), QString("Tuning"));
+    QCOMPARE(w_->plots()->tabText(w_->plots()->indexOf(w_->tuning_tab())), QString("Tuning"));
+    QVERIFY(w_->tuning_tab()->isAncestorOf(panel));
     // The tab tunes the set as edited, on the scenario the window simulates.
     w_->editor()->spin_box(Field::kK2)->setValue(12.0);
     QVERIFY(w_->select_scenario("step"));
     SETTLE(*w_);
-    w_->plots()->setCurrentWidget(panel);
+    w_->plots()->setCurrentWidget(w_->tuning_tab());
     panel->max_evaluations_box()->setValue(6);
     panel->training_seeds_box()->setValue(1);
     panel->validation_seeds_box()->setValue(0);
