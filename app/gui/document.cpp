@@ -111,7 +111,11 @@ std::optional<QString> Document::save(const QString& path) {
 }
 
 bool Document::source_is_file() const {
-  return QFileInfo::exists(source_) && QFileInfo(source_).isFile();
+  // A built-in's name is the built-in even when a file of that name exists (as for the loader).
+  for (const std::string& name : presets::builtin_preset_names()) {
+    if (source_ == q(name)) return false;
+  }
+  return QFileInfo(source_).isFile();
 }
 
 std::optional<QString> Document::edit(Channel channel, Field field, double value, bool all_channels,

@@ -179,6 +179,8 @@ void MainWindow::wire() {
     editor_->set_simulated_channel(document_.scenario().channel);
     editor_->set_channel(document_.scenario().channel);
     update_scenario_box();
+    plots_->set_amplitudes(document_.corrector_amplitude(), document_.observer_amplitude(),
+                           document_.scenario().channel);
     // A new preset or scenario is a new problem: a run under way for the old one is dropped.
     tuning_->set_problem(document_.preset(), presets::Scenario{document_.scenario()});
     tuning_stale_ = false;

@@ -6,6 +6,7 @@
 #include <qcustomplot.h>
 
 #include <QCheckBox>
+#include <QDir>
 #include <QDoubleSpinBox>
 #include <QFile>
 #include <QFileInfo>
@@ -336,6 +337,21 @@ class MainWindowTest : public QObject {
                 .value("recent_files")
                 .toStringList()
                 .contains(QFileInfo(path).absoluteFilePath()));
+  }
+
+  void aBuiltInStaysABuiltInBesideAFileOfItsName() {
+    const QString cwd = QDir::currentPath();
+    QVERIFY(QDir::setCurrent(files_.path()));
+    {
+      QFile f("paper");
+      QVERIFY(f.open(QIODevice::WriteOnly));
+      f.write("not a preset\n");
+    }
+    QVERIFY(w_->open_preset("paper"));
+    const bool is_file = w_->document().source_is_file();
+    QVERIFY(QDir::setCurrent(cwd));
+    QVERIFY(!is_file);  // Save asks where instead of overwriting ./paper
+    QVERIFY(!QSettings().value("recent_files").toStringList().contains(files_.filePath("paper")));
   }
 
   void compareOverlaysDashedCurvesOnEveryPlot() {
