@@ -202,6 +202,9 @@ TEST(Workbench, ChatterSweepFollowsThePeriodTwoScalingLaw) {
   const Figure f = make_figure("chatter", compute_live(r), &*si);
   ASSERT_EQ(f.curves.size(), 2u);
   EXPECT_EQ(f.curves[0].label, "tolerance chatter_max");
+  // The set's Ts is still marked: a decade either side of the lone tolerance level.
+  EXPECT_EQ(f.curves[1].x[0], r.estimators.sample_period_s);
+  EXPECT_DOUBLE_EQ(f.curves[1].y[1] / f.curves[1].y[0], 100.0);
   EXPECT_NE(f.title.find("none above 1e-12"), std::string::npos);
 }
 
@@ -250,7 +253,7 @@ TEST(Workbench, OverlayMarksTheComparedCurvesAndTagsBoth) {
     const std::string& src = compared ? b.curves[i - a.curves.size()].label : a.curves[i].label;
     EXPECT_EQ(o.curves[i].label, src + (compared ? " (tuned)" : " (paper)"));
   }
-  EXPECT_NE(o.curves[1].y, o.curves[a.curves.size() + 1].y);  // xh4 moved with k3
+  EXPECT_NE(o.curves[0].y, o.curves[a.curves.size()].y);  // xh4 moved with k3
   EXPECT_EQ(overlay(a, b, "", "tuned").curves[0].label, a.curves[0].label);
 }
 

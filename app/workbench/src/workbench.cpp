@@ -286,8 +286,9 @@ Figure make_figure(std::string_view id, const LiveResult& live, const ExtendedRe
     f.title = "Uncertainty and its estimate, channel " + ch;
     f.x_label = "t (s)";
     f.y_label = "uncertainty (" + accel_unit + ")";
-    f.curves.push_back({"uncertainty sigma", tr.t, tr.sigma});
+    // The noisy estimate first, so the truth is drawn over it.
     f.curves.push_back({"observer xh4", tr.t, tr.xh4});
+    f.curves.push_back({"uncertainty sigma", tr.t, tr.sigma});
   } else if (id == "bode-magnitude" || id == "bode-phase") {
     const bool magnitude = id == "bode-magnitude";
     const analysis::ChannelAnalysis& a = live.analysis;
@@ -369,7 +370,12 @@ Figure make_figure(std::string_view id, const LiveResult& live, const ExtendedRe
       if (drawn == 0) f.title += ": none above 1e-12 m/s at any Ts";
       f.curves.push_back({"tolerance chatter_max", {c.ts.front(), c.ts.back()},
                           positive_or_nan({c.chatter_max, c.chatter_max})});
-      const auto [lo, hi] = positive_y_range(f);
+      // A vertical line at the set's Ts over the data, or a decade either side of a lone level.
+      auto [lo, hi] = positive_y_range(f);
+      if (hi <= lo * 1.0000001) {
+        lo /= 10.0;
+        hi *= 10.0;
+      }
       f.curves.push_back({"the set's Ts", {c.design_ts, c.design_ts}, {lo, hi}});
     }
   } else {
