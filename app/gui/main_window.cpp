@@ -164,6 +164,7 @@ void MainWindow::wire() {
   connect(editor_, &ParameterEditor::discretisation_requested, &document_,
           &Document::set_discretisation);
   connect(plots_, &PlotArea::amplitudes_requested, &document_, &Document::set_amplitudes);
+  connect(rules_, &RulePanel::channel_activated, editor_, &ParameterEditor::set_channel);
 
   connect(&document_, &Document::parameters_changed, this, [this] {
     editor_->set_estimators(document_.preset().estimators);

@@ -56,6 +56,10 @@ RulePanel::RulePanel(QWidget* parent) : QWidget(parent) {
   layout->addLayout(top);
   layout->addWidget(table_);
 
+  connect(table_, &QTableWidget::activated, this, [this](const QModelIndex& index) {
+    const QString name = table_->item(index.row(), kChannel)->text();
+    if (auto c = parse_channel(name.toStdString())) emit channel_activated(*c);
+  });
   connect(channel_filter_, &QComboBox::currentIndexChanged, this, &RulePanel::refill);
   connect(failures_only_, &QCheckBox::toggled, this, &RulePanel::refill);
 }

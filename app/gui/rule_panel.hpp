@@ -2,7 +2,8 @@
 // The rules of `decotune check` for the current set, live: one row per rule of every channel
 // with its verdict, severity, id, channel, value, the relation and threshold it is held to, the
 // equation it comes from and the hint. Failing errors and failing warnings are highlighted
-// differently and listed first; a filter shows one channel or the failures only.
+// differently and listed first; a filter shows one channel or the failures only. Activating a
+// row asks for its channel to be edited.
 #include <QWidget>
 #include <optional>
 #include <string_view>
@@ -35,6 +36,10 @@ class RulePanel : public QWidget {
   QString verdict_text(std::string_view id, Channel channel) const;
   QTableWidget* table() const noexcept { return table_; }
   QLabel* summary() const noexcept { return summary_; }
+
+ signals:
+  /// A rule's row was activated (double-click or Enter): its channel, to edit it.
+  void channel_activated(decotune::Channel channel);
 
  private:
   void refill();

@@ -20,6 +20,7 @@
 #include <QSignalSpy>
 #include <QSlider>
 #include <QSpinBox>
+#include <QTableWidget>
 #include <QTemporaryDir>
 #include <QTest>
 #include <QUndoStack>
@@ -140,6 +141,18 @@ class MainWindowTest : public QObject {
     QCOMPARE(w_->rules()->verdict_text("corrector.range.alpha_c.upper", Channel::kX),
              QString("FAIL"));
     QVERIFY(w_->rules()->summary()->text().contains("error"));
+  }
+
+  void activatingARuleEditsItsChannel() {
+    QCOMPARE(w_->editor()->channel(), Channel::kX);
+    QTableWidget* table = w_->rules()->table();
+    const int row = w_->rules()->row_of("observer.no_oscillation", Channel::kTheta);
+    QVERIFY(row >= 0);
+    table->setFocus();
+    table->setCurrentCell(row, decotune::gui::RulePanel::kId);
+    QTest::keyClick(table, Qt::Key_Return);
+    QCOMPARE(w_->editor()->channel(), Channel::kTheta);
+    QCOMPARE(w_->editor()->spin_box(Field::kK4)->value(), k(*w_, Channel::kTheta, Field::kK4));
   }
 
   void aValueTheEngineRefusesIsNotAppliedAndSaysWhy() {
