@@ -180,6 +180,22 @@ class ExportDialogTest : public QObject {
     QCOMPARE(read_all(out), read_all(cli_out));
   }
 
+  void aSetTheFormatCannotCarryIsRefusedWithTheReason() {
+    // c1 = k1 eps_c^(rho - 3) beyond float's range on channel y: the firmware cannot run it.
+    presets::Preset p = presets::load_preset("paper");
+    p.estimators[decotune::Channel::kY].corrector.eps_c = 1e-14;
+    ExportDialog dialog(p, "tiny-eps");
+    QVERIFY(dialog.preview()->toPlainText().isEmpty());
+    QVERIFY2(dialog.status_label()->text().contains("channel y corrector: the derived constant c1"),
+             qPrintable(dialog.status_label()->text()));
+    QVERIFY(!dialog.export_button()->isEnabled());
+    QTemporaryDir dir;
+    QString error;
+    QVERIFY(!dialog.export_to(dir.filePath("fw/decotune_params.h"), &error));
+    QVERIFY2(error.contains("beyond float's range"), qPrintable(error));
+    QVERIFY(entries(dir.path()).isEmpty());
+  }
+
   void aPathThatCannotBeWrittenReportsWhyAndLeavesNothing() {
     QTemporaryDir dir;
     QVERIFY(dir.isValid());
