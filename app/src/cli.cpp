@@ -176,7 +176,8 @@ int run(int argc, const char* const* argv, std::ostream& out, std::ostream& err)
   plot_cmd
       ->add_option("--figure", plot.figure,
                    "all, or one of time-response, estimate-errors, uncertainty, bode-magnitude, "
-                   "bode-phase, natural-frequency, damping, describing-function, chatter")
+                   "bode-phase, natural-frequency, damping, describing-function-corrector, "
+                   "describing-function-observer, chatter")
       ->capture_default_str();
   plot_cmd->add_option("--format", plot.format,
                        "png or pdf; default: pdf when --out ends in .pdf, else png");

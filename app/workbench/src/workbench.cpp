@@ -205,11 +205,15 @@ std::optional<ExtendedResult> compute_extended(const Request& request,
 const std::vector<std::string>& figure_ids() {
   static const std::vector<std::string> ids{
       "time-response", "estimate-errors", "uncertainty",         "bode-magnitude", "bode-phase",
-      "natural-frequency", "damping",     "describing-function", "chatter"};
+      "natural-frequency", "damping",     "describing-function-corrector",
+      "describing-function-observer",     "chatter"};
   return ids;
 }
 
-bool needs_extended(std::string_view id) { return id == "describing-function" || id == "chatter"; }
+bool needs_extended(std::string_view id) {
+  return id == "describing-function-corrector" || id == "describing-function-observer" ||
+         id == "chatter";
+}
 
 namespace {
 
@@ -327,26 +331,27 @@ Figure make_figure(std::string_view id, const LiveResult& live, const ExtendedRe
                         {wn ? c.natural_frequency() : c.damping(),
                          wn ? o.natural_frequency() : o.damping()},
                         CurveStyle::kDots});
-  } else if (id == "describing-function") {
-    f.title = "Describing function: quasi-linear model against simulation, channel " + ch;
+  } else if (id == "describing-function-corrector" || id == "describing-function-observer") {
+    // One figure per estimator: their gains can lie hundreds of dB apart (the paper's corrector
+    // sits near -280 dB, its observer near 0 dB), which one axis cannot show.
+    const bool corrector = id == "describing-function-corrector";
+    f.title = std::string("Describing function of the ") + (corrector ? "corrector" : "observer") +
+              ": quasi-linear model against simulation, channel " + ch;
     f.x_label = "frequency (rad/s)";
     f.y_label = "gain (dB)";
     f.log_x = true;
     if (extended) {
-      const auto add = [&f](const std::string& name, const std::vector<IdentificationPoint>& pts) {
-        Curve predicted{name + " quasi-linear", {}, {}};
-        Curve identified{name + " simulated at Ts", {}, {}, CurveStyle::kDots};
-        for (const IdentificationPoint& p : pts) {
-          predicted.x.push_back(p.frequency_rad_s);
-          predicted.y.push_back(p.predicted_gain_db);
-          identified.x.push_back(p.frequency_rad_s);
-          identified.y.push_back(p.identified_gain_db);
-        }
-        f.curves.push_back(std::move(predicted));
-        f.curves.push_back(std::move(identified));
-      };
-      add("corrector y1 -> xh1", extended->corrector);
-      add("observer y2 -> xh4", extended->observer);
+      const std::string path = corrector ? "y1 -> xh1" : "y2 -> xh4";
+      Curve predicted{path + " quasi-linear", {}, {}};
+      Curve identified{path + " simulated at Ts", {}, {}, CurveStyle::kDots};
+      for (const IdentificationPoint& p : corrector ? extended->corrector : extended->observer) {
+        predicted.x.push_back(p.frequency_rad_s);
+        predicted.y.push_back(p.predicted_gain_db);
+        identified.x.push_back(p.frequency_rad_s);
+        identified.y.push_back(p.identified_gain_db);
+      }
+      f.curves.push_back(std::move(predicted));
+      f.curves.push_back(std::move(identified));
     }
   } else if (id == "chatter") {
     f.title = "Corrector chatter band against the sample period, channel " + ch;

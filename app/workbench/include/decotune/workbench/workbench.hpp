@@ -146,10 +146,10 @@ struct Figure {
 };
 
 /// Every figure, in display order: "time-response", "estimate-errors", "uncertainty",
-/// "bode-magnitude", "bode-phase", "natural-frequency", "damping", "describing-function",
-/// "chatter".
+/// "bode-magnitude", "bode-phase", "natural-frequency", "damping",
+/// "describing-function-corrector", "describing-function-observer", "chatter".
 const std::vector<std::string>& figure_ids();
-/// Whether a figure needs the extended stage ("describing-function", "chatter").
+/// Whether a figure needs the extended stage (the describing-function figures and "chatter").
 bool needs_extended(std::string_view id);
 
 /// The figure `id` of a result; `extended` may be null (the figure then has no curves when it
