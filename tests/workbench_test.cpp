@@ -51,8 +51,8 @@ TEST(Workbench, TraceReproducesTheSimulatorsMetricsIncludingTheKalmanBaseline) {
   ASSERT_EQ(live.simulation.status, SimulationStatus::kCompleted);
   const Trace& tr = live.trace;
   EXPECT_EQ(static_cast<std::int64_t>(tr.t.size()), live.simulation.estimator_steps);
-  for (const auto* v : {&tr.x1, &tr.y1, &tr.xh1, &tr.kf1, &tr.x2, &tr.y2, &tr.xh2, &tr.kf2,
-                        &tr.sigma, &tr.xh4}) {
+  for (const auto* v :
+       {&tr.x1, &tr.y1, &tr.xh1, &tr.kf1, &tr.x2, &tr.y2, &tr.xh2, &tr.kf2, &tr.sigma, &tr.xh4}) {
     EXPECT_EQ(v->size(), tr.t.size());
   }
   const Metrics& m = live.simulation.metrics;
@@ -97,8 +97,8 @@ TEST(Workbench, NaturalFrequencyAndDampingFollowTheQuasiLinearClosedForms) {
   EXPECT_TRUE(wn.log_x && wn.log_y);
   const Curve& marker = wn.curves[2];
   EXPECT_EQ(marker.style, CurveStyle::kDots);
-  EXPECT_DOUBLE_EQ(marker.y[0], analysis::corrector_at_amplitude(c, r.corrector_amplitude)
-                                    .natural_frequency());
+  EXPECT_DOUBLE_EQ(marker.y[0],
+                   analysis::corrector_at_amplitude(c, r.corrector_amplitude).natural_frequency());
   EXPECT_DOUBLE_EQ(marker.y[1],
                    analysis::observer_quasi_linear(o, r.observer_amplitude).natural_frequency());
 }
@@ -124,10 +124,11 @@ TEST(Workbench, BodeFiguresFollowTheRequestedAmplitude) {
 // at Ts, against its quasi-linear model at the error amplitudes the simulation measured. With
 // the paper's semi-implicit set both agree closely: the observer within 0.8 dB over the grid
 // (0.66 dB measured at its resonance, 7-15 rad/s: backward Euler's numerical damping there is
-// of order w Ts / 2 = 5%, which lowers a peak of zeta_o = 0.45 by about that), and the corrector within 0.1 dB at about -280 dB (its near-relay velocity term, alpha_c =
-// 0.1, holds xh2 to y2 = 0, so xh1 does not follow y1 at all: the estimate is the velocity
-// integrated). Run as RK4 instead, the same corrector chatters at Ts and its simulated gain
-// rises 200 dB above the model: the figure shows what the scheme does, not only the model.
+// of order w Ts / 2 = 5%, which lowers a peak of zeta_o = 0.45 by about that), and the corrector
+// within 0.1 dB at about -280 dB (its near-relay velocity term, alpha_c = 0.1, holds xh2 to y2 = 0,
+// so xh1 does not follow y1 at all: the estimate is the velocity integrated). Run as RK4 instead,
+// the same corrector chatters at Ts and its simulated gain rises 200 dB above the model: the figure
+// shows what the scheme does, not only the model.
 TEST(Workbench, DescribingFunctionModelAgainstIdentification) {
   Request r = paper_request();
   ASSERT_EQ(r.estimators.discretisation, Discretisation::kSemiImplicit);

@@ -8,13 +8,6 @@
 namespace decotune::gui {
 namespace {
 
-bool same_request(const workbench::Request& a, const workbench::Request& b) {
-  return a.estimators == b.estimators && a.tolerances == b.tolerances && a.scenario == b.scenario &&
-         a.seed == b.seed && a.corrector_amplitude == b.corrector_amplitude &&
-         a.observer_amplitude == b.observer_amplitude &&
-         a.identification_points == b.identification_points && a.chatter_points == b.chatter_points;
-}
-
 double seconds_since(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
@@ -34,6 +27,8 @@ struct LiveController::Worker {
   std::optional<workbench::Request> request;
   std::shared_ptr<const workbench::LiveResult> live;
   std::shared_ptr<const workbench::ExtendedResult> extended;
+  /// Rules of channels an edit did not touch are kept from the last computation.
+  workbench::RuleCache rules;
 
   void run(const Job& job, LiveController* controller) {
     auto post = [controller](auto f) {
@@ -44,8 +39,8 @@ struct LiveController::Worker {
     live_update.generation = job.generation;
     live_update.request = job.request;
     try {
-      live_update.live =
-          std::make_shared<const workbench::LiveResult>(workbench::compute_live(job.request));
+      live_update.live = std::make_shared<const workbench::LiveResult>(
+          workbench::compute_live(job.request, &rules));
     } catch (const std::exception& e) {
       FailedUpdate failed{job.generation, QString::fromStdString(e.what()), std::nullopt};
       try {
@@ -61,12 +56,12 @@ struct LiveController::Worker {
       return;
     }
     if (job.reference) {
-      if (!request || !same_request(*request, *job.reference)) {
+      if (!request || *request != *job.reference) {
         request.reset();
         extended.reset();
         try {
           live = std::make_shared<const workbench::LiveResult>(
-              workbench::compute_live(*job.reference));
+              workbench::compute_live(*job.reference, &rules));
           request = job.reference;
         } catch (const std::exception& e) {
           live.reset();

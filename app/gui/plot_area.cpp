@@ -21,11 +21,16 @@ struct Place {
 };
 
 std::map<std::string, Place, std::less<>> places() {
-  return {{"time-response", {0, 0, 0, 2}}, {"estimate-errors", {0, 1, 0, 1}},
-          {"uncertainty", {0, 1, 1, 1}},   {"bode-magnitude", {1, 0, 0, 1}},
-          {"bode-phase", {1, 1, 0, 1}},    {"natural-frequency", {1, 0, 1, 1}},
-          {"damping", {1, 1, 1, 1}},       {"describing-function-corrector", {2, 0, 0, 1}},
-          {"describing-function-observer", {2, 0, 1, 1}}, {"chatter", {2, 1, 0, 2}}};
+  return {{"time-response", {0, 0, 0, 2}},
+          {"estimate-errors", {0, 1, 0, 1}},
+          {"uncertainty", {0, 1, 1, 1}},
+          {"bode-magnitude", {1, 0, 0, 1}},
+          {"bode-phase", {1, 1, 0, 1}},
+          {"natural-frequency", {1, 0, 1, 1}},
+          {"damping", {1, 1, 1, 1}},
+          {"describing-function-corrector", {2, 0, 0, 1}},
+          {"describing-function-observer", {2, 0, 1, 1}},
+          {"chatter", {2, 1, 0, 2}}};
 }
 
 constexpr double kAmplitudeLogMin = -4.0;

@@ -47,8 +47,7 @@ struct RuleCache::Entry {
   analysis::RuleContext context;
   std::vector<analysis::Rule> rules;
   [[nodiscard]] bool matches(const ChannelEstimators& e, Discretisation s, double t,
-                             const DesignTolerances& tol,
-                             const analysis::RuleContext& ctx) const {
+                             const DesignTolerances& tol, const analysis::RuleContext& ctx) const {
     return estimators == e && scheme == s && ts == t && tolerances == tol &&
            same_context(context, ctx);
   }
@@ -116,10 +115,10 @@ LiveResult compute_live(const Request& request, RuleCache* cache) {
   analysis::AnalysisGrid grid;
   grid.map_alphas = 0;  // the maps over alpha are not drawn; the set's own alpha is, below
   try {
-    live.analysis = analysis::analyze_channel(
-        e, request.scenario.channel, request.estimators.discretisation,
-        request.estimators.sample_period_s, request.tolerances, context,
-        request.corrector_amplitude, request.observer_amplitude, grid);
+    live.analysis =
+        analysis::analyze_channel(e, request.scenario.channel, request.estimators.discretisation,
+                                  request.estimators.sample_period_s, request.tolerances, context,
+                                  request.corrector_amplitude, request.observer_amplitude, grid);
   } catch (const std::domain_error& err) {
     throw std::invalid_argument(err.what());
   }
@@ -139,8 +138,8 @@ LiveResult compute_live(const Request& request, RuleCache* cache) {
   rc.store(e, set.discretisation, set.sample_period_s, request.tolerances, context,
            live.analysis.rules);
   for (Channel ch : kAllChannels) {
-    const auto rules = rc.rules(set[ch], ch, set.discretisation, set.sample_period_s,
-                                request.tolerances, context);
+    const auto rules =
+        rc.rules(set[ch], ch, set.discretisation, set.sample_period_s, request.tolerances, context);
     live.check.rules.insert(live.check.rules.end(), rules.begin(), rules.end());
     live.check.exponents.push_back(analysis::existence_exponents(set[ch], ch));
   }
@@ -203,10 +202,16 @@ std::optional<ExtendedResult> compute_extended(const Request& request,
 // Figures
 
 const std::vector<std::string>& figure_ids() {
-  static const std::vector<std::string> ids{
-      "time-response", "estimate-errors", "uncertainty",         "bode-magnitude", "bode-phase",
-      "natural-frequency", "damping",     "describing-function-corrector",
-      "describing-function-observer",     "chatter"};
+  static const std::vector<std::string> ids{"time-response",
+                                            "estimate-errors",
+                                            "uncertainty",
+                                            "bode-magnitude",
+                                            "bode-phase",
+                                            "natural-frequency",
+                                            "damping",
+                                            "describing-function-corrector",
+                                            "describing-function-observer",
+                                            "chatter"};
   return ids;
 }
 
@@ -297,15 +302,14 @@ Figure make_figure(std::string_view id, const LiveResult& live, const ExtendedRe
     const bool magnitude = id == "bode-magnitude";
     const analysis::ChannelAnalysis& a = live.analysis;
     f.title = std::string(magnitude ? "Bode magnitude" : "Bode phase") +
-              " of the quasi-linear paths, channel " + ch + " (A_c1 = " +
-              short_number(a.corrector_amplitude) + " " + unit + ", A_o = " +
-              short_number(a.observer_amplitude) + " " + rate_unit + ")";
+              " of the quasi-linear paths, channel " + ch +
+              " (A_c1 = " + short_number(a.corrector_amplitude) + " " + unit +
+              ", A_o = " + short_number(a.observer_amplitude) + " " + rate_unit + ")";
     f.x_label = "frequency (rad/s)";
     f.y_label = magnitude ? "magnitude (dB)" : "phase (deg)";
     f.log_x = true;
     const auto add = [&](const char* label, const analysis::Bode& b) {
-      f.curves.push_back(
-          {label, b.frequency_rad_s, magnitude ? b.magnitude_db : b.phase_deg});
+      f.curves.push_back({label, b.frequency_rad_s, magnitude ? b.magnitude_db : b.phase_deg});
     };
     add("y1 -> xh1", a.y1_to_xh1);
     add("y2 -> xh1", a.y2_to_xh1);
@@ -320,17 +324,17 @@ Figure make_figure(std::string_view id, const LiveResult& live, const ExtendedRe
     f.y_label = wn ? "natural frequency (rad/s)" : "damping ratio";
     f.log_x = true;
     f.log_y = wn;
-    f.curves.push_back({"corrector", a.map_amplitude,
-                        wn ? live.corrector_omega_n : live.corrector_zeta});
-    f.curves.push_back({"observer", a.map_amplitude,
-                        wn ? live.observer_omega_n : live.observer_zeta});
+    f.curves.push_back(
+        {"corrector", a.map_amplitude, wn ? live.corrector_omega_n : live.corrector_zeta});
+    f.curves.push_back(
+        {"observer", a.map_amplitude, wn ? live.observer_omega_n : live.observer_zeta});
     const analysis::SecondOrder& c = a.corrector;
     const analysis::SecondOrder& o = a.observer;
-    f.curves.push_back({"design amplitudes",
-                        {a.corrector_amplitude, a.observer_amplitude},
-                        {wn ? c.natural_frequency() : c.damping(),
-                         wn ? o.natural_frequency() : o.damping()},
-                        CurveStyle::kDots});
+    f.curves.push_back(
+        {"design amplitudes",
+         {a.corrector_amplitude, a.observer_amplitude},
+         {wn ? c.natural_frequency() : c.damping(), wn ? o.natural_frequency() : o.damping()},
+         CurveStyle::kDots});
   } else if (id == "describing-function-corrector" || id == "describing-function-observer") {
     // One figure per estimator: their gains can lie hundreds of dB apart (the paper's corrector
     // sits near -280 dB, its observer near 0 dB), which one axis cannot show.
@@ -373,7 +377,8 @@ Figure make_figure(std::string_view id, const LiveResult& live, const ExtendedRe
       add("describing function", c.quasi_linear, CurveStyle::kLine);
       add("simulated", c.simulated, CurveStyle::kDots);
       if (drawn == 0) f.title += ": none above 1e-12 m/s at any Ts";
-      f.curves.push_back({"tolerance chatter_max", {c.ts.front(), c.ts.back()},
+      f.curves.push_back({"tolerance chatter_max",
+                          {c.ts.front(), c.ts.back()},
                           positive_or_nan({c.chatter_max, c.chatter_max})});
       // A vertical line at the set's Ts over the data, or a decade either side of a lone level.
       auto [lo, hi] = positive_y_range(f);

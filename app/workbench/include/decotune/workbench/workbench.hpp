@@ -37,6 +37,7 @@ struct Request {
   /// of the chatter sweep (log-spaced around the set's Ts, 1/10 to 10 times it).
   int identification_points{12};
   int chatter_points{24};
+  friend bool operator==(const Request&, const Request&) = default;
 };
 
 /// The simulated time response, one entry per estimator sample (vectors of equal length).
