@@ -14,10 +14,6 @@
 #include "out_folder.hpp"
 #include "tune_job.hpp"
 
-#ifndef DECOTUNE_VERSION
-#define DECOTUNE_VERSION "0.0.0"
-#endif
-
 namespace decotune::cli {
 
 namespace fs = std::filesystem;
@@ -91,18 +87,13 @@ int run_tune(const TuneArgs& args, std::ostream& out, std::ostream& err) {
         (after.empty()
              ? std::string("every constraint met")
              : std::to_string(after.size()) + " constraints violated, first " + after.front());
-    const ExportProvenance provenance{DECOTUNE_VERSION,
-                                      r.tuned.name,
-                                      args.preset,
-                                      r.tuned.description,
-                                      fnv1a64_hex(presets::to_yaml(r.tuned)),
-                                      scenario_name,
-                                      failed_error_rules(r.tuned),
-                                      std::move(tuning_line)};
-    presets::write_file_atomic(dir / "decotune_params.h",
-                               c_header_text(r.tuned.estimators, provenance));
-    presets::write_file_atomic(dir / "decotune_estimators.h", estimators_h_text());
-    presets::write_file_atomic(dir / "decotune_estimators.c", estimators_c_text());
+    ExportProvenance provenance = export_provenance(r.tuned, args.preset);
+    provenance.scenario = scenario_name;  // the scenario tuned on, which --scenario may name
+    provenance.tuning = std::move(tuning_line);
+    for (const ExportFile& f : export_files(r.tuned.estimators, provenance, ExportFormat::kCHeader,
+                                            dir / "decotune_params.h")) {
+      presets::write_file_atomic(f.path, f.text);
+    }
     folder->keep();
   }
 
