@@ -273,6 +273,29 @@ TEST(Workbench, RefusesWhatItCannotCompute) {
   EXPECT_THROW(compute_live(r), std::invalid_argument);
 }
 
+// A short Ts keeps the metrics exact but thins the trace to kMaxTraceSamples (every n-th
+// sample), and a run too long for an edit is refused with the reason, before any work.
+TEST(Workbench, LongRunsAreThinnedOrRefused) {
+  Request r = paper_request();
+  r.estimators.sample_period_s = 1e-4;  // 600001 samples
+  const LiveResult live = compute_live(r);
+  EXPECT_LE(live.trace.t.size(), kMaxTraceSamples);
+  EXPECT_GT(live.trace.t.size(), kMaxTraceSamples / 2);
+  const SimulationResult direct = simulate(r.scenario, r.estimators);
+  EXPECT_EQ(live.simulation.metrics.position_error.rms(), direct.metrics.position_error.rms());
+  EXPECT_EQ(live.simulation.estimator_steps, direct.estimator_steps);
+
+  r.estimators.sample_period_s = 1e-6;
+  try {
+    compute_live(r);
+    FAIL() << "a run of 6e7 estimator steps was computed";
+  } catch (const std::invalid_argument& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("sample_period_s"), std::string::npos) << what;
+    EXPECT_NE(what.find("at most 1e+07"), std::string::npos) << what;
+  }
+}
+
 TEST(Workbench, SameRequestSameResult) {
   const Request r = paper_request();
   const LiveResult a = compute_live(r);

@@ -1,5 +1,7 @@
 #include "decotune/analysis/describing_function.hpp"
 
+#include <math.h>  // lgamma_r (POSIX)
+
 #include <algorithm>
 #include <cmath>
 #include <numbers>
@@ -10,9 +12,12 @@ namespace decotune::analysis {
 
 double omega(double a) {
   if (!(a >= 0.0)) throw std::domain_error("omega: a must be >= 0");
-  // Through log-Gamma so it stays accurate for every a >= 0.
+  // Through log-Gamma so it stays accurate for every a >= 0. lgamma_r, not std::lgamma: the
+  // latter writes the process-global signgam, a data race when several threads (the window's
+  // worker, the tuning pool) evaluate rules at once. The arguments are >= 1, so the sign is +.
+  int sign = 0;
   return 2.0 / std::sqrt(std::numbers::pi) *
-         std::exp(std::lgamma(0.5 * a + 1.0) - std::lgamma(0.5 * a + 1.5));
+         std::exp(::lgamma_r(0.5 * a + 1.0, &sign) - ::lgamma_r(0.5 * a + 1.5, &sign));
 }
 
 double describing_function_gain(double a, double amplitude) {

@@ -188,12 +188,14 @@ int run(int argc, const char* const* argv, std::ostream& out, std::ostream& err)
       ->required();
   plot_cmd->add_option("--seed", plot.seed, "Seed of every random process of the simulation")
       ->capture_default_str();
-  plot_cmd->add_option("--corrector-amplitude", plot.corrector_amplitude,
-                       "A_c1 (m) of the corrector's quasi-linear model in the Bode and "
-                       "describing-function plots; default: the preset's tolerances");
-  plot_cmd->add_option("--observer-amplitude", plot.observer_amplitude,
-                       "A_o (m/s) of the observer's quasi-linear model; default: the preset's "
-                       "tolerances");
+  plot_cmd->add_option(
+      "--corrector-amplitude", plot.corrector_amplitude,
+      "A_c1 (m, or rad on an angle) of the corrector's quasi-linear model in the Bode and "
+      "describing-function plots; default: the preset's tolerances");
+  plot_cmd->add_option(
+      "--observer-amplitude", plot.observer_amplitude,
+      "A_o (m/s, or rad/s) of the observer's quasi-linear model; default: the preset's "
+      "tolerances");
   plot_cmd->add_option("--width", plot.width, "Width in pixels (png) or points (pdf)")
       ->capture_default_str();
   plot_cmd->add_option("--height", plot.height, "Height in pixels (png) or points (pdf)")

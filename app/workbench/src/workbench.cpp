@@ -20,6 +20,11 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 double db(std::complex<double> g) { return 20.0 * std::log10(std::abs(g)); }
 double degrees(std::complex<double> g) { return std::arg(g) * 180.0 / std::numbers::pi; }
 
+/// Steps of one identification at w (the 30 settling and 10 measured periods of identify_*).
+double identification_steps(double w, double ts) {
+  return 40.0 * 2.0 * std::numbers::pi / (w * ts);
+}
+
 /// Log-spaced frequencies around a model's natural frequency, a decade either side, kept below
 /// a third of the Nyquist frequency (the identification holds its input over each step).
 std::vector<double> identification_grid(double omega_n, double ts, int points) {
@@ -30,6 +35,13 @@ std::vector<double> identification_grid(double omega_n, double ts, int points) {
 }
 
 const ChannelEstimators& channel_of(const Request& r) { return r.estimators[r.scenario.channel]; }
+
+/// 6 significant digits, shortest form ("1", "0.05", "1e-05").
+std::string short_number(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%g", v);
+  return buf;
+}
 
 bool same_context(const analysis::RuleContext& a, const analysis::RuleContext& b) {
   return a.l_d == b.l_d && a.l_p == b.l_p && a.position_noise_std == b.position_noise_std &&
@@ -91,10 +103,30 @@ LiveResult compute_live(const Request& request, RuleCache* cache) {
   if (!(request.observer_amplitude > 0.0 && std::isfinite(request.observer_amplitude))) {
     throw std::invalid_argument("observer amplitude: expected a finite number > 0");
   }
+  // An edit recomputes the whole run: refuse one that would keep the worker busy for more than
+  // a few seconds (docs/gui.md), rather than leave the window waiting on it.
+  std::string why;
+  if (!is_valid(request.scenario, &why)) throw std::invalid_argument(why);
+  const double ts = request.estimators.sample_period_s;
+  if (!(ts > 0.0 && std::isfinite(ts))) {
+    throw std::invalid_argument("sample_period_s: expected a finite number > 0");
+  }
+  const double events = simulation_events(request.scenario, ts, request.scenario.duration_s);
+  if (!(events <= kMaxLiveEvents)) {
+    throw std::invalid_argument(
+        "sample_period_s: " + short_number(ts) + " s on a " +
+        short_number(request.scenario.duration_s) + " s scenario asks for " + short_number(events) +
+        " simulation events; the workbench computes at most " + short_number(kMaxLiveEvents) +
+        " per edit (lengthen Ts or shorten the scenario, or run decotune simulate)");
+  }
   LiveResult live;
   live.channel = request.scenario.channel;
   SimulationOptions options;
   options.seed = request.seed;
+  // The figures need no more points than a screen has pixels; the metrics use every sample.
+  const double samples = std::floor(request.scenario.duration_s / ts) + 1.0;
+  options.trace_decimation =
+      static_cast<int>(std::max(1.0, std::ceil(samples / static_cast<double>(kMaxTraceSamples))));
   Trace& tr = live.trace;
   options.trace = [&tr](const TraceSample& s) {
     tr.t.push_back(s.t);
@@ -159,6 +191,7 @@ std::optional<ExtendedResult> compute_extended(const Request& request,
   const double wc = analysis::corrector_at_amplitude(e.corrector, a_c).natural_frequency();
   for (double w : identification_grid(wc, ts, request.identification_points)) {
     if (cancelled()) return std::nullopt;
+    if (identification_steps(w, ts) > kMaxIdentificationSteps) continue;
     const auto m = analysis::identify_corrector(e.corrector, a_c, w, ts, scheme);
     // y2 = 0, so A_c2 = |xh2| = w |xh1|.
     const double a_c2 = w * std::abs(m.gain) * a_c;
@@ -173,6 +206,7 @@ std::optional<ExtendedResult> compute_extended(const Request& request,
   const double wo = analysis::observer_quasi_linear(e.observer, a_o).natural_frequency();
   for (double w : identification_grid(wo, ts, request.identification_points)) {
     if (cancelled()) return std::nullopt;
+    if (identification_steps(w, ts) > kMaxIdentificationSteps) continue;
     const auto m = analysis::identify_observer(e.observer, a_o, w, ts, scheme);
     const std::complex<double> p =
         m.error_amplitude > 0.0
@@ -239,13 +273,6 @@ std::vector<double> positive_or_nan(std::vector<double> v, double floor = 0.0) {
     if (!(x > floor)) x = kNaN;
   }
   return v;
-}
-
-/// 6 significant digits, shortest form ("1", "0.05", "1e-05").
-std::string short_number(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%g", v);
-  return buf;
 }
 
 /// The smallest and largest finite positive y of the figure's curves so far (1, 1 if none).
@@ -365,7 +392,7 @@ Figure make_figure(std::string_view id, const LiveResult& live, const ExtendedRe
     f.log_y = true;
     if (extended) {
       const ChatterSweep& c = extended->chatter;
-      constexpr double kNoBand = 1e-12;  // m/s
+      constexpr double kNoBand = 1e-12;  // m/s or rad/s
       int drawn = 0;
       const auto add = [&](const char* label, const std::vector<double>& v, CurveStyle style) {
         Curve curve{label, c.ts, positive_or_nan(v, kNoBand), style};
@@ -376,7 +403,7 @@ Figure make_figure(std::string_view id, const LiveResult& live, const ExtendedRe
       add("period-2 orbit", c.predicted, CurveStyle::kLine);
       add("describing function", c.quasi_linear, CurveStyle::kLine);
       add("simulated", c.simulated, CurveStyle::kDots);
-      if (drawn == 0) f.title += ": none above 1e-12 m/s at any Ts";
+      if (drawn == 0) f.title += ": none above 1e-12 " + rate_unit + " at any Ts";
       f.curves.push_back({"tolerance chatter_max",
                           {c.ts.front(), c.ts.back()},
                           positive_or_nan({c.chatter_max, c.chatter_max})});

@@ -9,6 +9,7 @@
 // compute_extended() (describing-function identification by simulation and the chatter sweep
 // over Ts), which takes longer and may be cancelled.
 #include <atomic>
+#include <cstddef>
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -40,7 +41,17 @@ struct Request {
   friend bool operator==(const Request&, const Request&) = default;
 };
 
-/// The simulated time response, one entry per estimator sample (vectors of equal length).
+/// At most this many simulation events (simulation_events()) per compute_live: about a second
+/// of one core. A longer run is refused with a message; `decotune simulate` runs it.
+inline constexpr double kMaxLiveEvents = 1e7;
+/// At most this many trace samples: a longer run's trace keeps every n-th estimator sample (the
+/// metrics still cover every sample).
+inline constexpr std::size_t kMaxTraceSamples = 20000;
+/// An identification point whose run would take more steps than this is left out of
+/// compute_extended (a low frequency at a short Ts).
+inline constexpr double kMaxIdentificationSteps = 2e6;
+
+/// The simulated time response, one entry per kept estimator sample (vectors of equal length).
 struct Trace {
   std::vector<double> t;
   std::vector<double> x1, y1, xh1, kf1;  ///< position: truth, reading, estimate, Kalman (or NaN)
