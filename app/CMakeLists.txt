@@ -1,13 +1,9 @@
 # The `decotune` command-line program and the `decotune-gui` window: thin, they call the
 # libraries and format results.
 
-add_subdirectory(workbench)
-# Transitional while the window is being assembled: each part joins once its folder exists.
-foreach(part qt gui)
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${part}/CMakeLists.txt)
-    add_subdirectory(${part})
-  endif()
-endforeach()
+add_subdirectory(workbench)  # the figures as data, no Qt
+add_subdirectory(qt)         # their QCustomPlot renderer (and `decotune plot`'s drawing)
+add_subdirectory(gui)        # the decotune-gui window
 
 # The reference C implementation under firmware/, compiled in so `export` writes it beside the
 # parameter header.
