@@ -4,6 +4,7 @@
 // and paper-flight.
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <cmath>
 #include <string>
 #include <variant>
@@ -626,6 +627,60 @@ TEST(TuningTune, AProgressCallbackThatSaysStopStopsTheRun) {
     EXPECT_GE(v, p.lower);
     EXPECT_LE(v, p.upper);
   }
+}
+
+// The window closing during a run: the result is dropped, so the stop skips the before/after
+// evaluations of the whole set on every seed and returns what it has.
+TEST(TuningTune, AnAbandonedRunReturnsWithoutTheBeforeAfterEvaluations) {
+  TuningSpec spec = small_spec(2, 3);
+  spec.max_evaluations = 200;
+  std::atomic<bool> abandon{false};
+  TuneOptions options;
+  options.threads = 2;
+  options.progress = [&](Part, const Progress& p) {
+    if (p.evaluations >= 5) abandon.store(true);
+    return true;  // only the abandon stops it
+  };
+  options.abandon = [&] { return abandon.load(); };
+  const TuneResult r = tune(short_gps(), paper(), DesignTolerances{}, spec, options);
+  EXPECT_TRUE(r.abandoned);
+  EXPECT_EQ(r.termination, Termination::kStopped);
+  EXPECT_EQ(r.evaluations, 5);
+  ASSERT_EQ(r.sub_problems.size(), 1u);  // the observer's search never started
+  EXPECT_TRUE(r.initial_training.runs.empty());
+  EXPECT_TRUE(r.final_training.runs.empty());
+  EXPECT_TRUE(r.initial_validation.runs.empty());
+  EXPECT_TRUE(r.final_validation.runs.empty());
+  EXPECT_TRUE(std::isnan(r.final_cost));
+  EXPECT_TRUE(std::isnan(r.final_validation_cost));
+  // The best set so far is still there, in the bounds.
+  for (const FreeParameter& p : spec.parameters) {
+    const double v = get(r.tuned.estimators, r.tuned.control, p);
+    EXPECT_GE(v, p.lower);
+    EXPECT_LE(v, p.upper);
+  }
+
+  // Abandoned without a progress callback: ends at the first evaluation.
+  TuneOptions only_abandon;
+  only_abandon.threads = 2;
+  only_abandon.abandon = [] { return true; };
+  const TuneResult at_once = tune(short_gps(), paper(), DesignTolerances{}, spec, only_abandon);
+  EXPECT_TRUE(at_once.abandoned);
+  EXPECT_EQ(at_once.evaluations, 1);
+  EXPECT_TRUE(at_once.final_validation.runs.empty());
+
+  // A stop that does not abandon (Ctrl-C of decotune tune) still evaluates the best set.
+  TuneOptions stop;
+  stop.threads = 2;
+  stop.progress = [](Part, const Progress& p) { return p.evaluations < 5; };
+  stop.abandon = [] { return false; };
+  const TuneResult stopped = tune(short_gps(), paper(), DesignTolerances{}, spec, stop);
+  EXPECT_FALSE(stopped.abandoned);
+  EXPECT_EQ(stopped.termination, Termination::kStopped);
+  EXPECT_EQ(stopped.final_training.runs.size(), 2u);
+  EXPECT_EQ(stopped.final_validation.runs.size(), 3u);
+  EXPECT_TRUE(std::isfinite(stopped.final_cost));
+  EXPECT_TRUE(stopped.tuned == r.tuned);  // the same five evaluations, the same best set
 }
 
 TEST(TuningTune, ProgressCarriesTheBestSetSoFar) {

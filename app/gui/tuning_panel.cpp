@@ -136,6 +136,9 @@ constexpr int kRedrawIntervalMs = 100;
 TuningPanel::TuningPanel(QWidget* parent) : QWidget(parent) { build_ui(); }
 
 TuningPanel::~TuningPanel() {
+  // The result is dropped: the worker skips the before/after evaluations, so the wait is for the
+  // evaluation under way at most.
+  if (abandon_flag_) abandon_flag_->store(true);
   if (cancel_flag_) cancel_flag_->store(true);
   join_worker();
 }
@@ -468,8 +471,9 @@ void TuningPanel::update_buttons() {
 
 void TuningPanel::set_problem(const presets::Preset& preset, const presets::Scenario& scenario) {
   if (running_) {
-    // The run under way is dropped: its worker stops at its next evaluation and its events
-    // are ignored (they carry the old run's id).
+    // The run under way is dropped: its worker stops at its next evaluation without the
+    // before/after evaluations, and its events are ignored (they carry the old run's id).
+    abandon_flag_->store(true);
     cancel_flag_->store(true);
     cancelling_ = true;
     ++run_id_;
@@ -517,6 +521,7 @@ void TuningPanel::start() {
   cancelling_ = false;
   const int run = ++run_id_;
   cancel_flag_ = std::make_shared<std::atomic<bool>>(false);
+  abandon_flag_ = std::make_shared<std::atomic<bool>>(false);
   update_buttons();
 
   cli::TuneJob job{*preset_, *scenario_, *spec};
@@ -524,27 +529,29 @@ void TuningPanel::start() {
   // The worker never touches a widget: it posts its progress and its result to this object,
   // which handles them on the GUI thread (events of an object deleted meanwhile are dropped,
   // and the destructor joins the worker first).
-  worker_ = std::thread([this, job = std::move(job), threads, run, flag = cancel_flag_] {
-    tuning::TuneOptions options;
-    options.threads = threads;
-    options.progress = [this, run, flag](Part part, const tuning::Progress& p) {
-      QMetaObject::invokeMethod(
-          this, [this, run, part, p] { on_progress(run, part, p); }, Qt::QueuedConnection);
-      return !flag->load();
-    };
-    std::shared_ptr<cli::TuneJobResult> result;
-    QString error;
-    try {
-      result = std::make_shared<cli::TuneJobResult>(cli::run_tune_job(job, options));
-    } catch (const std::exception& e) {
-      error = QString::fromStdString(e.what());
-    } catch (...) {
-      error = "the tuning failed with a non-standard exception";
-    }
-    QMetaObject::invokeMethod(
-        this, [this, run, result, error] { on_finished(run, result, error); },
-        Qt::QueuedConnection);
-  });
+  worker_ = std::thread(
+      [this, job = std::move(job), threads, run, flag = cancel_flag_, abandon = abandon_flag_] {
+        tuning::TuneOptions options;
+        options.threads = threads;
+        options.abandon = [abandon] { return abandon->load(); };
+        options.progress = [this, run, flag](Part part, const tuning::Progress& p) {
+          QMetaObject::invokeMethod(
+              this, [this, run, part, p] { on_progress(run, part, p); }, Qt::QueuedConnection);
+          return !flag->load();
+        };
+        std::shared_ptr<cli::TuneJobResult> result;
+        QString error;
+        try {
+          result = std::make_shared<cli::TuneJobResult>(cli::run_tune_job(job, options));
+        } catch (const std::exception& e) {
+          error = QString::fromStdString(e.what());
+        } catch (...) {
+          error = "the tuning failed with a non-standard exception";
+        }
+        QMetaObject::invokeMethod(
+            this, [this, run, result, error] { on_finished(run, result, error); },
+            Qt::QueuedConnection);
+      });
 }
 
 void TuningPanel::cancel() {

@@ -44,13 +44,15 @@ class TuningPanel : public QWidget {
   enum Column { kQuantityColumn, kChannelColumn, kLowerColumn, kUpperColumn, kLogColumn };
 
   explicit TuningPanel(QWidget* parent = nullptr);
-  /// Cancels and waits for a running tuning.
+  /// Abandons a running tuning (no before/after evaluations) and waits for its worker, which
+  /// ends after the evaluation under way.
   ~TuningPanel() override;
   TuningPanel(const TuningPanel&) = delete;
   TuningPanel& operator=(const TuningPanel&) = delete;
 
   /// The problem to configure and run: the editors show preset.tuning; the run starts from the
-  /// preset's set on `scenario`. A run under way is cancelled and its result dropped.
+  /// preset's set on `scenario`. A run under way is abandoned (it ends after the evaluation
+  /// under way, without the before/after evaluations) and its result dropped.
   void set_problem(const decotune::presets::Preset& preset,
                    const decotune::presets::Scenario& scenario);
   /// Whether a run is under way (from start() until its worker has ended).
@@ -131,6 +133,8 @@ class TuningPanel : public QWidget {
   // The run.
   std::thread worker_;
   std::shared_ptr<std::atomic<bool>> cancel_flag_;
+  /// Set when the run's result will be dropped (TuneOptions::abandon).
+  std::shared_ptr<std::atomic<bool>> abandon_flag_;
   bool running_{false};
   bool cancelling_{false};
   int run_id_{0};  ///< the current run's; events of an older run are dropped

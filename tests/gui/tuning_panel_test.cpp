@@ -6,6 +6,7 @@
 
 #include <qcustomplot.h>
 
+#include <QElapsedTimer>
 #include <QLabel>
 #include <QLineEdit>
 #include <QProgressBar>
@@ -221,6 +222,38 @@ class TuningPanelTest : public QObject {
     again.start();
     QTRY_COMPARE_WITH_TIMEOUT(finished.count(), 1, kRunTimeoutMs);
     QVERIFY(again.result() != nullptr);
+  }
+
+  void closingDuringARunDoesNotWaitForTheBeforeAfterEvaluations() {
+    // Many validation seeds and one training seed: the before/after evaluations a cancelled run
+    // still makes include two on the 200 validation seeds, while an abandoned run ends after the
+    // evaluation under way, on one training seed. The yardstick is one validation evaluation.
+    presets::Preset p = paper_with_budget(100'000, 1);
+    p.tuning.validation_seeds = 200;
+    const presets::Scenario scenario = short_gps();
+    qint64 validation_ms = 0;
+    {
+      const tuning::Evaluator evaluator(scenario, {p.estimators, p.control}, p.tolerances, p.tuning,
+                                        0);
+      QElapsedTimer clock;
+      clock.start();
+      (void)evaluator.evaluate({p.estimators, p.control}, tuning::SeedRole::kValidation,
+                               tuning::Part::kAll);
+      validation_ms = clock.elapsed();
+    }
+    auto* panel = new TuningPanel;
+    panel->set_problem(p, scenario);
+    panel->start();
+    QTRY_VERIFY_WITH_TIMEOUT(panel->progress_bar()->value() >= 1, kRunTimeoutMs);
+    QElapsedTimer clock;
+    clock.start();
+    delete panel;
+    const qint64 close_ms = clock.elapsed();
+    QVERIFY2(close_ms < validation_ms / 2,
+             qPrintable(QString("closing took %1 ms, one validation evaluation %2 ms")
+                            .arg(close_ms)
+                            .arg(validation_ms)));
+    QCoreApplication::processEvents();
   }
 
   void aNewProblemDuringARunDropsTheRun() {

@@ -706,8 +706,7 @@ TuneResult tune(const Scenario& scenario, const Candidate& start,
   // The split is exact for the mean only: the mean of a sum is the sum of the means, but the
   // worst case, mean + k std and CVaR of the whole are not the sums of the parts', so with those
   // the problem is searched whole.
-  if (evaluator.open_loop() && spec.decoupled &&
-      spec.objective.aggregation == Aggregation::kMean) {
+  if (evaluator.open_loop() && spec.decoupled && spec.objective.aggregation == Aggregation::kMean) {
     result.decoupled = true;
     Sub corrector{Part::kCorrector, {}}, observer{Part::kObserver, {}};
     for (std::size_t i = 0; i < spec.parameters.size(); ++i) {
@@ -774,8 +773,13 @@ TuneResult tune(const Scenario& scenario, const Candidate& start,
     opt.starts = spec.starts;
     opt.seed = spec.base_seed;
     opt.penalty = kPenalty;
-    if (options.progress) {
+    if (options.progress || options.abandon) {
       opt.progress = [&](const Progress& p) {
+        if (!options.progress) {
+          const bool go_on = !options.abandon();
+          stopped = stopped || !go_on;
+          return go_on;
+        }
         // The best set so far: this search's best point over the results of the earlier ones.
         Candidate best = tuned;
         for (std::size_t j = 0; j < sub.params.size() && j < p.best_x.size(); ++j) {
@@ -787,7 +791,8 @@ TuneResult tune(const Scenario& scenario, const Candidate& start,
         for (const FreeParameter& fp : spec.parameters) {
           with_parameters.parameters.push_back(get(best.estimators, best.control, fp));
         }
-        const bool go_on = options.progress(sub.part, with_parameters);
+        const bool go_on =
+            options.progress(sub.part, with_parameters) && !(options.abandon && options.abandon());
         stopped = stopped || !go_on;
         return go_on;
       };
@@ -815,6 +820,17 @@ TuneResult tune(const Scenario& scenario, const Candidate& start,
   }
   result.termination = stopped ? Termination::kStopped : last;
   result.tuned = tuned;
+  if (options.abandon && options.abandon()) {
+    // The caller drops the result: the four evaluations of the whole set on every seed, the
+    // longest part of a stopped run with many seeds, are not worth waiting for.
+    constexpr double kNotEvaluated = std::numeric_limits<double>::quiet_NaN();
+    result.abandoned = true;
+    result.termination = Termination::kStopped;
+    result.initial_cost = result.final_cost = kNotEvaluated;
+    result.initial_validation_cost = result.final_validation_cost = kNotEvaluated;
+    result.elapsed_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    return result;
+  }
 
   result.initial_training = evaluator.evaluate(current, SeedRole::kTraining, Part::kAll);
   result.final_training = evaluator.evaluate(tuned, SeedRole::kTraining, Part::kAll);

@@ -136,6 +136,13 @@ struct TuneOptions {
   /// parameters' values in the best set so far). Returning false stops the run; the best
   /// candidate so far is still returned.
   std::function<bool(Part, const Progress&)> progress;
+  /// For a caller that will drop the result (a window closing, a new problem replacing the one
+  /// under way). Polled after each evaluation and once the searches have ended; when it returns
+  /// true the run stops as a false from `progress` would, and tune() returns at once without the
+  /// before/after evaluations: TuneResult::abandoned is true, its costs are NaN and its four
+  /// CostReports empty. A stop through `progress` alone (Ctrl-C of `decotune tune`) still
+  /// evaluates the best set.
+  std::function<bool()> abandon;
 };
 
 struct TuneResult {
@@ -155,6 +162,9 @@ struct TuneResult {
   /// kFailure or kRoundoffLimited of a sub-problem, else the last sub-problem's.
   Termination termination{Termination::kFailure};
   double elapsed_s{0.0};
+  /// TuneOptions::abandon asked to abandon the run: initial and tuned are set, the before/after
+  /// evaluations were skipped (the costs are NaN, the CostReports empty).
+  bool abandoned{false};
 };
 
 /// Tunes `start` on `scenario` as `spec` says. Throws std::invalid_argument for invalid input.
