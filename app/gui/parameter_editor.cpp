@@ -2,7 +2,6 @@
 
 #include <QCheckBox>
 #include <QComboBox>
-#include <QDoubleSpinBox>
 #include <QFormLayout>
 #include <QGridLayout>
 #include <QGroupBox>
@@ -13,37 +12,14 @@
 #include <algorithm>
 #include <cmath>
 
+#include "number_box.hpp"
+
 namespace decotune::gui {
 namespace {
 
 QString q(std::string_view s) {
   return QString::fromUtf8(s.data(), static_cast<qsizetype>(s.size()));
 }
-
-/// A spin box that shows and reads numbers in %g form (1e-05, 30, 0.8333), so gains over many
-/// decades keep their significant digits.
-class NumberBox : public QDoubleSpinBox {
- public:
-  explicit NumberBox(QWidget* parent = nullptr) : QDoubleSpinBox(parent) {
-    setDecimals(15);
-    setKeyboardTracking(false);
-    setStepType(QAbstractSpinBox::AdaptiveDecimalStepType);
-    setAccelerated(true);
-  }
-
-  QString textFromValue(double value) const override { return QString::number(value, 'g', 6); }
-  double valueFromText(const QString& text) const override { return text.trimmed().toDouble(); }
-  QValidator::State validate(QString& text, int&) const override {
-    const QString t = text.trimmed();
-    if (t.isEmpty() || t == "-" || t == "+" || t.endsWith('e', Qt::CaseInsensitive) ||
-        t.endsWith('.') || t.endsWith("e-", Qt::CaseInsensitive)) {
-      return QValidator::Intermediate;
-    }
-    bool ok = false;
-    t.toDouble(&ok);
-    return ok ? QValidator::Acceptable : QValidator::Invalid;
-  }
-};
 
 constexpr double kLogMin = -3.0;  // decades of the gains' sliders
 constexpr double kLogMax = 4.0;
@@ -115,8 +91,8 @@ ParameterEditor::ParameterEditor(QWidget* parent) : QWidget(parent) {
       auto* spin = new NumberBox;
       spin->setObjectName(q(f.name));
       spin->setToolTip(field_tooltip(f));
-      // The engine decides what is acceptable, so the box itself clamps nothing.
-      spin->setRange(f.gain ? -1e12 : -1e3, f.gain ? 1e12 : 1e3);
+      // The engine decides what is acceptable: the box holds any double, clamps and rounds
+      // nothing.
       spin->setMinimumWidth(80);
       row.spin = spin;
       row.slider = new QSlider(Qt::Horizontal);
@@ -142,8 +118,12 @@ ParameterEditor::ParameterEditor(QWidget* parent) : QWidget(parent) {
       line += 2;
 
       const Field field = f.field;
-      connect(spin, &QDoubleSpinBox::valueChanged, this,
+      connect(spin, &NumberBox::valueChanged, this,
               [this, field](double v) { spin_edited(field, v); });
+      connect(spin, &NumberBox::text_refused, this,
+              [this, field](const QString& text, const QString& why) {
+                show_refusal(field, text, why);
+              });
       connect(row.slider, &QSlider::valueChanged, this,
               [this, field](int p) { slider_moved(field, p); });
       connect(row.slider, &QSlider::sliderPressed, this, [this] { drag_id_ = ++drag_counter_; });
@@ -158,8 +138,6 @@ ParameterEditor::ParameterEditor(QWidget* parent) : QWidget(parent) {
   auto* form = new QFormLayout(discrete);
   ts_box_ = new NumberBox;
   ts_box_->setObjectName("sample_period_s");
-  ts_box_->setRange(-1e3, 1e3);
-  ts_box_->setSuffix(" s");
   ts_box_->setToolTip(tr("Ts, the period at which the flight code runs the estimators (s)"));
   ts_refusal_ = new QLabel;
   ts_refusal_->setStyleSheet("color: #b00020");
@@ -170,14 +148,18 @@ ParameterEditor::ParameterEditor(QWidget* parent) : QWidget(parent) {
        {Discretisation::kForwardEuler, Discretisation::kRk4, Discretisation::kSemiImplicit}) {
     scheme_box_->addItem(q(to_string(d)), static_cast<int>(d));
   }
-  form->addRow(tr("Ts"), ts_box_);
+  form->addRow(tr("Ts (s)"), ts_box_);
   form->addRow(ts_refusal_);
   form->addRow(tr("Discretisation"), scheme_box_);
   layout->addWidget(discrete);
   layout->addStretch(1);
 
   connect(channel_box_, &QComboBox::currentIndexChanged, this, [this] { show_values(); });
-  connect(ts_box_, &QDoubleSpinBox::valueChanged, this, [this](double v) {
+  connect(ts_box_, &NumberBox::text_refused, this, [this](const QString& text, const QString& why) {
+    ts_refusal_->setText(tr("Ts = %1 refused: %2").arg(text, why));
+    ts_refusal_->setVisible(true);
+  });
+  connect(ts_box_, &NumberBox::valueChanged, this, [this](double v) {
     if (auto why = sample_period_refusal(v)) {
       ts_refusal_->setText(q(*why));
       ts_refusal_->setVisible(true);
@@ -217,7 +199,7 @@ void ParameterEditor::set_simulated_channel(Channel channel) {
 
 bool ParameterEditor::all_channels() const { return all_channels_box_->isChecked(); }
 
-QDoubleSpinBox* ParameterEditor::spin_box(Field field) const {
+NumberBox* ParameterEditor::spin_box(Field field) const {
   return rows_[static_cast<std::size_t>(field)].spin;
 }
 QSlider* ParameterEditor::slider(Field field) const {
@@ -271,16 +253,20 @@ bool ParameterEditor::offer(Field field, double value, int drag_id) {
     if (!why) why = refusal(set_, other, field, value);
   }
   if (why) {
-    row.refusal->setText(
-        tr("%1 = %2 refused: %3").arg(q(info(field).name)).arg(value).arg(q(*why)));
-    row.refusal->setVisible(true);
-    show_values();
+    show_refusal(field, NumberBox::text_of(value), q(*why));
     return false;
   }
   row.refusal->clear();
   row.refusal->setVisible(false);
   emit edit_requested(c, field, value, all_channels(), drag_id);
   return true;
+}
+
+void ParameterEditor::show_refusal(Field field, const QString& text, const QString& why) {
+  Row& row = rows_[static_cast<std::size_t>(field)];
+  row.refusal->setText(tr("%1 = %2 refused: %3").arg(q(info(field).name), text, why));
+  row.refusal->setVisible(true);
+  show_values();
 }
 
 }  // namespace decotune::gui

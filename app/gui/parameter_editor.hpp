@@ -1,9 +1,10 @@
 #pragma once
 // The parameter editor: for the chosen channel (x, y, z, psi, theta, phi) the corrector's k1,
 // k2, alpha_c, eps_c (eq. 13) and the observer's k3, k4, alpha_o, eps_o (eq. 14), each with a
-// spin box, a slider (logarithmic for the gains) and its unit, plus the sample period Ts and the
-// discretisation. A value the engine refuses (CorrectorParams/ObserverParams::is_valid) is not
-// passed on: the row shows the engine's reason and the last accepted value comes back.
+// number box (NumberBox: any double, never clamped or rounded), a slider (logarithmic for the
+// gains) and its unit, plus the sample period Ts and the discretisation. A value the engine
+// refuses (CorrectorParams/ObserverParams::is_valid), or text that is not a finite double, is
+// not passed on: the row shows the reason and the last accepted value comes back.
 //
 // The editor holds no parameters of its own: it shows what set_estimators() gives it and asks
 // for changes through its signals (the document applies them as undoable edits).
@@ -15,11 +16,12 @@
 
 class QCheckBox;
 class QComboBox;
-class QDoubleSpinBox;
 class QLabel;
 class QSlider;
 
 namespace decotune::gui {
+
+class NumberBox;
 
 class ParameterEditor : public QWidget {
   Q_OBJECT
@@ -37,11 +39,11 @@ class ParameterEditor : public QWidget {
   /// Whether an edit applies to every channel at once.
   bool all_channels() const;
 
-  QDoubleSpinBox* spin_box(Field field) const;
+  NumberBox* spin_box(Field field) const;
   QSlider* slider(Field field) const;
   /// The row's refusal message (empty while the last value was accepted).
   QLabel* refusal_label(Field field) const;
-  QDoubleSpinBox* sample_period_box() const noexcept { return ts_box_; }
+  NumberBox* sample_period_box() const noexcept { return ts_box_; }
   QComboBox* discretisation_box() const noexcept { return scheme_box_; }
   QComboBox* channel_box() const noexcept { return channel_box_; }
   QCheckBox* all_channels_box() const noexcept { return all_channels_box_; }
@@ -61,7 +63,7 @@ class ParameterEditor : public QWidget {
 
  private:
   struct Row {
-    QDoubleSpinBox* spin{nullptr};
+    NumberBox* spin{nullptr};
     QSlider* slider{nullptr};
     QLabel* unit{nullptr};
     QLabel* refusal{nullptr};
@@ -72,11 +74,13 @@ class ParameterEditor : public QWidget {
   void slider_moved(Field field, int position);
   /// Passes `value` on when the engine accepts it; shows the reason and restores otherwise.
   bool offer(Field field, double value, int drag_id);
+  /// Shows why `text` was not taken for `field` and restores the accepted values.
+  void show_refusal(Field field, const QString& text, const QString& why);
 
   std::array<Row, 8> rows_{};
   QComboBox* channel_box_{nullptr};
   QCheckBox* all_channels_box_{nullptr};
-  QDoubleSpinBox* ts_box_{nullptr};
+  NumberBox* ts_box_{nullptr};
   QLabel* ts_refusal_{nullptr};
   QComboBox* scheme_box_{nullptr};
   EstimatorSet set_;

@@ -7,7 +7,7 @@
 
 #include <QCheckBox>
 #include <QDir>
-#include <QDoubleSpinBox>
+#include <QElapsedTimer>
 #include <QFile>
 #include <QFileInfo>
 #include <QLabel>
@@ -29,6 +29,7 @@
 
 #include "decotune/presets/presets.hpp"
 #include "export_dialog.hpp"
+#include "number_box.hpp"
 #include "parameter_editor.hpp"
 #include "plot_area.hpp"
 #include "plot_panel.hpp"
@@ -119,7 +120,7 @@ class MainWindowTest : public QObject {
   void typingK2FlipsNoOscillationAndChangesThePlots() {
     const std::vector<double> before = plotted(*w_, "time-response");
     const std::vector<double> bode_before = plotted(*w_, "bode-magnitude");
-    QDoubleSpinBox* k2 = w_->editor()->spin_box(Field::kK2);
+    auto* k2 = w_->editor()->spin_box(Field::kK2);
     k2->selectAll();
     QTest::keyClicks(k2, "0.5");
     QTest::keyClick(k2, Qt::Key_Return);
@@ -158,7 +159,7 @@ class MainWindowTest : public QObject {
   void aValueTheEngineRefusesIsNotAppliedAndSaysWhy() {
     const auto before = w_->document().preset();
     const int commands = w_->document().undo_stack().count();
-    QDoubleSpinBox* k1 = w_->editor()->spin_box(Field::kK1);
+    auto* k1 = w_->editor()->spin_box(Field::kK1);
     k1->setValue(-1.0);
     QLabel* refusal = w_->editor()->refusal_label(Field::kK1);
     QVERIFY(!refusal->isHidden());
@@ -175,7 +176,7 @@ class MainWindowTest : public QObject {
   void fastEditsGiveOneResultForTheLastEdit() {
     const int jobs = w_->controller().jobs_started();
     const int delivered = w_->controller().live_delivered();
-    QDoubleSpinBox* k2 = w_->editor()->spin_box(Field::kK2);
+    auto* k2 = w_->editor()->spin_box(Field::kK2);
     for (double v : {10.0, 11.0, 12.0, 13.0, 14.0}) k2->setValue(v);
     SETTLE(*w_);
     QCOMPARE(w_->controller().jobs_started() - jobs, 1);
@@ -201,7 +202,7 @@ class MainWindowTest : public QObject {
   }
 
   void aNewerEditDropsTheSlowStageOfTheOlderOne() {
-    QDoubleSpinBox* k3 = w_->editor()->spin_box(Field::kK3);
+    auto* k3 = w_->editor()->spin_box(Field::kK3);
     // Catch the moment between an edit's fast stage and its slow stage (which takes several
     // times longer); an edit then makes that slow stage stale.
     bool caught = false;
@@ -455,6 +456,62 @@ class MainWindowTest : public QObject {
     QVERIFY(w_->document().corrector_amplitude() < 0.2);
     SETTLE(*w_);
     QVERIFY(plotted(*w_, "bode-magnitude") != before);
+  }
+
+  // Review: the spin boxes clamped to +-1e12 (k1 = 1e15 became 1e12), Ts to 1000 s, and rounded
+  // to 15 decimals (values below 5e-16 showed as 0).
+  void aTypedValueIsTakenAsTypedOrRefusedNeverClamped() {
+    auto type = [](QWidget* box, const QString& text) {
+      box->setFocus();
+      QTest::keyClick(box, Qt::Key_A, Qt::ControlModifier);
+      QTest::keyClicks(box, text);
+      QTest::keyClick(box, Qt::Key_Return);
+    };
+    auto* k1 = w_->editor()->spin_box(Field::kK1);
+    const int commands = w_->document().undo_stack().count();
+    type(k1, "1e15");
+    QCOMPARE(k(*w_, Channel::kX, Field::kK1), 1e15);
+    QCOMPARE(k1->value(), 1e15);
+    QCOMPARE(w_->document().undo_stack().count(), commands + 1);
+
+    type(w_->editor()->sample_period_box(), "5000");
+    QCOMPARE(w_->document().preset().estimators.sample_period_s, 5000.0);
+
+    auto* k2 = w_->editor()->spin_box(Field::kK2);
+    k2->setValue(1e-17);
+    QCOMPARE(k(*w_, Channel::kX, Field::kK2), 1e-17);
+    QCOMPARE(k2->value(), 1e-17);
+    QCOMPARE(k2->text(), QString("1e-17"));
+
+    // More than a double holds: refused with the reason, nothing changes.
+    const auto before = w_->document().preset();
+    const int count = w_->document().undo_stack().count();
+    type(k1, "1e400");
+    QLabel* refusal = w_->editor()->refusal_label(Field::kK1);
+    QVERIFY(!refusal->isHidden());
+    QVERIFY2(refusal->text().contains("1e400"), qPrintable(refusal->text()));
+    QVERIFY2(refusal->text().contains("double"), qPrintable(refusal->text()));
+    QCOMPARE(k1->value(), 1e15);
+    QVERIFY(w_->document().preset() == before);
+    QCOMPARE(w_->document().undo_stack().count(), count);
+    for (const char* text : {"1e-400", "1e"}) {  // below a double's range; unfinished
+      refusal->clear();
+      type(k1, text);
+      QVERIFY2(refusal->text().contains(QString("k1 = %1 refused").arg(text)),
+               qPrintable(refusal->text()));
+      QCOMPARE(k1->value(), 1e15);
+      QCOMPARE(k1->text(), QString("1e+15"));
+    }
+    QVERIFY(w_->document().preset() == before);
+    QCOMPARE(w_->document().undo_stack().count(), count);
+
+    // Undo takes every edit back.
+    while (w_->document().undo_stack().canUndo()) w_->document().undo_stack().undo();
+    QCOMPARE(k(*w_, Channel::kX, Field::kK1), 1.0);
+    QCOMPARE(k1->value(), 1.0);
+    QCOMPARE(w_->editor()->sample_period_box()->value(),
+             w_->document().preset().estimators.sample_period_s);
+    SETTLE(*w_);
   }
 };
 
