@@ -76,13 +76,26 @@ std::filesystem::path to_path(const QString& path) {
   return std::filesystem::path(path.toStdString());
 }
 
+/// The origin the files record: `source`, marked when `preset` is not the set `source` holds (a
+/// parameter edited in the window, an accepted tuning), so that the content hash is not the only
+/// sign of it. The source is read again to tell.
+std::string recorded_source(const presets::Preset& preset, const QString& source) {
+  const std::string name = source.toStdString();
+  try {
+    if (presets::load_preset(name) == preset) return name;
+  } catch (const std::exception&) {
+    return name + " (could not be read again; the set may differ from it)";
+  }
+  return name + " (edited in decotune-gui)";
+}
+
 }  // namespace
 
 ExportDialog::ExportDialog(const presets::Preset& preset, const QString& preset_source,
                            QWidget* parent)
     : QDialog(parent),
       preset_(preset),
-      provenance_(cli::export_provenance(preset, preset_source.toStdString())) {
+      provenance_(cli::export_provenance(preset, recorded_source(preset, preset_source))) {
   setWindowTitle("Export the estimators");
 
   format_ = new QComboBox;

@@ -26,7 +26,10 @@ class ExportDialog : public QDialog {
 
  public:
   /// `preset_source` is what the header records as the preset's origin (the file it was loaded
-  /// from, or a built-in's name), as --preset does for `decotune export`.
+  /// from, or a built-in's name), as --preset does for `decotune export`. It is read again: when
+  /// `preset` differs from the preset it holds (edited in the window), the origin is recorded as
+  /// "<source> (edited in decotune-gui)"; when it cannot be read, as "<source> (could not be
+  /// read again; the set may differ from it)".
   ExportDialog(const decotune::presets::Preset& preset, const QString& preset_source,
                QWidget* parent = nullptr);
 

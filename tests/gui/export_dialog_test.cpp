@@ -8,6 +8,8 @@
 #include <QComboBox>
 #include <QDir>
 #include <QFile>
+#include <QJsonDocument>
+#include <QJsonObject>
 #include <QLabel>
 #include <QLineEdit>
 #include <QPlainTextEdit>
@@ -178,6 +180,49 @@ class ExportDialogTest : public QObject {
                               "c-header", "--out", cli_out.toStdString(), "--force"});
     QVERIFY2(r.code == 0, r.err.c_str());
     QCOMPARE(read_all(out), read_all(cli_out));
+  }
+
+  void aSetEditedInTheWindowSaysSoInItsProvenance() {
+    // The header and the JSON name the source; a set that is no longer the source's (a
+    // parameter edited, a tuning accepted) must not pass for it with only another hash.
+    auto recorded_source = [](const presets::Preset& p, const QString& source) {
+      ExportDialog dialog(p, source);
+      dialog.set_format(ExportFormat::kJson);
+      const QJsonDocument doc = QJsonDocument::fromJson(dialog.preview()->toPlainText().toUtf8());
+      return doc.object().value("preset_source").toString();
+    };
+    const presets::Preset paper = presets::load_preset("paper");
+    presets::Preset edited = paper;
+    edited.estimators[decotune::Channel::kZ].corrector.k2 *= 2.0;
+    QCOMPARE(recorded_source(paper, "paper"), QString("paper"));
+    QCOMPARE(recorded_source(edited, "paper"), QString("paper (edited in decotune-gui)"));
+
+    // A file: as loaded it is the file; edited it says so; once saved it is the file again.
+    QTemporaryDir dir;
+    QVERIFY(dir.isValid());
+    const QString path = dir.filePath("mine.yaml");
+    auto write = [&path](const presets::Preset& p) {
+      QFile f(path);
+      QVERIFY(f.open(QIODevice::WriteOnly | QIODevice::Truncate));
+      f.write(QByteArray::fromStdString(presets::to_yaml(p)));
+    };
+    write(paper);
+    const presets::Preset loaded = presets::load_preset(path.toStdString());
+    QCOMPARE(recorded_source(loaded, path), path);
+    presets::Preset tuned = loaded;
+    tuned.estimators[decotune::Channel::kX].observer.k3 = 7.5;
+    QCOMPARE(recorded_source(tuned, path), path + " (edited in decotune-gui)");
+    ExportDialog header(tuned, path);
+    QVERIFY2(header.preview()->toPlainText().contains("(from " + path +
+                                                      " (edited in decotune-gui), content hash"),
+             qPrintable(header.preview()->toPlainText().left(400)));
+    write(tuned);
+    QCOMPARE(recorded_source(presets::load_preset(path.toStdString()), path), path);
+
+    // A source that can no longer be read is not vouched for.
+    QVERIFY(QFile::remove(path));
+    QCOMPARE(recorded_source(tuned, path),
+             path + " (could not be read again; the set may differ from it)");
   }
 
   void aSetTheFormatCannotCarryIsRefusedWithTheReason() {
