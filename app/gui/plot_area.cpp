@@ -95,17 +95,22 @@ QWidget* PlotArea::amplitude_controls() {
     label->setMinimumWidth(150);
     row->addWidget(label);
     row->addWidget(slider, 1);
-    connect(slider, &QSlider::valueChanged, this, &PlotArea::amplitude_moved);
   };
   make("corrector_amplitude", corrector_slider_, corrector_label_);
   row->addSpacing(16);
   make("observer_amplitude", observer_slider_, observer_label_);
+  connect(corrector_slider_, &QSlider::valueChanged, this,
+          [this](int position) { amplitude_moved(true, position); });
+  connect(observer_slider_, &QSlider::valueChanged, this,
+          [this](int position) { amplitude_moved(false, position); });
   set_amplitudes(1.0, 0.1, Channel::kX);
   return box;
 }
 
 void PlotArea::set_amplitudes(double corrector, double observer, Channel channel) {
   channel_ = channel;
+  corrector_amplitude_ = corrector;
+  observer_amplitude_ = observer;
   {
     const QSignalBlocker a(corrector_slider_), b(observer_slider_);
     corrector_slider_->setValue(amplitude_position(corrector));
@@ -116,9 +121,11 @@ void PlotArea::set_amplitudes(double corrector, double observer, Channel channel
   observer_label_->setText(tr("Observer A_o = %1 %2/s").arg(observer, 0, 'g', 3).arg(unit));
 }
 
-void PlotArea::amplitude_moved() {
-  const double c = amplitude_value(corrector_slider_->value());
-  const double o = amplitude_value(observer_slider_->value());
+void PlotArea::amplitude_moved(bool corrector, int position) {
+  // Only the moved slider's amplitude changes; the other stays as it was set, which need not be
+  // one of its slider's steps.
+  const double c = corrector ? amplitude_value(position) : corrector_amplitude_;
+  const double o = corrector ? observer_amplitude_ : amplitude_value(position);
   set_amplitudes(c, o, channel_);
   emit amplitudes_requested(c, o);
 }

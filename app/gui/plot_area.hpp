@@ -36,7 +36,8 @@ class PlotArea : public QTabWidget {
   void show_extended(const ExtendedUpdate& update);
 
   /// Shows the amplitudes of the Bode plots (without emitting amplitudes_requested); the units
-  /// are the channel's.
+  /// are the channel's. Moving one slider then requests its own new amplitude with the other
+  /// one exactly as given here.
   void set_amplitudes(double corrector, double observer, Channel channel);
   QSlider* corrector_amplitude_slider() const noexcept { return corrector_slider_; }
   QSlider* observer_amplitude_slider() const noexcept { return observer_slider_; }
@@ -55,7 +56,7 @@ class PlotArea : public QTabWidget {
             const workbench::ExtendedResult* extended, const workbench::LiveResult* reference_live,
             const workbench::ExtendedResult* reference_extended);
   QWidget* amplitude_controls();
-  void amplitude_moved();
+  void amplitude_moved(bool corrector, int position);
 
   std::vector<PlotPanel*> panels_;
   std::map<std::string, PlotPanel*, std::less<>> by_id_;
@@ -66,6 +67,8 @@ class PlotArea : public QTabWidget {
   QLabel* corrector_label_{nullptr};
   QLabel* observer_label_{nullptr};
   Channel channel_{Channel::kX};
+  double corrector_amplitude_{1.0};  ///< A_c1 (m or rad), as last set
+  double observer_amplitude_{0.1};   ///< A_o (m/s or rad/s), as last set
 };
 
 }  // namespace decotune::gui

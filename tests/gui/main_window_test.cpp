@@ -513,6 +513,25 @@ class MainWindowTest : public QObject {
              w_->document().preset().estimators.sample_period_s);
     SETTLE(*w_);
   }
+
+  // Review: moving one amplitude slider re-read the other from its quantised position.
+  void movingOneAmplitudeSliderKeepsTheOtherAsSet() {
+    w_->document().set_amplitudes(0.37, 0.0123);  // neither on a slider step
+    SETTLE(*w_);
+    QSlider* corrector = w_->plots()->corrector_amplitude_slider();
+    QSlider* observer = w_->plots()->observer_amplitude_slider();
+    corrector->setValue(corrector->value() - 3);
+    QCOMPARE(w_->document().observer_amplitude(), 0.0123);
+    QCOMPARE(w_->document().corrector_amplitude(),
+             decotune::gui::PlotArea::amplitude_value(corrector->value()));
+
+    w_->document().set_amplitudes(0.37, 0.0123);
+    observer->setValue(observer->value() + 2);
+    QCOMPARE(w_->document().corrector_amplitude(), 0.37);
+    QCOMPARE(w_->document().observer_amplitude(),
+             decotune::gui::PlotArea::amplitude_value(observer->value()));
+    SETTLE(*w_);
+  }
 };
 
 QTEST_MAIN(MainWindowTest)
