@@ -91,7 +91,7 @@ struct LiveController::Worker {
     } catch (const std::exception& e) {
       extended_update.extended.reset();
       post([controller, g = job.generation, m = QString::fromStdString(e.what())] {
-        controller->on_failed({g, m, std::nullopt});
+        controller->on_failed({g, m, std::nullopt, true});
       });
     }
     extended_update.seconds = seconds_since(extended_start);

@@ -45,6 +45,8 @@ struct FailedUpdate {
   QString message;
   /// The rules, when the set's rules could still be checked (they need no simulation).
   std::optional<analysis::CheckReport> check;
+  /// Only the slow stage failed; the fast stage was delivered.
+  bool extended_only{false};
 };
 
 class LiveController : public QObject {

@@ -253,8 +253,13 @@ void MainWindow::on_extended(const ExtendedUpdate& update) {
 }
 
 void MainWindow::on_failed(const FailedUpdate& update) {
+  // Nothing of an earlier set stays on show as if it were this one's.
+  plots_->show_not_computed(update.message, update.extended_only);
   if (update.check) rules_->show_report(*update.check, true);
-  status_->setText(tr("Cannot compute: %1").arg(update.message));
+  status_->setText(
+      update.extended_only
+          ? tr("Cannot compute the describing function and chatter: %1").arg(update.message)
+          : tr("Cannot compute: %1").arg(update.message));
   emit computation_failed(update.message);
 }
 

@@ -162,6 +162,14 @@ void PlotArea::show_live(const LiveUpdate& update) {
   }
 }
 
+void PlotArea::show_not_computed(const QString& why, bool extended_only) {
+  if (!extended_only) last_live_ = LiveUpdate{};
+  for (PlotPanel* panel : panels_) {
+    if (extended_only && !workbench::needs_extended(panel->figure_id())) continue;
+    panel->show_not_computed(why.toStdString());
+  }
+}
+
 void PlotArea::show_extended(const ExtendedUpdate& update) {
   if (!last_live_.live || last_live_.generation != update.generation) return;
   for (PlotPanel* panel : panels_) {

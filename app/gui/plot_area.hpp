@@ -34,6 +34,10 @@ class PlotArea : public QTabWidget {
   void show_live(const LiveUpdate& update);
   /// Draws the figures of the slow stage, with the fast stage last shown.
   void show_extended(const ExtendedUpdate& update);
+  /// Empties every figure (or only those of the slow stage), whose titles then say that the set
+  /// could not be computed and `why`: nothing of an earlier set stays on show, the compared
+  /// set's curves included.
+  void show_not_computed(const QString& why, bool extended_only);
 
   /// Shows the amplitudes of the Bode plots (without emitting amplitudes_requested); the units
   /// are the channel's. Moving one slider then requests its own new amplitude with the other

@@ -25,4 +25,11 @@ void PlotPanel::show_figure(const workbench::Figure& figure) {
   ++draws_;
 }
 
+void PlotPanel::show_not_computed(const std::string& why) {
+  workbench::Figure empty;
+  empty.id = figure_id_;
+  empty.title = figure_id_ + ": not computed (" + why + ")";
+  show_figure(empty);
+}
+
 }  // namespace decotune::gui

@@ -19,6 +19,8 @@ class PlotPanel : public QWidget {
   const std::string& figure_id() const noexcept { return figure_id_; }
   /// Draws `figure` (whose id is figure_id()).
   void show_figure(const workbench::Figure& figure);
+  /// Draws an empty figure whose title says it could not be computed and `why`.
+  void show_not_computed(const std::string& why);
   /// How many times a figure was drawn.
   int draws() const noexcept { return draws_; }
   QCustomPlot* plot() const noexcept { return plot_; }

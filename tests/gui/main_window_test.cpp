@@ -532,6 +532,26 @@ class MainWindowTest : public QObject {
              decotune::gui::PlotArea::amplitude_value(observer->value()));
     SETTLE(*w_);
   }
+
+  // Review: a set that could not be computed left the previous set's curves on every plot.
+  void aSetThatCannotBeComputedShowsNoStaleCurves() {
+    QVERIFY(w_->load_reference("paper"));
+    SETTLE(*w_);
+    QSignalSpy failed(w_.get(), &MainWindow::computation_failed);
+    w_->editor()->spin_box(Field::kK1)->setValue(0.0);  // valid, but the model is undefined
+    QTRY_VERIFY_WITH_TIMEOUT(failed.count() >= 1 && w_->controller().is_idle(), kTimeoutMs);
+    for (decotune::gui::PlotPanel* panel : w_->plots()->panels()) {
+      QVERIFY2(panel->plot()->graphCount() == 0, panel->figure_id().c_str());
+    }
+    auto* status = w_->findChild<QLabel*>("compute_status");
+    QVERIFY(status->text().startsWith("Cannot compute"));
+
+    w_->document().undo_stack().undo();
+    SETTLE(*w_);
+    for (decotune::gui::PlotPanel* panel : w_->plots()->panels()) {
+      QVERIFY2(dashed_graphs(*panel->plot()) > 0, panel->figure_id().c_str());
+    }
+  }
 };
 
 QTEST_MAIN(MainWindowTest)
