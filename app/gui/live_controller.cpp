@@ -110,6 +110,11 @@ LiveController::LiveController(QObject* parent)
   connect(&debounce_, &QTimer::timeout, this, [this] {
     if (!running_) start_pending();
   });
+  max_wait_.setSingleShot(true);
+  max_wait_.setInterval(100);
+  connect(&max_wait_, &QTimer::timeout, this, [this] {
+    if (!running_) start_pending();  // else on_job_done() starts it
+  });
   thread_ = new QThread;
   thread_->setObjectName("decotune-live");
   worker_context_ = new QObject;
@@ -119,6 +124,7 @@ LiveController::LiveController(QObject* parent)
 
 LiveController::~LiveController() {
   debounce_.stop();
+  max_wait_.stop();
   pending_.reset();
   if (running_cancel_) running_cancel_->store(true);
   thread_->quit();
@@ -129,6 +135,8 @@ LiveController::~LiveController() {
 
 void LiveController::set_debounce_ms(int ms) { debounce_.setInterval(ms); }
 int LiveController::debounce_ms() const { return debounce_.interval(); }
+void LiveController::set_max_wait_ms(int ms) { max_wait_.setInterval(ms); }
+int LiveController::max_wait_ms() const { return max_wait_.interval(); }
 
 void LiveController::submit(const workbench::Request& request,
                             const std::optional<workbench::Request>& reference) {
@@ -138,6 +146,10 @@ void LiveController::submit(const workbench::Request& request,
   job->request = request;
   job->reference = reference;
   job->cancel = std::make_shared<std::atomic<bool>>(false);
+  if (!pending_) {
+    pending_since_.start();
+    max_wait_.start();
+  }
   pending_ = std::move(job);
   // Whatever runs now is stale: its extended stage stops early, its results are dropped.
   if (running_cancel_) running_cancel_->store(true);
@@ -150,6 +162,8 @@ bool LiveController::is_idle() const { return !running_ && !pending_ && !debounc
 void LiveController::start_pending() {
   if (!pending_ || running_) return;
   std::shared_ptr<Job> job(std::move(pending_));
+  debounce_.stop();
+  max_wait_.stop();
   running_ = true;
   running_cancel_ = job->cancel;
   ++jobs_started_;
@@ -160,10 +174,8 @@ void LiveController::start_pending() {
 }
 
 void LiveController::on_live(LiveUpdate update) {
-  if (update.generation != generation_) {
-    ++stale_dropped_;
-    return;
-  }
+  // Delivered even when newer edits wait: nothing newer has been computed yet, and the latest
+  // request runs next (a drag shows its progress).
   ++live_delivered_;
   emit live_ready(update);
 }
@@ -188,7 +200,8 @@ void LiveController::on_failed(FailedUpdate update) {
 void LiveController::on_job_done() {
   running_ = false;
   running_cancel_.reset();
-  if (pending_ && !debounce_.isActive()) start_pending();
+  const bool waited_long = pending_ && pending_since_.elapsed() >= max_wait_.interval();
+  if (pending_ && (!debounce_.isActive() || waited_long)) start_pending();
   update_busy();
 }
 

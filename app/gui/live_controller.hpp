@@ -1,10 +1,15 @@
 #pragma once
 // Live recomputation: every edit submits a request; after a short quiet time (the debounce) the
-// latest one is computed on a worker thread, never on the GUI thread. compute_live() first,
-// whose result is delivered at once, then compute_extended(), which a newer submission cancels
-// through its atomic flag. Each submission gets a generation number, and a result whose
-// generation is not the latest is dropped, so the latest edit always wins. A compared set is
+// latest one is computed on a worker thread, never on the GUI thread. While edits keep coming
+// (a slider drag) the debounce never ends, so a request that has waited the maximum wait is
+// started anyway: a drag redraws as it goes. compute_live() first, whose result is delivered at
+// once, then compute_extended(), which a newer submission cancels through its atomic flag. Each
+// submission gets a generation number. Jobs run one at a time in the order they were started,
+// so a fast stage that arrives is never older than the one shown: it is delivered even when
+// newer edits are waiting (is_latest() tells), and the latest request is computed after it.
+// A slow stage or a failure whose generation is not the latest is dropped. A compared set is
 // computed beside the current one (and kept while its request does not change).
+#include <QElapsedTimer>
 #include <QObject>
 #include <QString>
 #include <QTimer>
@@ -62,6 +67,10 @@ class LiveController : public QObject {
   /// The quiet time after a submission before it is computed (ms); 30 by default.
   void set_debounce_ms(int ms);
   int debounce_ms() const;
+  /// The longest a submission waits for edits to stop before it is started anyway (ms); 100 by
+  /// default.
+  void set_max_wait_ms(int ms);
+  int max_wait_ms() const;
 
   /// Schedules `request` (and `reference`, to compare with) as a new generation; a running
   /// extended stage of an older one is cancelled.
@@ -70,6 +79,8 @@ class LiveController : public QObject {
 
   /// The generation of the latest submission (0 before the first).
   std::uint64_t generation() const noexcept { return generation_; }
+  /// Whether `generation` is the latest submission's (else newer edits wait to be computed).
+  bool is_latest(std::uint64_t generation) const noexcept { return generation == generation_; }
   /// Nothing waiting, nothing running.
   bool is_idle() const;
 
@@ -98,6 +109,8 @@ class LiveController : public QObject {
   void update_busy();
 
   QTimer debounce_;
+  QTimer max_wait_;
+  QElapsedTimer pending_since_;  ///< since the oldest submission not yet started
   QThread* thread_{nullptr};
   QObject* worker_context_{nullptr};  ///< lives in thread_; the jobs run as its events
   std::shared_ptr<Worker> worker_;    ///< the compared set's cache, used on the worker only

@@ -224,6 +224,8 @@ void MainWindow::recompute() {
 }
 
 void MainWindow::on_live(const LiveUpdate& update) {
+  // An earlier edit's result while newer ones wait (a drag): drawn, but not called the latest.
+  const bool latest = controller_.is_latest(update.generation);
   plots_->set_tags(document_.current_tag(), document_.reference_tag());
   plots_->show_live(update);
   rules_->show_report(update.live->check);
@@ -237,7 +239,9 @@ void MainWindow::on_live(const LiveUpdate& update) {
   if (!update.reference_error.isEmpty()) {
     text += tr(" The reference could not be computed: %1").arg(update.reference_error);
   }
+  if (!latest) text = tr("An earlier edit: ") + text + tr(" The latest edit is being computed.");
   status_->setText(text);
+  if (!latest) return;
   live_drawn_ = true;
   emit results_drawn(false);
 }

@@ -552,6 +552,40 @@ class MainWindowTest : public QObject {
       QVERIFY2(dashed_graphs(*panel->plot()) > 0, panel->figure_id().c_str());
     }
   }
+
+  // Review: every edit restarted the debounce, so a continuous drag computed nothing until it
+  // stopped.
+  void aContinuousDragRecomputesWhileItGoesOn() {
+    w_->controller().set_debounce_ms(100);  // much longer than the gaps between the edits
+    const std::vector<double> before = plotted(*w_, "time-response");
+    const int jobs = w_->controller().jobs_started();
+    const int delivered = w_->controller().live_delivered();
+    QSlider* slider = w_->editor()->slider(Field::kK2);
+    const int start = slider->value();
+    const int commands = w_->document().undo_stack().count();
+    slider->setSliderDown(true);
+    QElapsedTimer stream;
+    stream.start();
+    int step = 0;
+    // A drag that goes on until something has been drawn, or gives up after a minute.
+    while (w_->controller().live_delivered() == delivered && stream.elapsed() < 60000) {
+      ++step;
+      slider->setValue(start - 1 - (step % 40));
+      QTest::qWait(10);
+    }
+    const int jobs_during = w_->controller().jobs_started() - jobs;
+    const int drawn_during = w_->controller().live_delivered() - delivered;
+    const std::vector<double> during = plotted(*w_, "time-response");
+    slider->setSliderDown(false);
+    QVERIFY2(jobs_during >= 1, qPrintable(QString("%1 edits").arg(step)));
+    QVERIFY(drawn_during >= 1);
+    QVERIFY(during != before);
+    SETTLE(*w_);
+    QCOMPARE(w_->document().undo_stack().count(), commands + 1);
+    const double last = decotune::gui::ParameterEditor::slider_value(Field::kK2, slider->value());
+    QCOMPARE(k(*w_, Channel::kX, Field::kK2), last);
+    QCOMPARE(shown_value(*w_, "corrector.no_oscillation", Channel::kX), last);
+  }
 };
 
 QTEST_MAIN(MainWindowTest)
