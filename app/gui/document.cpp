@@ -88,14 +88,20 @@ void Document::set_preset(presets::Preset preset, QString source) {
   emit source_changed();
 }
 
-std::optional<QString> Document::open(const QString& name_or_path) {
+std::optional<QString> Document::load(const QString& name_or_path, presets::Preset* out) {
   try {
-    presets::Preset p = presets::load_preset(s(name_or_path));
-    set_preset(std::move(p), name_or_path);
+    *out = presets::load_preset(s(name_or_path));
     return std::nullopt;
   } catch (const std::exception& e) {
     return q(e.what());
   }
+}
+
+std::optional<QString> Document::open(const QString& name_or_path) {
+  presets::Preset p;
+  if (auto why = load(name_or_path, &p)) return why;
+  set_preset(std::move(p), name_or_path);
+  return std::nullopt;
 }
 
 std::optional<QString> Document::save(const QString& path) {

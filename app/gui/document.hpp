@@ -26,8 +26,10 @@ class Document : public QObject {
   /// the preset's own when it is a double integrator, else the built-in gps-large-error (the
   /// workbench is open loop); scenario_notice() says so.
   void set_preset(presets::Preset preset, QString source);
-  /// load_preset(name_or_path) then set_preset(); on a PresetError nothing changes and the
-  /// loader's message is returned.
+  /// load_preset(name_or_path) into `*out`; on a PresetError the loader's message.
+  static std::optional<QString> load(const QString& name_or_path, presets::Preset* out);
+  /// load() then set_preset(); on a PresetError nothing changes and the loader's message is
+  /// returned.
   std::optional<QString> open(const QString& name_or_path);
   /// Writes to_yaml(preset) atomically to `path`, which becomes the source; the undo stack is
   /// marked clean. Returns the error message when it cannot.

@@ -15,6 +15,7 @@
 #include <QStatusBar>
 #include <QToolBar>
 #include <QUndoStack>
+#include <utility>
 
 #include "export_dialog.hpp"
 #include "parameter_editor.hpp"
@@ -293,10 +294,14 @@ void MainWindow::show_error(const QString& title, const QString& message) {
 }
 
 bool MainWindow::open_preset(const QString& name_or_path) {
-  if (auto why = document_.open(name_or_path)) {
+  // Loaded first: a file that does not load changes nothing, and asks nothing.
+  presets::Preset loaded;
+  if (auto why = Document::load(name_or_path, &loaded)) {
     show_error(tr("Cannot open the preset"), *why);
     return false;
   }
+  if (!settle_unsaved_edits(tr("opening '%1'").arg(name_or_path))) return false;
+  document_.set_preset(std::move(loaded), name_or_path);
   if (document_.source_is_file()) recent_->add(name_or_path);
   if (!document_.scenario_notice().isEmpty()) {
     statusBar()->showMessage(document_.scenario_notice(), 10000);
@@ -395,15 +400,33 @@ void MainWindow::reference_file_dialog() {
   if (!path.isEmpty()) load_reference(path);
 }
 
+MainWindow::UnsavedEdits MainWindow::ask_unsaved_edits(const QString& action) {
+  const auto answer =
+      QMessageBox::question(this, tr("Unsaved changes"),
+                            tr("The preset has unsaved edits. Save them before %1?").arg(action),
+                            QMessageBox::Save | QMessageBox::Discard | QMessageBox::Cancel);
+  if (answer == QMessageBox::Save) return UnsavedEdits::kSave;
+  if (answer == QMessageBox::Discard) return UnsavedEdits::kDiscard;
+  return UnsavedEdits::kCancel;
+}
+
+bool MainWindow::settle_unsaved_edits(const QString& action) {
+  if (document_.undo_stack().isClean()) return true;
+  switch (ask_unsaved_edits(action)) {
+    case UnsavedEdits::kSave:
+      return save();
+    case UnsavedEdits::kDiscard:
+      return true;
+    case UnsavedEdits::kCancel:
+      break;
+  }
+  return false;
+}
+
 void MainWindow::closeEvent(QCloseEvent* event) {
-  if (!document_.undo_stack().isClean()) {
-    const auto answer = QMessageBox::question(
-        this, tr("Unsaved changes"), tr("The preset has unsaved edits. Save them before closing?"),
-        QMessageBox::Save | QMessageBox::Discard | QMessageBox::Cancel);
-    if (answer == QMessageBox::Cancel || (answer == QMessageBox::Save && !save())) {
-      event->ignore();
-      return;
-    }
+  if (!settle_unsaved_edits(tr("closing"))) {
+    event->ignore();
+    return;
   }
   event->accept();
 }

@@ -27,12 +27,16 @@ class MainWindow : public QMainWindow {
   Q_OBJECT
 
  public:
+  /// The answer to "save the unsaved edits?" before they would be lost.
+  enum class UnsavedEdits { kSave, kDiscard, kCancel };
+
   /// Starts with the built-in preset "paper".
   explicit MainWindow(QWidget* parent = nullptr);
   ~MainWindow() override;
 
   /// Opens a preset by name or path; on failure shows the loader's message (see last_error())
-  /// and changes nothing.
+  /// and changes nothing. With unsaved edits it first asks whether to save them
+  /// (ask_unsaved_edits()); Cancel, or a save that fails, opens nothing.
   bool open_preset(const QString& name_or_path);
   /// Saves the preset to `path`; on failure shows why.
   bool save_preset(const QString& path);
@@ -66,9 +70,16 @@ class MainWindow : public QMainWindow {
   void computation_failed(const QString& message);
 
  protected:
+  /// Closing asks about unsaved edits as opening does (ask_unsaved_edits()).
   void closeEvent(QCloseEvent* event) override;
+  /// Asks whether to save the unsaved edits before `action` ("closing", "opening 'x'"): a modal
+  /// question box. Overridden by the tests, which answer without a dialog.
+  virtual UnsavedEdits ask_unsaved_edits(const QString& action);
 
  private:
+  /// Whether the unsaved edits (and the undo history) may go before `action`: true when there
+  /// are none, or they were saved, or discarded; false when cancelled or the save failed.
+  bool settle_unsaved_edits(const QString& action);
   void build_menus();
   void wire();
   void recompute();

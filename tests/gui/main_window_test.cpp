@@ -77,6 +77,19 @@ double shown_value(const MainWindow& w, const char* id, Channel c) {
   return w.rules()->table()->item(row, decotune::gui::RulePanel::kValue)->text().toDouble();
 }
 
+/// The window with the unsaved-edits question answered by the test instead of a modal box.
+class AnsweringWindow : public MainWindow {
+ public:
+  UnsavedEdits answer{UnsavedEdits::kCancel};
+  QStringList asked;  ///< the action of every question
+
+ protected:
+  UnsavedEdits ask_unsaved_edits(const QString& action) override {
+    asked.append(action);
+    return answer;
+  }
+};
+
 }  // namespace
 
 class MainWindowTest : public QObject {
@@ -456,6 +469,64 @@ class MainWindowTest : public QObject {
     QVERIFY(w_->document().corrector_amplitude() < 0.2);
     SETTLE(*w_);
     QVERIFY(plotted(*w_, "bode-magnitude") != before);
+  }
+
+  // Review: opening a preset dropped unsaved edits and their undo history without asking.
+  void openingAPresetAsksAboutUnsavedEditsAsClosingDoes() {
+    using Answer = MainWindow::UnsavedEdits;
+    AnsweringWindow w;
+    w.show();
+    SETTLE(w);
+    QVERIFY(w.open_preset("paper"));  // nothing unsaved: nothing asked
+    QVERIFY(w.asked.isEmpty());
+
+    w.editor()->spin_box(Field::kK2)->setValue(7.0);
+    const int commands = w.document().undo_stack().count();
+    w.answer = Answer::kCancel;
+    QVERIFY(!w.open_preset("paper"));
+    QCOMPARE(w.asked.size(), 1);
+    QVERIFY(w.asked.last().contains("paper"));
+    QCOMPARE(k(w, Channel::kX, Field::kK2), 7.0);
+    QCOMPARE(w.document().undo_stack().count(), commands);
+
+    // A file that does not load changes nothing and asks nothing.
+    const QString bad = files_.filePath("not-a-preset.yaml");
+    {
+      QFile f(bad);
+      QVERIFY(f.open(QIODevice::WriteOnly));
+      f.write("name: [\n");
+    }
+    QVERIFY(!w.open_preset(bad));
+    QCOMPARE(w.asked.size(), 1);
+
+    w.answer = Answer::kDiscard;
+    QVERIFY(w.open_preset("paper"));
+    QCOMPARE(w.asked.size(), 2);
+    QCOMPARE(k(w, Channel::kX, Field::kK2), 30.0);
+    QCOMPARE(w.document().undo_stack().count(), 0);
+
+    // Save writes the edits to the preset's file before the other one opens.
+    const QString path = files_.filePath("asked.yaml");
+    QVERIFY(w.save_preset(path));
+    w.editor()->spin_box(Field::kK2)->setValue(8.0);
+    w.answer = Answer::kSave;
+    QVERIFY(w.open_preset("paper"));
+    QCOMPARE(w.asked.size(), 3);
+    QCOMPARE(
+        decotune::presets::load_preset(path.toStdString()).estimators[Channel::kX].corrector.k2,
+        8.0);
+    QCOMPARE(k(w, Channel::kX, Field::kK2), 30.0);
+
+    // Closing goes through the same question.
+    w.editor()->spin_box(Field::kK2)->setValue(9.0);
+    w.answer = Answer::kCancel;
+    QVERIFY(!w.close());
+    QCOMPARE(w.asked.size(), 4);
+    QCOMPARE(w.asked.last(), QString("closing"));
+    QVERIFY(w.isVisible());
+    w.answer = Answer::kDiscard;
+    QVERIFY(w.close());
+    SETTLE(w);
   }
 
   // Review: the spin boxes clamped to +-1e12 (k1 = 1e15 became 1e12), Ts to 1000 s, and rounded
