@@ -169,7 +169,7 @@ void MainWindow::wire() {
 
   connect(&document_, &Document::parameters_changed, this, [this] {
     editor_->set_estimators(document_.preset().estimators);
-    tuning_stale_ = true;
+    refresh_tuning_problem();
     recompute();
   });
   connect(&document_, &Document::preset_replaced, this, [this] {
@@ -185,19 +185,16 @@ void MainWindow::wire() {
                            document_.scenario().channel);
     // A new preset or scenario is a new problem: a run under way for the old one is dropped.
     tuning_->set_problem(document_.preset(), presets::Scenario{document_.scenario()});
-    tuning_stale_ = false;
     recompute();
   });
-  // Parameters edited since (an accepted result too) are picked up when the tab is shown again:
-  // not while it runs, and not while it is in use, which would reset its editors and results.
-  connect(plots_, &QTabWidget::currentChanged, this, [this] {
-    if (plots_->currentWidget() == tuning_tab_ && tuning_stale_) refresh_tuning_problem();
+  // Accept and Revert change the run's free parameters in the set as it is now, one undo step.
+  connect(tuning_, &TuningPanel::accept_requested, this, [this](const ParameterValues& tuned) {
+    document_.apply_parameters(tuned.applied_to(document_.preset()),
+                               tr("Accept the tuned parameters"));
   });
-  connect(tuning_, &TuningPanel::accept_requested, this, [this](const presets::Preset& tuned) {
-    document_.apply_parameters(tuned, tr("Accept the tuned parameters"));
-  });
-  connect(tuning_, &TuningPanel::revert_requested, this, [this](const presets::Preset& original) {
-    document_.apply_parameters(original, tr("Revert to the parameters before tuning"));
+  connect(tuning_, &TuningPanel::revert_requested, this, [this](const ParameterValues& start) {
+    document_.apply_parameters(start.applied_to(document_.preset()),
+                               tr("Revert to the parameters before tuning"));
   });
   connect(&document_, &Document::amplitudes_changed, this, [this] {
     plots_->set_amplitudes(document_.corrector_amplitude(), document_.observer_amplitude(),
@@ -269,9 +266,8 @@ void MainWindow::on_failed(const FailedUpdate& update) {
 }
 
 void MainWindow::refresh_tuning_problem() {
-  if (tuning_->is_running()) return;
+  // The same problem with other parameters: the panel keeps its editors, run and result.
   tuning_->set_problem(document_.preset(), presets::Scenario{document_.scenario()});
-  tuning_stale_ = false;
 }
 
 void MainWindow::open_export_dialog() {

@@ -95,7 +95,8 @@ class MainWindow : public QMainWindow {
   void on_live(const LiveUpdate& update);
   void on_extended(const ExtendedUpdate& update);
   void on_failed(const FailedUpdate& update);
-  /// Gives the tuning tab the current set and scenario, unless a run is under way.
+  /// Gives the tuning tab the current set and scenario (after a parameter edit, the set its
+  /// next run starts from; its editors, run and result stay).
   void refresh_tuning_problem();
   void open_export_dialog();
 
@@ -107,8 +108,6 @@ class MainWindow : public QMainWindow {
   RecentFiles* recent_{nullptr};
   TuningPanel* tuning_{nullptr};
   QScrollArea* tuning_tab_{nullptr};
-  /// The parameters changed since the tuning tab was given its problem.
-  bool tuning_stale_{false};
   QAction* export_action_{nullptr};
   QComboBox* scenario_box_{nullptr};
   QLabel* status_{nullptr};

@@ -131,7 +131,22 @@ workbench::Figure parameter_figure() {
 
 constexpr int kRedrawIntervalMs = 100;
 
+/// Whether two presets pose the same tuning problem: everything but the estimators and the
+/// control gains (the start set) equal.
+bool same_problem(presets::Preset a, const presets::Preset& b) {
+  a.estimators = b.estimators;
+  a.control = b.control;
+  return a == b;
+}
+
 }  // namespace
+
+presets::Preset ParameterValues::applied_to(presets::Preset preset) const {
+  for (const auto& [parameter, value] : values) {
+    tuning::set(preset.estimators, preset.control, parameter, value);
+  }
+  return preset;
+}
 
 TuningPanel::TuningPanel(QWidget* parent) : QWidget(parent) { build_ui(); }
 
@@ -319,11 +334,33 @@ void TuningPanel::build_ui() {
   }
   connect(start_button_, &QPushButton::clicked, this, &TuningPanel::start);
   connect(cancel_button_, &QPushButton::clicked, this, &TuningPanel::cancel);
+  // Both change the run's free parameters only, in whatever set the window has by then.
   connect(accept_button_, &QPushButton::clicked, this, [this] {
-    if (result_) emit accept_requested(result_->tuned);
+    if (!result_) return;
+    const tuning::Candidate& tuned = result_->result.tuned;
+    ParameterValues v;
+    for (const FreeParameter& p : run_parameters_) {
+      v.values.emplace_back(p, tuning::get(tuned.estimators, tuned.control, p));
+    }
+    emit accept_requested(v);
   });
   connect(revert_button_, &QPushButton::clicked, this, [this] {
-    if (preset_) emit revert_requested(*preset_);
+    if (!result_ || !run_start_) return;
+    const presets::Preset& start = *run_start_;
+    ParameterValues v;
+    for (const FreeParameter& p : run_parameters_) {
+      if (p.channel || tuning::is_control(p.quantity)) {
+        v.values.emplace_back(p, tuning::get(start.estimators, start.control, p));
+        continue;
+      }
+      // Tied: the run set all six channels, which need not have been equal before it.
+      for (Channel c : kAllChannels) {
+        FreeParameter own = p;
+        own.channel = c;
+        v.values.emplace_back(own, tuning::get(start.estimators, start.control, own));
+      }
+    }
+    emit revert_requested(v);
   });
 
   clear_plots();
@@ -470,6 +507,10 @@ void TuningPanel::update_buttons() {
 }
 
 void TuningPanel::set_problem(const presets::Preset& preset, const presets::Scenario& scenario) {
+  if (preset_ && scenario_ && *scenario_ == scenario && same_problem(*preset_, preset)) {
+    preset_ = preset;  // the next run's start; the run under way keeps its own
+    return;
+  }
   if (running_) {
     // The run under way is dropped: its worker stops at its next evaluation without the
     // before/after evaluations, and its events are ignored (they carry the old run's id).
@@ -482,6 +523,7 @@ void TuningPanel::set_problem(const presets::Preset& preset, const presets::Scen
   scenario_ = scenario;
   result_.reset();
   run_parameters_.clear();
+  run_start_.reset();
   results_->setRowCount(0);
   verdict_->clear();
   status_->clear();
@@ -511,6 +553,7 @@ void TuningPanel::start() {
   results_->setRowCount(0);
   verdict_->clear();
   run_parameters_ = spec->parameters;
+  run_start_ = preset_;
   clear_plots();
   progress_->setRange(0, spec->max_evaluations);
   progress_->setValue(0);

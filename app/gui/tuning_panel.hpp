@@ -11,6 +11,7 @@
 #include <optional>
 #include <string>
 #include <thread>
+#include <utility>
 #include <vector>
 
 #include "decotune/presets/presets.hpp"
@@ -35,6 +36,15 @@ struct TuneJobResult;
 
 namespace decotune::gui {
 
+/// Values for some parameters of a set: what Accept and Revert change in the window's current
+/// set. Every number not listed stays as it is there (edits made during or after the run too).
+struct ParameterValues {
+  /// Each parameter with its value; a tied estimator parameter (no channel) is set on all six.
+  std::vector<std::pair<decotune::tuning::FreeParameter, double>> values;
+  /// `preset` with these values set by tuning::set, the rest unchanged.
+  decotune::presets::Preset applied_to(decotune::presets::Preset preset) const;
+};
+
 class TuningPanel : public QWidget {
   Q_OBJECT
 
@@ -50,9 +60,13 @@ class TuningPanel : public QWidget {
   TuningPanel(const TuningPanel&) = delete;
   TuningPanel& operator=(const TuningPanel&) = delete;
 
-  /// The problem to configure and run: the editors show preset.tuning; the run starts from the
-  /// preset's set on `scenario`. A run under way is abandoned (it ends after the evaluation
-  /// under way, without the before/after evaluations) and its result dropped.
+  /// The problem to configure and run: the editors show preset.tuning; the next run starts from
+  /// the preset's set on `scenario`. When only the preset's estimators or control gains differ
+  /// from the last problem's (an edit, an accepted result), only the set the next run starts
+  /// from changes: the editors, a run under way and the result shown are kept. Otherwise (a
+  /// `tuning:` section, scenario or any other field of the preset changed) the editors are
+  /// filled again, a run under way is abandoned (it ends after the evaluation under way, without
+  /// the before/after evaluations) and the result is dropped.
   void set_problem(const decotune::presets::Preset& preset,
                    const decotune::presets::Scenario& scenario);
   /// Whether a run is under way (from start() until its worker has ended).
@@ -61,7 +75,8 @@ class TuningPanel : public QWidget {
   /// The spec the editors describe, or nullopt with the reason (a field that is not a number,
   /// or what TuningSpec::is_valid says) in *why.
   std::optional<decotune::tuning::TuningSpec> configured_spec(std::string* why = nullptr) const;
-  /// The last finished run's result (nullptr before one, and after set_problem).
+  /// The last finished run's result (nullptr before one, and after set_problem with a new
+  /// problem).
   const decotune::cli::TuneJobResult* result() const noexcept { return result_.get(); }
 
   // The widgets, for the window's layout and for tests.
@@ -103,10 +118,11 @@ class TuningPanel : public QWidget {
   void cancel();
 
  signals:
-  /// Accept: the preset with the tuned set (and the run's scenario).
-  void accept_requested(const decotune::presets::Preset& tuned);
-  /// Revert: the preset as set_problem gave it.
-  void revert_requested(const decotune::presets::Preset& original);
+  /// Accept: the run's free parameters with their tuned values.
+  void accept_requested(const decotune::gui::ParameterValues& tuned);
+  /// Revert: the run's free parameters with their values in the set the run started from (a
+  /// tied one per channel, as each channel had it).
+  void revert_requested(const decotune::gui::ParameterValues& start);
   /// A run has ended (finished, cancelled or refused by the tuning library).
   void finished();
 
@@ -129,6 +145,8 @@ class TuningPanel : public QWidget {
   std::optional<decotune::presets::Scenario> scenario_;
   /// The free parameters of the run under way or last run (the traces' and results' rows).
   std::vector<decotune::tuning::FreeParameter> run_parameters_;
+  /// The preset the run under way or last run started from (Revert's values).
+  std::optional<decotune::presets::Preset> run_start_;
 
   // The run.
   std::thread worker_;

@@ -34,6 +34,7 @@
 #include "plot_area.hpp"
 #include "plot_panel.hpp"
 #include "rule_panel.hpp"
+#include "tune_job.hpp"
 #include "tuning_panel.hpp"
 
 using decotune::Channel;
@@ -307,7 +308,6 @@ class MainWindowTest : public QObject {
     panel->training_seeds_box()->setValue(1);
     panel->validation_seeds_box()->setValue(0);
     QSignalSpy finished(panel, &decotune::gui::TuningPanel::finished);
-    QSignalSpy accepted(panel, &decotune::gui::TuningPanel::accept_requested);
     panel->start_button()->click();
     QTRY_VERIFY_WITH_TIMEOUT(finished.count() == 1, kTimeoutMs);
     QVERIFY(panel->accept_button()->isEnabled());
@@ -315,8 +315,7 @@ class MainWindowTest : public QObject {
     const decotune::EstimatorSet before = w_->document().preset().estimators;
     const int commands = w_->document().undo_stack().count();
     panel->accept_button()->click();
-    QCOMPARE(accepted.count(), 1);
-    const auto tuned = qvariant_cast<decotune::presets::Preset>(accepted.at(0).at(0));
+    const decotune::tuning::Candidate& tuned = panel->result()->result.tuned;
     QVERIFY(w_->document().preset().estimators == tuned.estimators);
     if (tuned.estimators == before) QSKIP("six evaluations found nothing better than the start");
     QCOMPARE(w_->document().undo_stack().count(), commands + 1);

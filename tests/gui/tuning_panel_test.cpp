@@ -11,6 +11,7 @@
 #include <QLineEdit>
 #include <QProgressBar>
 #include <QPushButton>
+#include <QScrollArea>
 #include <QSignalSpy>
 #include <QTableWidget>
 #include <QtTest>
@@ -20,6 +21,9 @@
 
 #include "decotune/presets/presets.hpp"
 #include "decotune/tuning/tune.hpp"
+#include "main_window.hpp"
+#include "parameter_fields.hpp"
+#include "plot_area.hpp"
 #include "tune_job.hpp"
 
 using decotune::gui::TuningPanel;
@@ -122,20 +126,21 @@ class TuningPanelTest : public QObject {
              QString::number(direct.final_validation_cost, 'g', 6));
     QVERIFY(panel.verdict_label()->text().contains("Constraints after"));
 
-    std::optional<presets::Preset> accepted, reverted;
+    std::optional<decotune::gui::ParameterValues> accepted, reverted;
     connect(&panel, &TuningPanel::accept_requested, this,
-            [&](const presets::Preset& tuned) { accepted = tuned; });
+            [&](const decotune::gui::ParameterValues& tuned) { accepted = tuned; });
     connect(&panel, &TuningPanel::revert_requested, this,
-            [&](const presets::Preset& original) { reverted = original; });
+            [&](const decotune::gui::ParameterValues& start) { reverted = start; });
     QVERIFY(panel.accept_button()->isEnabled());
     panel.accept_button()->click();
     QVERIFY(accepted.has_value());
-    QVERIFY(accepted->estimators == direct.tuned.estimators);
-    QVERIFY(!(accepted->estimators == p.estimators));
-    QVERIFY(accepted->control == direct.tuned.control);
+    const presets::Preset tuned = accepted->applied_to(p);
+    QVERIFY(tuned.estimators == direct.tuned.estimators);
+    QVERIFY(!(tuned.estimators == p.estimators));
+    QVERIFY(tuned.control == direct.tuned.control);
     panel.revert_button()->click();
     QVERIFY(reverted.has_value());
-    QVERIFY(*reverted == p);
+    QVERIFY(reverted->applied_to(tuned) == p);
     QVERIFY(panel.start_button()->isEnabled());
   }
 
@@ -254,6 +259,95 @@ class TuningPanelTest : public QObject {
                             .arg(close_ms)
                             .arg(validation_ms)));
     QCoreApplication::processEvents();
+  }
+
+  // Review: Accept replaced the whole set with the snapshot taken at Start, so an edit made
+  // during the run was lost; Revert put back the whole start set.
+  void acceptAndRevertChangeOnlyTheRunsFreeParametersInTheWindowsSet() {
+    decotune::gui::MainWindow w;
+    presets::Preset p = paper_with_budget(100'000, 2);
+    p.scenario = std::get<decotune::DoubleIntegratorScenario>(short_gps());
+    // Channel x's own k1 and a tied k3 (the scenario runs channel x).
+    using decotune::Channel;
+    p.tuning.parameters = {{tuning::Quantity::kK1, Channel::kX, 0.01, 1000.0, true},
+                           {tuning::Quantity::kK3, std::nullopt, 0.01, 1000.0, true}};
+    p.estimators[Channel::kY].observer.k3 = 3.0;  // the tied k3 differs between channels
+    w.document().set_preset(p, "paper");
+    TuningPanel* panel = w.tuning();
+    QSignalSpy finished(panel, &TuningPanel::finished);
+    panel->start();
+    QTRY_VERIFY_WITH_TIMEOUT(panel->progress_bar()->value() >= 5, kRunTimeoutMs);
+    // During the run: channel y's k1, which the run does not tune.
+    QVERIFY(!w.document().edit(Channel::kY, decotune::gui::Field::kK1, 4.25));
+    panel->cancel();
+    QTRY_COMPARE_WITH_TIMEOUT(finished.count(), 1, kRunTimeoutMs);
+    const decotune::cli::TuneJobResult* r = panel->result();
+    QVERIFY(r != nullptr);
+    const decotune::EstimatorSet tuned = r->result.tuned.estimators;
+
+    const int steps = w.document().undo_stack().count();
+    panel->accept_button()->click();
+    QCOMPARE(w.document().undo_stack().count(), steps + 1);  // one undoable edit
+    const decotune::EstimatorSet& accepted = w.document().preset().estimators;
+    QCOMPARE(accepted[Channel::kY].corrector.k1, 4.25);  // the edit made during the run stays
+    QCOMPARE(accepted[Channel::kX].corrector.k1, tuned[Channel::kX].corrector.k1);
+    for (Channel c : decotune::kAllChannels) {
+      QCOMPARE(accepted[c].observer.k3, tuned[Channel::kX].observer.k3);  // tied: all six
+      QCOMPARE(accepted[c].corrector.k2, p.estimators[c].corrector.k2);   // not free: as it was
+    }
+
+    // Revert: the free parameters as each channel had them at Start; the later edit stays.
+    panel->revert_button()->click();
+    QCOMPARE(w.document().undo_stack().count(), steps + 2);
+    presets::Preset expected = p;
+    expected.estimators[Channel::kY].corrector.k1 = 4.25;
+    QVERIFY(w.document().preset() == expected);
+    w.document().undo_stack().undo();
+    QVERIFY(w.document().preset().estimators == accepted);
+  }
+
+  // Review: after Accept, showing a plot tab and coming back dropped the result and disabled
+  // Revert, because every parameter change (Accept's own too) reloaded the tab's problem.
+  void aFinishedResultSurvivesParameterEditsUntilTheProblemChanges() {
+    decotune::gui::MainWindow w;
+    presets::Preset p = paper_with_budget(20, 2);
+    p.scenario = std::get<decotune::DoubleIntegratorScenario>(short_gps());
+    w.document().set_preset(p, "paper");
+    TuningPanel* panel = w.tuning();
+    w.plots()->setCurrentWidget(w.tuning_tab());
+    panel->max_evaluations_box()->setValue(15);  // an editor change of the user's
+    QSignalSpy finished(panel, &TuningPanel::finished);
+    panel->start();
+    QTRY_COMPARE_WITH_TIMEOUT(finished.count(), 1, kRunTimeoutMs);
+    const decotune::cli::TuneJobResult* r = panel->result();
+    QVERIFY(r != nullptr);
+
+    panel->accept_button()->click();
+    const presets::Preset accepted = w.document().preset();
+    QVERIFY(accepted.estimators == r->result.tuned.estimators);
+    w.plots()->setCurrentIndex(0);
+    w.plots()->setCurrentWidget(w.tuning_tab());
+    QCOMPARE(panel->result(), r);  // still shown, with its table
+    QVERIFY(panel->results_table()->rowCount() > 0);
+    QVERIFY(panel->accept_button()->isEnabled());
+    QVERIFY(panel->revert_button()->isEnabled());
+    QCOMPARE(panel->max_evaluations_box()->value(), 15);  // the editors are not reloaded
+
+    // An edit in the window: still the same result; the next run starts from the edited set.
+    QVERIFY(!w.document().edit(decotune::Channel::kX, decotune::gui::Field::kK2, 33.0));
+    QCOMPARE(panel->result(), r);
+    QVERIFY(panel->revert_button()->isEnabled());
+    panel->start();
+    QTRY_COMPARE_WITH_TIMEOUT(finished.count(), 2, kRunTimeoutMs);
+    QVERIFY(panel->result() != nullptr);
+    QCOMPARE(panel->result()->result.initial.estimators[decotune::Channel::kX].corrector.k2, 33.0);
+    QCOMPARE(panel->result()->result.evaluations <= 2 * 15, true);
+
+    // A real change of the problem (another scenario) drops the result.
+    QVERIFY(w.select_scenario("step"));
+    QVERIFY(panel->result() == nullptr);
+    QVERIFY(!panel->revert_button()->isEnabled());
+    QCOMPARE(panel->max_evaluations_box()->value(), 20);  // the preset's section again
   }
 
   void aNewProblemDuringARunDropsTheRun() {
