@@ -14,6 +14,7 @@ set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 
 option(DECOTUNE_BUILD_TESTS "Build the test suite" ON)
 option(DECOTUNE_BUILD_BENCH "Build the benchmarks" ON)
+option(DECOTUNE_FUZZ "Build the libFuzzer targets under fuzz/ (clang only; docs/reliability.md)" OFF)
 option(DECOTUNE_WERROR "Treat warnings in decotune's own code as errors (the test script sets it)" OFF)
 
 # Warnings on for every target of ours (designated initialisers may leave members to their
@@ -44,4 +45,8 @@ if(DECOTUNE_BUILD_TESTS)
 endif()
 if(DECOTUNE_BUILD_BENCH)
   add_subdirectory(bench)
+endif()
+if(DECOTUNE_FUZZ)
+  enable_testing()
+  add_subdirectory(fuzz)
 endif()
