@@ -109,22 +109,14 @@ QComboBox* channel_box(const std::optional<Channel>& selected) {
   return box;
 }
 
-workbench::Figure cost_figure() {
+/// An empty figure of the tab's: log y, the curves added as the run goes.
+workbench::Figure run_figure(const char* id, const char* title, const char* x_label,
+                             const char* y_label) {
   workbench::Figure f;
-  f.id = "tuning-cost";
-  f.title = "Best cost against evaluations";
-  f.x_label = "evaluation (of the search)";
-  f.y_label = "best cost";
-  f.log_y = true;
-  return f;
-}
-
-workbench::Figure parameter_figure() {
-  workbench::Figure f;
-  f.id = "tuning-parameters";
-  f.title = "Free parameters of the best set so far";
-  f.x_label = "evaluation (of the run)";
-  f.y_label = "value";
+  f.id = id;
+  f.title = title;
+  f.x_label = x_label;
+  f.y_label = y_label;
   f.log_y = true;
   return f;
 }
@@ -623,10 +615,13 @@ void TuningPanel::clear_plots() {
 }
 
 void TuningPanel::redraw_plots() {
-  workbench::Figure cost = cost_figure();
+  workbench::Figure cost = run_figure("tuning-cost", "Best cost against evaluations",
+                                      "evaluation (of the search)", "best cost");
   cost.curves = cost_curves_;
   qt::draw_figure(*cost_plot_, cost);
-  workbench::Figure parameters = parameter_figure();
+  workbench::Figure parameters =
+      run_figure("tuning-parameters", "Free parameters of the best set so far",
+                 "evaluation (of the run)", "value");
   parameters.curves = parameter_curves_;
   qt::draw_figure(*parameter_plot_, parameters);
 }
