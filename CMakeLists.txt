@@ -15,7 +15,15 @@ set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 option(DECOTUNE_BUILD_TESTS "Build the test suite" ON)
 option(DECOTUNE_BUILD_BENCH "Build the benchmarks" ON)
 option(DECOTUNE_FUZZ "Build the libFuzzer targets under fuzz/ (clang only; docs/reliability.md)" OFF)
+option(DECOTUNE_SANITIZE "Build everything with AddressSanitizer and UndefinedBehaviorSanitizer (docs/reliability.md)" OFF)
 option(DECOTUNE_WERROR "Treat warnings in decotune's own code as errors (the test script sets it)" OFF)
+
+# ASan + UBSan for every target, the tests included; undefined behaviour stops the program like
+# a memory error, so a test cannot pass over it.
+if(DECOTUNE_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 
 # Warnings on for every target of ours (designated initialisers may leave members to their
 # defaults, so that warning is off).

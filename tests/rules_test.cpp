@@ -18,7 +18,8 @@
 namespace decotune::analysis {
 namespace {
 
-const Rule& find(const std::vector<Rule>& rules, const std::string& id) {
+// By value: callers pass the temporary rules_of(...) returns, which a reference would outlive.
+Rule find(const std::vector<Rule>& rules, const std::string& id) {
   const auto it =
       std::find_if(rules.begin(), rules.end(), [&](const Rule& r) { return r.id == id; });
   if (it == rules.end()) throw std::runtime_error("no rule " + id);
@@ -61,7 +62,7 @@ TEST(Rules, RangesAndHurwitzAreErrors) {
   const auto rules = rules_of(e);
   for (const char* id : {"corrector.range.k1", "corrector.hurwitz", "observer.range.alpha_o.upper",
                          "observer.range.eps_o.upper"}) {
-    const Rule& r = find(rules, id);
+    const Rule r = find(rules, id);
     EXPECT_FALSE(r.passed) << id;
     EXPECT_EQ(r.severity, Severity::kError) << id;
   }
@@ -76,7 +77,7 @@ TEST(Rules, NoOscillationIsTheInequalityOfSection43) {
   e.corrector.k2 = 1.61;
   EXPECT_TRUE(find(rules_of(e), "corrector.no_oscillation").passed);
   e.corrector.k2 = 1.59;
-  const Rule& r = find(rules_of(e), "corrector.no_oscillation");
+  const Rule r = find(rules_of(e), "corrector.no_oscillation");
   EXPECT_FALSE(r.passed);
   EXPECT_EQ(r.severity, Severity::kWarning);
   EXPECT_NEAR(r.threshold, 2 * std::pow(0.8, 1.0) * std::sqrt(1.0), 1e-12);
@@ -94,7 +95,7 @@ TEST(Rules, SensingErrorIsEquation62) {
   ChannelEstimators e = good();
   const double rho = 0.5 / 1.5;
   const double delta = std::pow(2.0, 1 - rho) * 1.0 * std::pow(5.0, rho) + 0.5;
-  const Rule& r = find(rules_of(e), "corrector.sensing_error");
+  const Rule r = find(rules_of(e), "corrector.sensing_error");
   EXPECT_NEAR(r.value, delta, 1e-12);
   DesignTolerances tight;
   tight.sensing_error_max = delta - 1e-9;
@@ -137,7 +138,7 @@ TEST(Rules, HugeAndTinyValuesDoNotOverflowIntoWrongVerdicts) {
   EXPECT_TRUE(find(rules_of(e), "corrector.no_oscillation").passed);
   e = good();
   e.corrector.eps_c = 3e-102;
-  const Rule& f = find(rules_of(e), "corrector.filtering");
+  const Rule f = find(rules_of(e), "corrector.filtering");
   EXPECT_FALSE(f.passed);
   EXPECT_GT(f.value, 1e10);
 }
