@@ -20,10 +20,10 @@ namespace {
 namespace fs = std::filesystem;
 
 using test_support::CliRun;
-using test_support::run_cli;
-using test_support::TempDir;
 using test_support::files_in;
 using test_support::read_all;
+using test_support::run_cli;
+using test_support::TempDir;
 
 /// The paper preset on a short paper-flight: metrics from t = 2 s, so a 5 s run measures.
 std::string short_flight_preset(const std::string& base = "paper-flight") {
@@ -222,6 +222,13 @@ TEST(CliFlight, DivergingFlightExitsOne) {
   const auto doc = nlohmann::json::parse(r.out);
   EXPECT_EQ(doc["status"], "diverged");
   EXPECT_TRUE(doc.contains("message"));
+  const auto& at = doc["diverged_at"];
+  ASSERT_TRUE(at.is_object()) << r.out;
+  EXPECT_GT(at["step"].get<int>(), 0);
+  EXPECT_EQ(at["state"].size(), 30U);  // x .. phi, then x.xh1 .. phi.xh4
+  EXPECT_TRUE(at["state"].contains("theta"));
+  EXPECT_TRUE(at["state"].contains("z.xh4"));
+  EXPECT_NE(r.err.find("control step " + at["step"].dump()), std::string::npos) << r.err;
 }
 
 TEST(CliFlight, CheckAndAnalyzeRefuseAQuadrotorScenario) {

@@ -20,9 +20,9 @@ namespace {
 namespace fs = std::filesystem;
 
 using test_support::CliRun;
+using test_support::files_in;
 using test_support::run_cli;
 using test_support::TempDir;
-using test_support::files_in;
 
 TEST(Cli, HelpAndVersionExitZero) {
   const CliRun help = run_cli({"--help"});
@@ -238,7 +238,18 @@ TEST(Cli, DivergingRunExitsOneWithTheStateInTheMessage) {
   const CliRun r = run_cli({"simulate", "--preset", p.string(), "--json"});
   EXPECT_EQ(r.code, kExitNegative) << r.err;
   EXPECT_NE(r.err.find("diverged at t = "), std::string::npos) << r.err;
-  EXPECT_EQ(nlohmann::json::parse(r.out)["status"], "diverged");
+  const auto doc = nlohmann::json::parse(r.out);
+  EXPECT_EQ(doc["status"], "diverged");
+  // Where: the step, its time and the state, as numbers (null for a non-finite value).
+  const auto& at = doc["diverged_at"];
+  ASSERT_TRUE(at.is_object()) << r.out;
+  EXPECT_GT(at["step"].get<int>(), 0);
+  EXPECT_NEAR(at["t_s"].get<double>(), 0.5 * (at["step"].get<int>() - 1), 1e-9);
+  EXPECT_EQ(at["state"].size(), 6U);
+  for (const char* name : {"xh1", "xh2", "xh3", "xh4", "x1", "x2"}) {
+    EXPECT_TRUE(at["state"].contains(name)) << name;
+  }
+  EXPECT_NE(r.err.find("estimator step " + at["step"].dump()), std::string::npos) << r.err;
 }
 
 // The real binary returns the same codes to the shell.

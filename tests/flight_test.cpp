@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <numbers>
+#include <string>
 #include <vector>
 
 namespace decotune {
@@ -99,8 +100,7 @@ TEST(Flight, ScenarioChecksNameTheField) {
       {[](QuadrotorScenario& s) { s.vehicle.m = -1; }, "vehicle.m"},
       {[](QuadrotorScenario& s) { s.trajectory.radius = 0; }, "trajectory.radius"},
       {[](QuadrotorScenario& s) { s.sensors.gps.rate_hz = 0; }, "sensors.gps.rate_hz"},
-      {[](QuadrotorScenario& s) { s.sensors.imu_error.bound_m = -1; },
-       "sensors.imu_error.bound_m"},
+      {[](QuadrotorScenario& s) { s.sensors.imu_error.bound_m = -1; }, "sensors.imu_error.bound_m"},
       {[](QuadrotorScenario& s) { s.sensors.imu_acceleration_coupling = 1.5; },
        "sensors.imu_acceleration_coupling"},
       {[](QuadrotorScenario& s) { s.baseline->position_std = 0; }, "baseline.position_std"},
@@ -123,9 +123,8 @@ TEST(Flight, ScenarioChecksNameTheField) {
 // 1 m/s (along -v; it scales with the radar period). Measured: 1.0e-2 m estimate error on the
 // circle and the vehicle, tracking its estimate, 1.2e-2 m off it; bounds 2e-2 and 3e-2 m.
 TEST(Flight, PerfectSensorsFlyTheCircleLikeTrueStates) {
-  const FlightResult r =
-      simulate_flight(perfect_sensors(paper_flight()), EstimatorSet{}, ControlGains{},
-                      for_seconds(60));
+  const FlightResult r = simulate_flight(perfect_sensors(paper_flight()), EstimatorSet{},
+                                         ControlGains{}, for_seconds(60));
   ASSERT_EQ(r.status, SimulationStatus::kCompleted) << r.message;
   EXPECT_LT(r.metrics.tracking_error.rms(), 3e-2);
   EXPECT_LT(r.metrics.position_error.max_abs(), 2e-2);
@@ -222,8 +221,8 @@ TEST(Flight, AccelerometerTiltSeesTheAccelerationItIsCoupledTo) {
     FlightOptions o = for_seconds(30);
     o.trace = [&](const FlightSample& f) {
       if (f.t < 1.0) return;
-      worst = std::max({worst, std::fabs(f.y1[4] - f.state.theta),
-                        std::fabs(f.y1[5] - f.state.phi)});
+      worst =
+          std::max({worst, std::fabs(f.y1[4] - f.state.theta), std::fabs(f.y1[5] - f.state.phi)});
       largest = std::max({largest, std::fabs(f.state.theta), std::fabs(f.state.phi)});
     };
     (void)simulate_flight(s, EstimatorSet{}, ControlGains{}, o);
@@ -258,6 +257,50 @@ TEST(Flight, ForwardEulerAtTenMillisecondsLosesTheVehicle) {
   EXPECT_EQ(r.status, SimulationStatus::kLost);
   EXPECT_NE(r.message.find("tumbled"), std::string::npos) << r.message;
   EXPECT_LT(r.end_time_s, 60.0);
+}
+
+// Estimators unstable at their Ts: the flight stops at the first control step whose estimates
+// leave the range, reports that step, its time and the state (every channel's pose and
+// estimates), and names the first estimate out of range.
+TEST(Flight, DivergenceReportsTheStepAndTheState) {
+  EstimatorSet set;
+  set.discretisation = Discretisation::kForwardEuler;
+  set.sample_period_s = 0.5;
+  for (ChannelEstimators& ch : set.channels) {
+    ch.corrector = {1.0, 30.0, 0.1, 0.8};
+    ch.observer = {2000.0, 400.0, 1.0, 0.01};
+  }
+  std::vector<FlightSample> rows;
+  FlightOptions o = for_seconds(20);
+  o.trace = [&](const FlightSample& f) { rows.push_back(f); };
+  const FlightResult r = simulate_flight(paper_flight(), set, ControlGains{}, o);
+  ASSERT_EQ(r.status, SimulationStatus::kDiverged) << r.message;
+  ASSERT_TRUE(r.divergence.has_value());
+  const Divergence& d = *r.divergence;
+  EXPECT_EQ(d.step, r.control_steps);
+  EXPECT_EQ(static_cast<std::size_t>(d.step), rows.size());
+  EXPECT_DOUBLE_EQ(d.t_s, r.end_time_s);
+  EXPECT_DOUBLE_EQ(d.t_s, rows.back().t);
+  for (const FlightSample& row : rows) {
+    for (std::size_t i = 0; i < 6; ++i) {
+      EXPECT_LT(std::fabs(row.xh1[i]), 1e12) << "at t = " << row.t;
+      EXPECT_LT(std::fabs(row.xh2[i]), 1e12) << "at t = " << row.t;
+    }
+  }
+  // Six poses, then four estimates of each of the six channels.
+  ASSERT_EQ(d.state.size(), 6U + 6U * 4U);
+  EXPECT_EQ(d.state[0].first, "x");
+  EXPECT_EQ(d.state[5].first, "phi");
+  EXPECT_EQ(d.state[6].first, "x.xh1");
+  EXPECT_EQ(d.state.back().first, "phi.xh4");
+  std::string first;
+  for (std::size_t i = 6; i < d.state.size() && first.empty(); ++i) {
+    if (!(std::fabs(d.state[i].second) < 1e12)) first = d.state[i].first;
+  }
+  ASSERT_FALSE(first.empty()) << r.message;
+  EXPECT_NE(r.message.find("control step " + std::to_string(d.step)), std::string::npos)
+      << r.message;
+  EXPECT_NE(r.message.find("first out of range: " + first + " = "), std::string::npos) << r.message;
 }
 
 // A vehicle that starts 1 rad off the yaw its zero-started estimate assumes is flown in the

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstring>
 #include <numbers>
+#include <string>
 #include <vector>
 
 #include "decotune/engine/simulator.hpp"
@@ -204,6 +205,48 @@ TEST(Simulation, ReportsDivergenceWithTimeAndState) {
   ASSERT_EQ(r.status, SimulationStatus::kDiverged);
   EXPECT_NE(r.message.find("diverged at t = "), std::string::npos) << r.message;
   EXPECT_NE(r.message.find("xh4 = "), std::string::npos) << r.message;
+}
+
+// The run stops at the first step whose result is out of range: every state traced before a
+// step (the result of the steps before it) is in range, the diverged step is the last traced,
+// and the state reported is that step's result, at least one value of it out of range.
+TEST(Simulation, DivergenceIsTheFirstStepOutOfRange) {
+  DoubleIntegratorScenario s = circle_axis(20.0);
+  EstimatorSet set = paper_estimators(Discretisation::kForwardEuler, 0.5);
+  set.channels[0].observer = {2000.0, 400.0, 1.0, 0.01};
+  s.position_sensor.rate_hz = 2.0;
+  s.velocity_sensor.rate_hz = 2.0;
+  std::vector<TraceSample> rows;
+  SimulationOptions o{.seed = 1};
+  o.trace = [&](const TraceSample& t) { rows.push_back(t); };
+  const SimulationResult r = simulate(s, set, o);
+  ASSERT_EQ(r.status, SimulationStatus::kDiverged);
+  ASSERT_TRUE(r.divergence.has_value());
+  const Divergence& d = *r.divergence;
+  EXPECT_EQ(d.step, r.estimator_steps);
+  EXPECT_EQ(static_cast<std::size_t>(d.step), rows.size());
+  EXPECT_DOUBLE_EQ(d.t_s, r.end_time_s);
+  EXPECT_DOUBLE_EQ(d.t_s, rows.back().t);
+  EXPECT_NEAR(d.t_s, 0.5 * static_cast<double>(d.step - 1), 1e-9);
+  for (const TraceSample& row : rows) {
+    for (double v : {row.xh1, row.xh2, row.xh3, row.xh4, row.x1, row.x2}) {
+      EXPECT_LT(std::fabs(v), 1e12) << "at t = " << row.t;
+    }
+  }
+  std::vector<std::string> names;
+  bool out_of_range = false;
+  for (const auto& [name, value] : d.state) {
+    names.push_back(name);
+    out_of_range = out_of_range || !(std::fabs(value) < 1e12);
+  }
+  EXPECT_EQ(names, (std::vector<std::string>{"xh1", "xh2", "xh3", "xh4", "x1", "x2"}));
+  EXPECT_TRUE(out_of_range);
+  EXPECT_NE(r.message.find("estimator step " + std::to_string(d.step)), std::string::npos)
+      << r.message;
+  // A run that completes has no divergence.
+  EXPECT_FALSE(simulate(circle_axis(20.0), paper_estimators(Discretisation::kSemiImplicit, 0.01),
+                        {.seed = 1})
+                   .divergence.has_value());
 }
 
 // The corrector uses the position measurement: with a biased velocity sensor (5 cm/s) and

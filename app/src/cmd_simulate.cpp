@@ -73,6 +73,13 @@ void write_metrics(const fs::path& dir, const nlohmann::json& doc) {
   metrics_file.commit();
 }
 
+/// {"step", "t_s", "state": {name: value}} of a diverged run (a non-finite value is null).
+nlohmann::json divergence_json(const Divergence& d) {
+  nlohmann::json state = nlohmann::json::object();
+  for (const auto& [name, value] : d.state) state[name] = json_number(value);
+  return {{"step", d.step}, {"t_s", d.t_s}, {"state", state}};
+}
+
 /// What every run shares: the loaded preset (with the flags' overrides applied) and the flags.
 struct Run {
   const SimulateArgs& args;
@@ -123,6 +130,7 @@ int simulate_double_integrator(const Run& run, DoubleIntegratorScenario scenario
       {"metrics", to_json(result.metrics)},
   };
   if (diverged) doc["message"] = result.message;
+  if (result.divergence) doc["diverged_at"] = divergence_json(*result.divergence);
 
   if (trace_file) {
     trace_file->commit();
@@ -219,8 +227,11 @@ struct FlightPlotData {
   // last, on top of the estimate.
   [[nodiscard]] PlotSpec uncertainty_plot(std::size_t axis) const {
     const std::string name = kPlotAxes[axis];
-    PlotSpec spec{"Uncertainty force along " + name + ": estimate and truth", "t (s)",
-                  "force (N)", {}, false};
+    PlotSpec spec{"Uncertainty force along " + name + ": estimate and truth",
+                  "t (s)",
+                  "force (N)",
+                  {},
+                  false};
     spec.series.push_back({"delta_hat_" + name + " = m xh4", t, delta_hat[axis]});
     spec.series.push_back({"delta_" + name + " (true)", t, delta[axis]});
     return spec;
@@ -331,6 +342,7 @@ int simulate_quadrotor(const Run& run, const QuadrotorScenario& scenario, std::o
       {"metrics", to_json(result.metrics)},
   };
   if (failed) doc["message"] = result.message;
+  if (result.divergence) doc["diverged_at"] = divergence_json(*result.divergence);
 
   if (folder) {
     // Each file is written whole or not at all; the folder is kept once all are.

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
+#include <string>
+#include <utility>
 
 #include "geometry.hpp"
 #include "substeps.hpp"
@@ -302,11 +304,11 @@ FlightResult simulate_flight(const QuadrotorScenario& scenario, const EstimatorS
       options.trace(sample);
     }
 
+    constexpr double kLimit = 1e12;  // NaN fails every comparison
     bool finite = true;
     for (std::size_t i = 0; i < 6; ++i) {
       correctors[i].step(c[i], y1[i], y2[i], ts, method);
       observers[i].step(o[i], y2[i], h[i], ts, method);
-      constexpr double kLimit = 1e12;  // NaN fails every comparison
       finite = finite && std::fabs(c[i].x1) < kLimit && std::fabs(c[i].x2) < kLimit &&
                std::fabs(o[i].x3) < kLimit && std::fabs(o[i].x4) < kLimit &&
                std::fabs(truth[i]) < kLimit && std::fabs(truth_rate[i]) < kLimit;
@@ -316,11 +318,33 @@ FlightResult simulate_flight(const QuadrotorScenario& scenario, const EstimatorS
     }
     ++k;
     if (!finite) {
+      Divergence at{k, t, {}};
+      const std::array<double, 6> pose = positions(x);
+      for (Channel ch : kAllChannels) {
+        at.state.emplace_back(to_string(ch), pose[static_cast<std::size_t>(ch)]);
+      }
+      std::string first;  // the first estimate out of range, in channel order
+      for (Channel ch : kAllChannels) {
+        const auto i = static_cast<std::size_t>(ch);
+        const std::string name(to_string(ch));
+        for (const auto& [estimate, v] : {std::pair{"xh1", c[i].x1}, std::pair{"xh2", c[i].x2},
+                                          std::pair{"xh3", o[i].x3}, std::pair{"xh4", o[i].x4}}) {
+          at.state.emplace_back(name + "." + estimate, v);
+          if (first.empty() && !(std::fabs(v) < kLimit)) {
+            std::ostringstream f;
+            f.precision(6);
+            f << name << "." << estimate << " = " << v;
+            first = f.str();
+          }
+        }
+      }
       std::ostringstream msg;
       msg.precision(6);
       msg << "diverged at t = " << t << " s (control step " << k << "): position (" << x.x << ", "
           << x.y << ", " << x.z << ") m, attitude (" << x.psi << ", " << x.theta << ", " << x.phi
           << ") rad, estimate (" << c[0].x1 << ", " << c[1].x1 << ", " << c[2].x1 << ") m";
+      if (!first.empty()) msg << "; first out of range: " << first;
+      result.divergence = std::move(at);
       result.status = SimulationStatus::kDiverged;
       result.message = msg.str();
       result.end_time_s = t;

@@ -5,6 +5,7 @@
 #include <limits>
 #include <sstream>
 #include <stdexcept>
+#include <utility>
 
 #include "substeps.hpp"
 #include "validation.hpp"
@@ -199,11 +200,21 @@ SimulationResult simulate(const DoubleIntegratorScenario& scenario, const Estima
       if (!(std::fabs(c.x1) < kLimit && std::fabs(c.x2) < kLimit && std::fabs(o.x3) < kLimit &&
             std::fabs(o.x4) < kLimit && std::fabs(x.x1) < kLimit && std::fabs(x.x2) < kLimit &&
             std::isfinite(y1) && std::isfinite(y2))) {
+        Divergence at{k,
+                      t,
+                      {{"xh1", c.x1},
+                       {"xh2", c.x2},
+                       {"xh3", o.x3},
+                       {"xh4", o.x4},
+                       {"x1", x.x1},
+                       {"x2", x.x2}}};
         std::ostringstream msg;
         msg.precision(6);
-        msg << "diverged at t = " << t << " s (estimator step " << k << "): xh1 = " << c.x1
-            << ", xh2 = " << c.x2 << ", xh3 = " << o.x3 << ", xh4 = " << o.x4 << ", x1 = " << x.x1
-            << ", x2 = " << x.x2;
+        msg << "diverged at t = " << t << " s (estimator step " << k << "):";
+        for (std::size_t i = 0; i < at.state.size(); ++i) {
+          msg << (i == 0 ? " " : ", ") << at.state[i].first << " = " << at.state[i].second;
+        }
+        result.divergence = std::move(at);
         result.status = SimulationStatus::kDiverged;
         result.message = msg.str();
         result.end_time_s = t;

@@ -88,17 +88,17 @@ bool is_valid(const QuadrotorScenario& scenario, std::string* why);
 
 /// One row of a flight trace, at a control step (before the estimators step).
 struct FlightSample {
-  double t;                       ///< (s)
-  QuadrotorState state;           ///< the true state
-  DesiredState desired;           ///< the trajectory
-  std::array<double, 6> y1;       ///< held GPS position and IMU attitude (m, rad)
-  std::array<double, 6> y2;       ///< held radar velocity and gyro rate (m/s, rad/s)
-  std::array<double, 6> xh1;      ///< corrector position-like estimates
-  std::array<double, 6> xh2;      ///< corrector rate-like estimates
+  double t;                         ///< (s)
+  QuadrotorState state;             ///< the true state
+  DesiredState desired;             ///< the trajectory
+  std::array<double, 6> y1;         ///< held GPS position and IMU attitude (m, rad)
+  std::array<double, 6> y2;         ///< held radar velocity and gyro rate (m/s, rad/s)
+  std::array<double, 6> xh1;        ///< corrector position-like estimates
+  std::array<double, 6> xh2;        ///< corrector rate-like estimates
   std::array<double, 6> delta_hat;  ///< m xh4 (N) or J xh4 (N m)
-  std::array<double, 6> delta;    ///< the true delta_p (N) and delta_a (N m): Delta - drag
+  std::array<double, 6> delta;      ///< the true delta_p (N) and delta_a (N m): Delta - drag
   std::array<double, 3> baseline;   ///< Kalman position (m); NaN when the baseline is off
-  RotorForces forces;             ///< commanded, after the mixer's clamp (N)
+  RotorForces forces;               ///< commanded, after the mixer's clamp (N)
 };
 
 using FlightTraceCallback = std::function<void(const FlightSample&)>;
@@ -132,6 +132,9 @@ struct FlightMetrics {
 struct FlightResult {
   SimulationStatus status{SimulationStatus::kCompleted};
   std::string message;
+  /// Set when status is kDiverged: the control step, its time, the vehicle's position and
+  /// attitude ("x" .. "phi") and every channel's estimates after the step ("x.xh1" .. "phi.xh4").
+  std::optional<Divergence> divergence;
   double end_time_s{0.0};
   std::int64_t control_steps{0};
   FlightMetrics metrics;

@@ -10,6 +10,8 @@
 #include <optional>
 #include <string>
 #include <string_view>
+#include <utility>
+#include <vector>
 
 #include "decotune/engine/metrics.hpp"
 #include "decotune/engine/scenario.hpp"
@@ -49,9 +51,20 @@ enum class SimulationStatus {
 /// "completed", "diverged", "lost".
 std::string_view to_string(SimulationStatus s) noexcept;
 
+/// Where a run diverged: the run stops at the first step whose result is out of range, takes no
+/// further step and adds nothing of that result to the metrics.
+struct Divergence {
+  std::int64_t step{0};  ///< the estimator (control) step that diverged, counted from 1
+  double t_s{0.0};       ///< the time that step was taken at (s)
+  /// The estimates the step produced and the true state at t_s, by name ("xh1", "x1"; a flight's
+  /// "x", "theta", "z.xh2"), in the order the message lists them.
+  std::vector<std::pair<std::string, double>> state;
+};
+
 struct SimulationResult {
   SimulationStatus status{SimulationStatus::kCompleted};
   std::string message;
+  std::optional<Divergence> divergence;  ///< set when status is kDiverged
   double end_time_s{0.0};
   std::int64_t estimator_steps{0};
   Metrics metrics;
