@@ -24,9 +24,9 @@ namespace {
 
 namespace fs = std::filesystem;
 using test_support::CliRun;
+using test_support::read_all;
 using test_support::run_cli;
 using test_support::TempDir;
-using test_support::read_all;
 
 // The paper's set on gps-large-error shortened to 20 s, with a small tuning budget: a tuning
 // run of a second or two.
@@ -69,8 +69,7 @@ TEST(CliTune, JsonHasThePinnedFieldsAndTheCostFalls) {
   }
   EXPECT_TRUE(doc["validation"]["final_cost"].is_number());
   // Exit 0 exactly when the tuned set meets every constraint.
-  EXPECT_EQ(r.code, doc["constraints"]["satisfied"].get<bool>() ? kExitOk : kExitNegative)
-      << r.err;
+  EXPECT_EQ(r.code, doc["constraints"]["satisfied"].get<bool>() ? kExitOk : kExitNegative) << r.err;
   EXPECT_NE(r.err.find("evaluations, best cost"), std::string::npos) << r.err;  // progress
 }
 
@@ -145,9 +144,11 @@ TEST(CliTune, BadFlagsExitTwoNamingTheFlag) {
   }
 }
 
-// The real program, stopped by SIGTERM in the middle of a search that would take minutes: it
-// exits 1 with termination "stopped" and writes the best set found so far, complete.
-TEST(CliTune, SigtermStopsTheSearchAndKeepsTheBestSetSoFar) {
+// The real program, stopped by SIGTERM (a batch system's time limit) or SIGINT (Ctrl-C) in the
+// middle of a search that would take minutes: it exits 1 with termination "stopped" and writes
+// the best set found so far, complete: every file of the folder, the tuned preset loadable.
+void expect_signal_keeps_the_best_set_so_far(int sig) {
+  SCOPED_TRACE(sig == SIGINT ? "SIGINT" : "SIGTERM");
   TempDir dir;
   const fs::path preset = dir.write("long.yaml", short_preset(100000));
   const fs::path out = dir.path() / "out";
@@ -171,7 +172,7 @@ TEST(CliTune, SigtermStopsTheSearchAndKeepsTheBestSetSoFar) {
     std::this_thread::sleep_for(std::chrono::milliseconds(50));
   }
   std::this_thread::sleep_for(std::chrono::milliseconds(300));
-  ASSERT_EQ(kill(pid, SIGTERM), 0);
+  ASSERT_EQ(kill(pid, sig), 0);
   int status = 0;
   ASSERT_EQ(waitpid(pid, &status, 0), pid);
   ASSERT_TRUE(WIFEXITED(status)) << "killed by the signal instead of stopping: " << status;
@@ -182,6 +183,18 @@ TEST(CliTune, SigtermStopsTheSearchAndKeepsTheBestSetSoFar) {
   EXPECT_LE(doc["final_cost"].get<double>(), doc["initial_cost"].get<double>());
   const presets::Preset tuned = presets::load_preset((out / "tuned.yaml").string());
   EXPECT_EQ(tuned.name, "short-tuned");
+  EXPECT_EQ(nlohmann::json::parse(read_all(out / "report.json")), doc);
+  for (const char* file : {"params.json", "report.md", "cost_history.svg", "decotune_params.h"}) {
+    EXPECT_TRUE(fs::is_regular_file(out / file)) << file;
+  }
+}
+
+TEST(CliTune, SigtermStopsTheSearchAndKeepsTheBestSetSoFar) {
+  expect_signal_keeps_the_best_set_so_far(SIGTERM);
+}
+
+TEST(CliTune, SigintStopsTheSearchAndKeepsTheBestSetSoFar) {
+  expect_signal_keeps_the_best_set_so_far(SIGINT);
 }
 
 }  // namespace

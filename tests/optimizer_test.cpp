@@ -8,8 +8,11 @@
 
 #include <chrono>
 #include <cmath>
+#include <functional>
+#include <new>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace decotune::tuning {
@@ -370,6 +373,52 @@ TEST(OptimizerStop, AThrowingProgressCallbackIsAFailure) {
   EXPECT_EQ(s.termination, Termination::kFailure);
   EXPECT_EQ(s.evaluations, 5);
   EXPECT_NE(s.message.find("gui"), std::string::npos) << s.message;
+}
+
+// What the progress callback throws, std::exception or not, ends the search as a failure whose
+// message says so; the best point so far is kept.
+TEST(OptimizerStop, ANonStandardThrowFromProgressIsAFailure) {
+  const OptimizationProblem p = shifted_quadratic();
+  const Summary s = minimize(p, {.progress = [](const Progress& progress) -> bool {
+                               if (progress.evaluations == 7) throw 42;
+                               return true;
+                             }});
+  expect_well_formed(s, p);
+  EXPECT_EQ(s.termination, Termination::kFailure);
+  EXPECT_EQ(s.evaluations, 7);
+  EXPECT_LE(s.final_cost, s.initial_cost);
+  EXPECT_NE(s.message.find("non-standard exception"), std::string::npos) << s.message;
+}
+
+// Whatever evaluate throws (a non-std type, std::bad_alloc from a simulation too big for the
+// machine, an error from a library) is one failed evaluation at the penalty, named in the
+// message; the search goes on and finds the optimum elsewhere.
+TEST(OptimizerFailures, AnyExceptionFromEvaluateIsAFailedEvaluation) {
+  const std::vector<std::pair<std::string, std::function<void()>>> throws = {
+      {"non-standard exception", [] { throw 7; }},
+      {"std::bad_alloc", [] { throw std::bad_alloc(); }},
+      {"out of range", [] { throw std::out_of_range("out of range"); }},
+  };
+  for (const auto& [what, thrower] : throws) {
+    SCOPED_TRACE(what);
+    OptimizationProblem p = shifted_quadratic();
+    int failures = 0;
+    p.evaluate = [&](std::span<const double> x) {
+      if (x[0] > 1.0) {
+        ++failures;
+        thrower();
+      }
+      return Evaluation{.cost = std::pow(x[0] - 0.3, 2) + std::pow(x[1] + 0.7, 2)};
+    };
+    // DIRECT-L samples the whole box, the failing part too.
+    const Summary s = minimize(p, {.algorithm = Algorithm::kDirectL, .max_evaluations = 1000});
+    expect_well_formed(s, p);
+    EXPECT_GT(failures, 0);
+    EXPECT_LT(distance(s.x, 0.3, -0.7), 1e-3);
+    EXPECT_NE(s.message.find(": evaluate threw"), std::string::npos) << s.message;
+    EXPECT_NE(s.message.find(std::to_string(failures) + " failed evaluation"), std::string::npos)
+        << s.message;
+  }
 }
 
 // The budget is a hard limit for every algorithm, with and without constraints and restarts.
