@@ -1,7 +1,7 @@
 // `decotune batch` and `decotune merge`: the shard arithmetic, two shards run by GNU parallel
 // merging to the unsharded run, a job's result equal to `decotune tune`'s, restarts that skip
-// finished jobs, SIGTERM leaving no result of the stopped job, and bad jobs files, shards and
-// result folders (exit 2, naming the field).
+// finished jobs, SIGTERM and SIGINT keeping the stopped job's best set as a partial result, and
+// bad jobs files, shards and result folders (exit 2, naming the field).
 #include <gtest/gtest.h>
 #include <signal.h>
 #include <sys/wait.h>
@@ -18,6 +18,7 @@
 
 #include "cli.hpp"
 #include "cli_support.hpp"
+#include "decotune/presets/presets.hpp"
 
 namespace decotune::cli {
 namespace {
@@ -243,7 +244,11 @@ TEST(CliBatch, ARestartSkipsTheJobsWithAResult) {
   EXPECT_NE(mixed.err.find("job.job_list"), std::string::npos) << mixed.err;
 }
 
-TEST(CliBatch, SigtermLeavesNoResultOfTheStoppedJob) {
+// SIGTERM (a batch system's time limit) or SIGINT (Ctrl-C) during a job's search: the finished
+// job keeps its result, the stopped one gets no result but its best set so far, complete, as
+// job-<id>-partial.json and job-<id>-partial-tuned.yaml; merge does not rank it and names it.
+void expect_signal_keeps_the_stopped_jobs_best_set(int sig) {
+  SCOPED_TRACE(sig == SIGINT ? "SIGINT" : "SIGTERM");
   TempDir dir;
   (void)dir.write("a.yaml", short_preset("short-a"));
   (void)dir.write("slow.yaml", short_preset("slow", 30, 100000));
@@ -266,22 +271,71 @@ TEST(CliBatch, SigtermLeavesNoResultOfTheStoppedJob) {
     std::this_thread::sleep_for(std::chrono::milliseconds(50));
   }
   std::this_thread::sleep_for(std::chrono::milliseconds(200));
-  ASSERT_EQ(kill(pid, SIGTERM), 0);
+  ASSERT_EQ(kill(pid, sig), 0);
   int status = 0;
   ASSERT_EQ(waitpid(pid, &status, 0), pid);
   ASSERT_TRUE(WIFEXITED(status)) << "killed by the signal instead of stopping: " << status;
   EXPECT_EQ(WEXITSTATUS(status), kExitNegative) << read_all(err_file);
-  EXPECT_TRUE(fs::exists(dir.path() / "out" / "job-0.json"));
-  EXPECT_FALSE(fs::exists(dir.path() / "out" / "job-1.json"));
-  EXPECT_FALSE(fs::exists(dir.path() / "out" / "job-1-tuned.yaml"));
-  EXPECT_NE(read_all(err_file).find("no result written"), std::string::npos) << read_all(err_file);
+  const fs::path o = dir.path() / "out";
+  EXPECT_TRUE(fs::exists(o / "job-0.json"));
+  EXPECT_FALSE(fs::exists(o / "job-0-partial.json"));
+  EXPECT_FALSE(fs::exists(o / "job-1.json"));
+  EXPECT_FALSE(fs::exists(o / "job-1-tuned.yaml"));
+  EXPECT_NE(read_all(err_file).find("no result written, the best set so far is in"),
+            std::string::npos)
+      << read_all(err_file);
+  const auto partial = read_json(o / "job-1-partial.json");
+  EXPECT_EQ(partial["stopped"], true);
+  EXPECT_EQ(partial["termination"], "stopped");
+  EXPECT_EQ(partial["job"]["id"], 1);
+  EXPECT_LE(partial["final_cost"].get<double>(), partial["initial_cost"].get<double>());
+  const presets::Preset best = presets::load_preset((o / "job-1-partial-tuned.yaml").string());
+  EXPECT_EQ(best.name, "slow-tuned");
+  for (const auto& entry : fs::directory_iterator(o)) {  // no temporary left behind
+    EXPECT_EQ(entry.path().filename().string().find(".tmp"), std::string::npos) << entry.path();
+  }
 
-  // merge ranks what is there and says what is missing (exit 1).
+  // merge ranks what is there and says what is missing (exit 1), the partial job among them.
   const CliRun m = run_cli({"merge", out, "--out", path_of(dir, "ranking.json")});
   EXPECT_EQ(m.code, kExitNegative) << m.err;
+  EXPECT_NE(m.out.find("partial: 1 of them stopped with a best set so far"), std::string::npos)
+      << m.out;
   const auto ranking = read_json(dir.path() / "ranking.json");
   EXPECT_EQ(ranking["jobs"].size(), 1U);
   EXPECT_EQ(ranking["missing"], nlohmann::json::array({1}));
+  EXPECT_EQ(ranking["partial"], nlohmann::json::array({1}));
+}
+
+TEST(CliBatch, SigtermKeepsTheStoppedJobsBestSetAsPartial) {
+  expect_signal_keeps_the_stopped_jobs_best_set(SIGTERM);
+}
+
+TEST(CliBatch, SigintKeepsTheStoppedJobsBestSetAsPartial) {
+  expect_signal_keeps_the_stopped_jobs_best_set(SIGINT);
+}
+
+// A job that gets its result supersedes the best set of an earlier, stopped run of it.
+TEST(CliBatch, AResultRemovesTheJobsPartialFiles) {
+  TempDir dir;
+  (void)dir.write("a.yaml", short_preset("short-a"));
+  const fs::path jobs = dir.write("jobs.yaml", "presets: [a.yaml]\n");
+  const fs::path o = dir.path() / "out";
+  fs::create_directories(o);
+  (void)dir.write("out/job-0-partial.json", "{\"stopped\": true}\n");
+  (void)dir.write("out/job-0-partial-tuned.yaml", "name: stale\n");
+  const CliRun only_partial = run_cli({"merge", o.string()});
+  EXPECT_EQ(only_partial.code, kExitNegative);
+  EXPECT_NE(only_partial.err.find("no job results (job-<id>.json) in " + o.string() +
+                                  "; 1 jobs stopped with a best set so far"),
+            std::string::npos)
+      << only_partial.err;
+  const CliRun r = run_cli({"batch", "--jobs", jobs.string(), "--out", o.string()});
+  ASSERT_EQ(r.code, kExitOk) << r.err;
+  EXPECT_TRUE(fs::exists(o / "job-0.json"));
+  EXPECT_FALSE(fs::exists(o / "job-0-partial.json"));
+  EXPECT_FALSE(fs::exists(o / "job-0-partial-tuned.yaml"));
+  const auto ranking = nlohmann::json::parse(run_cli({"merge", o.string(), "--json"}).out);
+  EXPECT_TRUE(ranking["partial"].empty());
 }
 
 TEST(CliBatchInput, BadJobsFilesAndShardsExitTwoNamingTheField) {

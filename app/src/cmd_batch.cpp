@@ -20,6 +20,7 @@
 #include <map>
 #include <nlohmann/json.hpp>
 #include <optional>
+#include <set>
 #include <sstream>
 #include <string>
 #include <string_view>
@@ -454,6 +455,14 @@ fs::path result_path(const fs::path& dir, int id) {
 fs::path tuned_path(const fs::path& dir, int id) {
   return dir / ("job-" + std::to_string(id) + "-tuned.yaml");
 }
+// A job stopped by a signal: its best set so far, not a result (merge does not rank it, and the
+// same command runs the job again and removes them once it has its result).
+fs::path partial_path(const fs::path& dir, int id) {
+  return dir / ("job-" + std::to_string(id) + "-partial.json");
+}
+fs::path partial_tuned_path(const fs::path& dir, int id) {
+  return dir / ("job-" + std::to_string(id) + "-partial-tuned.yaml");
+}
 
 // ---------------------------------------------------------------------------------------------
 // Merging.
@@ -535,9 +544,9 @@ JobResult check_result(const fs::path& file, nlohmann::json doc, int id_from_nam
   return r;
 }
 
-/// The id of a "job-<id>.json" name, or -1.
-int id_of(const std::string& name) {
-  constexpr std::string_view prefix = "job-", suffix = ".json";
+/// The id of a "job-<id><suffix>" name ("job-3.json", "job-3-partial.json"), or -1.
+int id_of(const std::string& name, std::string_view suffix = ".json") {
+  constexpr std::string_view prefix = "job-";
   if (name.size() <= prefix.size() + suffix.size() || !name.starts_with(prefix) ||
       !name.ends_with(suffix)) {
     return -1;
@@ -662,17 +671,27 @@ int run_batch(const BatchArgs& args, std::ostream& out, std::ostream& err) {
                          "): " + e.what());
       }
       reporter.finish();
+      nlohmann::json doc = r.document;
+      doc["job"] = job.descriptor;
       if (r.stopped) {
-        err << label << ": stopped before the search finished; no result written\n";
+        // The best set so far, kept beside the results but not as one: the job is run again.
+        doc["stopped"] = true;
+        presets::write_file_atomic(partial_tuned_path(dir, job.id), presets::to_yaml(r.tuned));
+        presets::write_file_atomic(partial_path(dir, job.id), doc.dump(2) + "\n");
+        err << label << ": stopped before the search finished (" << r.result.evaluations
+            << " evaluations, cost " << text(r.result.initial_cost) << " -> "
+            << text(r.result.final_cost) << "); no result written, the best set so far is in "
+            << partial_tuned_path(dir, job.id).string() << "\n";
         stopped = true;
         left = mine.size() - i;
         break;
       }
-      nlohmann::json doc = r.document;
-      doc["job"] = job.descriptor;
       // The tuned preset first: a result file means the job is complete.
       presets::write_file_atomic(tuned_path(dir, job.id), presets::to_yaml(r.tuned));
       presets::write_file_atomic(result_path(dir, job.id), doc.dump(2) + "\n");
+      std::error_code ignored;  // a stopped earlier run's best set is superseded
+      fs::remove(partial_path(dir, job.id), ignored);
+      fs::remove(partial_tuned_path(dir, job.id), ignored);
       const tuning::TuneResult& t = r.result;
       err << label << ": done in " << format_seconds(t.elapsed_s) << ", cost "
           << text(t.initial_cost) << " -> " << text(t.final_cost) << " (validation "
@@ -707,6 +726,7 @@ int run_batch(const BatchArgs& args, std::ostream& out, std::ostream& err) {
 
 int run_merge(const MergeArgs& args, std::ostream& out, std::ostream& err) {
   std::map<int, JobResult> results;
+  std::set<int> partial_ids;  // jobs stopped by a signal, with a best set so far
   for (const std::string& d : args.dirs) {
     const fs::path dir(d);
     std::error_code ec;
@@ -716,8 +736,10 @@ int run_merge(const MergeArgs& args, std::ostream& out, std::ostream& err) {
     }
     std::vector<std::pair<int, fs::path>> files;
     for (const auto& entry : fs::directory_iterator(dir)) {
-      const int id = id_of(entry.path().filename().string());
-      if (id >= 0 && entry.is_regular_file()) files.emplace_back(id, entry.path());
+      if (!entry.is_regular_file()) continue;
+      const std::string name = entry.path().filename().string();
+      if (const int id = id_of(name); id >= 0) files.emplace_back(id, entry.path());
+      if (const int id = id_of(name, "-partial.json"); id >= 0) partial_ids.insert(id);
     }
     std::sort(files.begin(), files.end());
     for (const auto& [id, file] : files) {
@@ -763,9 +785,12 @@ int run_merge(const MergeArgs& args, std::ostream& out, std::ostream& err) {
 
   const std::uint64_t count =
       results.empty() ? 0 : results.begin()->second.doc["job"]["count"].get<std::uint64_t>();
-  nlohmann::json missing = nlohmann::json::array();
+  nlohmann::json missing = nlohmann::json::array(), partial = nlohmann::json::array();
   for (std::uint64_t id = 0; id < count; ++id) {
     if (results.count(static_cast<int>(id)) == 0) missing.push_back(id);
+  }
+  for (int id : partial_ids) {
+    if (results.count(id) == 0) partial.push_back(id);
   }
   nlohmann::json jobs = nlohmann::json::array();
   int rank = 0;
@@ -790,11 +815,16 @@ int run_merge(const MergeArgs& args, std::ostream& out, std::ostream& err) {
        results.empty() ? nlohmann::json() : results.begin()->second.doc["job"]["job_list"]},
       {"count", count},
       {"missing", missing},
+      {"partial", partial},
       {"jobs", jobs}};
 
   if (results.empty()) {
-    err << "decotune merge: no job results (job-<id>.json) in " << join(args.dirs)
-        << (args.out.empty() ? "" : "; " + args.out + " not written") << "\n";
+    err << "decotune merge: no job results (job-<id>.json) in " << join(args.dirs);
+    if (!partial.empty()) {
+      err << "; " << partial.size() << " jobs stopped with a best set so far "
+          << "(job-<id>-partial-tuned.yaml), not ranked";
+    }
+    err << (args.out.empty() ? "" : "; " + args.out + " not written") << "\n";
     if (args.json) out << merged.dump(2) << '\n';
     return kExitNegative;
   }
@@ -834,10 +864,18 @@ int run_merge(const MergeArgs& args, std::ostream& out, std::ostream& err) {
       }
       out << line << "\n";
     }
+    const auto listed = [](const nlohmann::json& ids) {
+      std::string s;
+      for (const auto& id : ids) s += (s.empty() ? "" : ", ") + id.dump();
+      return s;
+    };
     if (!missing.empty()) {
-      std::string ids;
-      for (const auto& id : missing) ids += (ids.empty() ? "" : ", ") + id.dump();
-      out << "  missing: " << missing.size() << " jobs without a result (" << ids << ")\n";
+      out << "  missing: " << missing.size() << " jobs without a result (" << listed(missing)
+          << ")\n";
+    }
+    if (!partial.empty()) {
+      out << "  partial: " << partial.size() << " of them stopped with a best set so far, "
+          << "job-<id>-partial-tuned.yaml, not ranked (" << listed(partial) << ")\n";
     }
     if (!args.out.empty()) out << "  written: " << args.out << "\n";
   }
