@@ -39,13 +39,25 @@ fs::path temporary_name(const fs::path& path) {
 
 }  // namespace
 
+void AtomicFile::FileBuf::note_error() noexcept {
+  if (first_error_ == 0) first_error_ = errno != 0 ? errno : EIO;
+}
+
 AtomicFile::FileBuf::int_type AtomicFile::FileBuf::overflow(int_type c) {
   if (traits_type::eq_int_type(c, traits_type::eof())) return traits_type::not_eof(c);
-  return std::fputc(traits_type::to_char_type(c), file_) == EOF ? traits_type::eof() : c;
+  errno = 0;
+  if (std::fputc(traits_type::to_char_type(c), file_) == EOF) {
+    note_error();
+    return traits_type::eof();
+  }
+  return c;
 }
 
 std::streamsize AtomicFile::FileBuf::xsputn(const char* s, std::streamsize n) {
-  return static_cast<std::streamsize>(std::fwrite(s, 1, static_cast<std::size_t>(n), file_));
+  errno = 0;
+  const std::size_t written = std::fwrite(s, 1, static_cast<std::size_t>(n), file_);
+  if (written < static_cast<std::size_t>(n)) note_error();
+  return static_cast<std::streamsize>(written);
 }
 
 AtomicFile::AtomicFile(fs::path path) : path_(std::move(path)) {
@@ -86,6 +98,8 @@ void AtomicFile::commit() {
   };
   errno = 0;
   stream_.flush();
+  // The first failed write's reason (EFBIG, ENOSPC), which later calls no longer carry.
+  if (buf_->first_error() != 0) fail(errno_code(buf_->first_error()));
   if (!stream_ || std::ferror(file_)) fail(errno_code(errno));
   if (std::fflush(file_) != 0) fail(errno_code(errno));
   // The data must be on disk before the rename makes it visible under the real name.

@@ -32,13 +32,19 @@ class AtomicFile {
   class FileBuf : public std::streambuf {
    public:
     explicit FileBuf(std::FILE* f) noexcept : file_(f) {}
+    /// errno of the first write that failed, 0 if none: by commit() errno says nothing of it
+    /// any more (a full disk would read as an "Input/output error").
+    [[nodiscard]] int first_error() const noexcept { return first_error_; }
 
    protected:
     int_type overflow(int_type c) override;
     std::streamsize xsputn(const char* s, std::streamsize n) override;
 
    private:
+    void note_error() noexcept;
+
     std::FILE* file_;
+    int first_error_{0};
   };
 
   void discard() noexcept;
