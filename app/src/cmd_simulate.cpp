@@ -1,10 +1,13 @@
 // decotune simulate: a preset's estimators on a scenario (the open-loop double integrator of one
 // channel, or the closed-loop quadrotor flight of all six), metrics and an optional trace.
+#include <algorithm>
 #include <array>
 #include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <initializer_list>
+#include <limits>
 #include <memory>
 #include <optional>
 #include <string>
@@ -66,11 +69,31 @@ std::string format(const char* fmt, double a, double b) {
   return buffer;
 }
 
-/// Writes `doc` to dir/metrics.json atomically.
-void write_metrics(const fs::path& dir, const nlohmann::json& doc) {
-  presets::AtomicFile metrics_file(dir / "metrics.json");
-  metrics_file.stream() << doc.dump(2) << '\n';
-  metrics_file.commit();
+/// A finished output file of a run and where it goes.
+struct Pending {
+  presets::AtomicFile* file;
+  fs::path target;
+};
+
+/// Puts a run's files in place in order, all or none. A full disk shows only when a file is
+/// committed; if one cannot be, the files this run already put in place that were not there
+/// before are removed again, so an existing --out folder is not left with half a run in it (a
+/// fresh one is removed whole by OutFolder). The largest file goes first: it is the one a full
+/// disk stops.
+void commit_all(std::initializer_list<Pending> files) {
+  std::vector<fs::path> created;
+  try {
+    for (const Pending& p : files) {
+      std::error_code ec;
+      const bool existed = fs::exists(p.target, ec);
+      p.file->commit();
+      if (!existed) created.push_back(p.target);
+    }
+  } catch (...) {
+    std::error_code ignored;
+    for (const fs::path& c : created) fs::remove(c, ignored);
+    throw;
+  }
 }
 
 /// {"step", "t_s", "state": {name: value}} of a diverged run (a non-finite value is null).
@@ -133,8 +156,10 @@ int simulate_double_integrator(const Run& run, DoubleIntegratorScenario scenario
   if (result.divergence) doc["diverged_at"] = divergence_json(*result.divergence);
 
   if (trace_file) {
-    trace_file->commit();
-    write_metrics(folder->path(), doc);
+    presets::AtomicFile metrics(folder->path() / "metrics.json");
+    metrics.stream() << doc.dump(2) << '\n';
+    commit_all({{trace_file.get(), folder->path() / "trace.csv"},
+                {&metrics, folder->path() / "metrics.json"}});
     folder->keep();
   }
 
@@ -194,32 +219,128 @@ int simulate_double_integrator(const Run& run, DoubleIntegratorScenario scenario
   return kExitOk;
 }
 
+/// At most this many points of each curve of a flight's plots are held in memory, however long
+/// the flight: the plots of a long run cost what a short run's do, not gigabytes.
+constexpr std::size_t kMaxPlotPoints = 20000;
+
+/// One curve of a flight plot, in bounded memory. Up to kMaxPlotPoints samples are kept as they
+/// come; beyond that the run's time span is cut into kMaxPlotPoints / 2 equal bins, each keeping
+/// its lowest and its highest sample in time order. That is what render_svg keeps of a pixel
+/// column anyway (there are far fewer columns than bins), so spikes such as a GPS jump stay in
+/// the figure. A non-finite sample still breaks the curve in its bin.
+class PlotCurve {
+ public:
+  explicit PlotCurve(double duration_s) : duration_s_(duration_s) {}
+
+  void add(double t, double y) {
+    if (bins_.empty()) {
+      x_.push_back(t);
+      y_.push_back(y);
+      if (x_.size() > kMaxPlotPoints) pool();
+      return;
+    }
+    Bin& b = bins_[bin_of(t)];
+    if (!std::isfinite(y)) {
+      b.gap = true;
+    } else {
+      if (b.count == 0 || y < b.low_y) {
+        b.low_t = t;
+        b.low_y = y;
+      }
+      if (b.count == 0 || y > b.high_y) {
+        b.high_t = t;
+        b.high_y = y;
+      }
+      ++b.count;
+    }
+  }
+
+  /// The points to draw, as PlotSeries takes them.
+  [[nodiscard]] std::pair<std::vector<double>, std::vector<double>> points() const {
+    if (bins_.empty()) return {x_, y_};
+    std::vector<double> x, y;
+    const double nan = std::numeric_limits<double>::quiet_NaN();
+    for (const Bin& b : bins_) {
+      if (b.count > 0) {
+        const bool low_first = b.low_t <= b.high_t;
+        x.push_back(low_first ? b.low_t : b.high_t);
+        y.push_back(low_first ? b.low_y : b.high_y);
+        if (b.low_t != b.high_t) {
+          x.push_back(low_first ? b.high_t : b.low_t);
+          y.push_back(low_first ? b.high_y : b.low_y);
+        }
+      }
+      if (b.gap) {
+        x.push_back(nan);
+        y.push_back(nan);
+      }
+    }
+    return {std::move(x), std::move(y)};
+  }
+
+ private:
+  struct Bin {
+    double low_t{0}, low_y{0}, high_t{0}, high_y{0};
+    std::size_t count{0};
+    bool gap{false};
+  };
+
+  [[nodiscard]] std::size_t bin_of(double t) const {
+    const double f = t / duration_s_ * static_cast<double>(bins_.size());
+    if (!(f > 0.0)) return 0;
+    return std::min(bins_.size() - 1, static_cast<std::size_t>(f));
+  }
+
+  // From the kept samples to the bins, for good.
+  void pool() {
+    bins_.resize(kMaxPlotPoints / 2);
+    std::vector<double> x = std::move(x_), y = std::move(y_);
+    x_ = {};
+    y_ = {};
+    for (std::size_t i = 0; i < x.size(); ++i) add(x[i], y[i]);
+  }
+
+  double duration_s_;
+  std::vector<double> x_, y_;  // while there are few samples
+  std::vector<Bin> bins_;      // after
+};
+
 /// The curves of the flight plots, gathered from the traced rows.
 struct FlightPlotData {
-  std::vector<double> t;
-  std::vector<double> corrector_error, baseline_error, gps_error;  // |.. - p| (m)
-  std::array<std::vector<double>, 3> delta_hat, delta;             // x, y, z (N)
+  explicit FlightPlotData(double duration_s)
+      : corrector_error(duration_s),
+        baseline_error(duration_s),
+        gps_error(duration_s),
+        delta_hat{PlotCurve(duration_s), PlotCurve(duration_s), PlotCurve(duration_s)},
+        delta{PlotCurve(duration_s), PlotCurve(duration_s), PlotCurve(duration_s)} {}
+
+  PlotCurve corrector_error, baseline_error, gps_error;  // |.. - p| (m)
+  std::array<PlotCurve, 3> delta_hat, delta;             // x, y, z (N)
 
   void add(const FlightSample& s) {
     const std::array<double, 3> p{s.state.x, s.state.y, s.state.z};
     auto distance = [&p](const std::array<double, 3>& a) {
       return std::hypot(a[0] - p[0], a[1] - p[1], a[2] - p[2]);
     };
-    t.push_back(s.t);
-    corrector_error.push_back(distance({s.xh1[0], s.xh1[1], s.xh1[2]}));
-    baseline_error.push_back(distance(s.baseline));
-    gps_error.push_back(distance({s.y1[0], s.y1[1], s.y1[2]}));
+    corrector_error.add(s.t, distance({s.xh1[0], s.xh1[1], s.xh1[2]}));
+    baseline_error.add(s.t, distance(s.baseline));
+    gps_error.add(s.t, distance({s.y1[0], s.y1[1], s.y1[2]}));
     for (std::size_t i = 0; i < 3; ++i) {
-      delta_hat[i].push_back(s.delta_hat[i]);
-      delta[i].push_back(s.delta[i]);
+      delta_hat[i].add(s.t, s.delta_hat[i]);
+      delta[i].add(s.t, s.delta[i]);
     }
+  }
+
+  static PlotSeries series(std::string label, const PlotCurve& curve) {
+    auto [x, y] = curve.points();
+    return {std::move(label), std::move(x), std::move(y)};
   }
 
   [[nodiscard]] PlotSpec position_plot(bool baseline) const {
     PlotSpec spec{"Position error", "t (s)", "error (m)", {}, true};
-    spec.series.push_back({"corrector |xh1 - p|", t, corrector_error});
-    if (baseline) spec.series.push_back({"Kalman |kf - p|", t, baseline_error});
-    spec.series.push_back({"GPS |y1 - p|", t, gps_error});
+    spec.series.push_back(series("corrector |xh1 - p|", corrector_error));
+    if (baseline) spec.series.push_back(series("Kalman |kf - p|", baseline_error));
+    spec.series.push_back(series("GPS |y1 - p|", gps_error));
     return spec;
   }
 
@@ -232,8 +353,8 @@ struct FlightPlotData {
                   "force (N)",
                   {},
                   false};
-    spec.series.push_back({"delta_hat_" + name + " = m xh4", t, delta_hat[axis]});
-    spec.series.push_back({"delta_" + name + " (true)", t, delta[axis]});
+    spec.series.push_back(series("delta_hat_" + name + " = m xh4", delta_hat[axis]));
+    spec.series.push_back(series("delta_" + name + " (true)", delta[axis]));
     return spec;
   }
   static constexpr const char* kPlotAxes[] = {"x", "y", "z"};
@@ -314,7 +435,7 @@ int simulate_quadrotor(const Run& run, const QuadrotorScenario& scenario, std::o
 
   std::optional<OutFolder> folder;
   std::unique_ptr<presets::AtomicFile> trace_file;
-  FlightPlotData plots;
+  FlightPlotData plots(run.duration_s);
   if (!args.out_dir.empty()) {
     folder.emplace(args.out_dir);
     trace_file = std::make_unique<presets::AtomicFile>(folder->path() / "trace.csv");
@@ -345,16 +466,27 @@ int simulate_quadrotor(const Run& run, const QuadrotorScenario& scenario, std::o
   if (result.divergence) doc["diverged_at"] = divergence_json(*result.divergence);
 
   if (folder) {
-    // Each file is written whole or not at all; the folder is kept once all are.
-    presets::write_file_atomic(folder->path() / "position_error.svg",
-                               render_svg(plots.position_plot(scenario.baseline.has_value())));
-    for (std::size_t axis = 0; axis < 3; ++axis) {
-      presets::write_file_atomic(
-          folder->path() / ("uncertainty_" + std::string(FlightPlotData::kPlotAxes[axis]) + ".svg"),
-          render_svg(plots.uncertainty_plot(axis)));
+    // Each file is written whole or not at all, and the run's files all or none (commit_all);
+    // the folder is kept once all are.
+    const fs::path& dir = folder->path();
+    std::array<std::unique_ptr<presets::AtomicFile>, 5> files;
+    std::array<fs::path, 5> names{dir / "position_error.svg", dir / "uncertainty_x.svg",
+                                  dir / "uncertainty_y.svg", dir / "uncertainty_z.svg",
+                                  dir / "metrics.json"};
+    for (std::size_t i = 0; i < files.size(); ++i) {
+      files[i] = std::make_unique<presets::AtomicFile>(names[i]);
     }
-    trace_file->commit();
-    write_metrics(folder->path(), doc);
+    files[0]->stream() << render_svg(plots.position_plot(scenario.baseline.has_value()));
+    for (std::size_t axis = 0; axis < 3; ++axis) {
+      files[1 + axis]->stream() << render_svg(plots.uncertainty_plot(axis));
+    }
+    files[4]->stream() << doc.dump(2) << '\n';
+    commit_all({{trace_file.get(), dir / "trace.csv"},
+                {files[0].get(), names[0]},
+                {files[1].get(), names[1]},
+                {files[2].get(), names[2]},
+                {files[3].get(), names[3]},
+                {files[4].get(), names[4]}});
     folder->keep();
   }
 
@@ -368,6 +500,45 @@ int simulate_quadrotor(const Run& run, const QuadrotorScenario& scenario, std::o
     return kExitNegative;
   }
   return kExitOk;
+}
+
+/// Refuses a run beyond the simulator's work budget (kMaxSimulationEvents plant steps and
+/// samples) before anything is made. The engine refuses it too, but in its own terms
+/// ("duration_s, plant_step_s, the sensor rates and sample_period_s ask for ..."): here the
+/// message names what asked for the run (--duration, --sample-period, or the duration_s of the
+/// scenario file or preset) and the longest run, or the shortest Ts, the budget allows.
+void check_work_budget(const SimulateArgs& args, const presets::Scenario& scenario, double ts,
+                       double duration) {
+  const auto* di = std::get_if<DoubleIntegratorScenario>(&scenario);
+  const auto* quad = std::get_if<QuadrotorScenario>(&scenario);
+  // Events per simulated second: plant steps and sensor samples, plus 1/Ts estimator steps.
+  const double per_s =
+      di != nullptr ? simulation_events(*di, ts, 1.0) : flight_events(*quad, ts, 1.0);
+  if (per_s * duration <= kMaxSimulationEvents) return;
+  const std::string name = presets::scenario_name(scenario);
+  const std::string budget = " (decotune simulates at most " + text(kMaxSimulationEvents) +
+                             " plant steps and samples a run; the " +
+                             std::string(presets::plant_name(scenario)) + " scenario '" + name +
+                             "' at Ts = " + text(ts) + " s takes " + text(per_s) +
+                             " a simulated second)";
+  const double longest = kMaxSimulationEvents / per_s;
+  // The events are linear in 1/Ts: `others` a second come from the plant and the sensors.
+  const double others = per_s - 1.0 / ts;
+  const bool ts_to_blame = args.sample_period_s && kMaxSimulationEvents / duration > others;
+  if (args.duration_s && !ts_to_blame) {
+    throw UsageError("--duration: expected at most " + text(longest) + " s" + budget + ", got " +
+                     text(duration) + " s");
+  }
+  if (ts_to_blame) {
+    const double shortest = 1.0 / (kMaxSimulationEvents / duration - others);
+    throw UsageError("--sample-period: expected at least " + text(shortest) + " s for " +
+                     text(duration) + " s of the scenario" + budget + ", got " + text(ts) + " s");
+  }
+  // The duration is the scenario's own: --scenario's file, or the preset's scenario section.
+  const std::string source = args.scenario.empty() ? args.preset : args.scenario;
+  const std::string field = args.scenario.empty() ? "scenario.duration_s" : "duration_s";
+  throw UsageError(source + ": " + field + ": expected at most " + text(longest) + " s" + budget +
+                   ", got " + text(duration) + " s (or give a shorter --duration)");
 }
 
 }  // namespace
@@ -407,6 +578,8 @@ int run_simulate(const SimulateArgs& args, std::ostream& out, std::ostream& err)
         "settle_after_s (" +
         text(settle_after) + " s), got " + text(duration) + " s: no sample would be measured");
   }
+
+  check_work_budget(args, scenario, estimators.sample_period_s, duration);
 
   const Run run{args, preset, parse_seed(args.seed, "--seed"), duration,
                 presets::plant_name(scenario)};
