@@ -3,6 +3,7 @@
 // history plot. Ctrl-C or SIGTERM stops the search cleanly; the best set so far is written.
 #include <nlohmann/json.hpp>
 #include <optional>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -65,7 +66,19 @@ int run_tune(const TuneArgs& args, std::ostream& out, std::ostream& err) {
   // Alive until the outputs are written: a signal during the writes is then noted, not fatal,
   // and the folder is complete.
   const StopOnSignals stop_on_signals;
-  const TuneJobResult r = run_tune_job(job, options);
+  const TuneJobResult r = [&] {
+    try {
+      return run_tune_job(job, options);
+    } catch (const std::invalid_argument& e) {
+      // tune() refuses a problem it cannot run in its own terms ("scenario: duration_s /
+      // sample_period_s and the seeds ask for ..."): say which file the field is in, the
+      // scenario's (--scenario, or the preset with its scenario section) or the preset's.
+      const std::string what = e.what();
+      const bool scenario_field = what.starts_with("scenario:");
+      throw UsageError((scenario_field && !args.scenario.empty() ? args.scenario : args.preset) +
+                       ": " + what);
+    }
+  }();
   reporter.finish();
   const tuning::TuneResult& result = r.result;
   const std::vector<std::string>& after = r.violated_after;

@@ -206,9 +206,14 @@ int run_plot(const PlotArgs& args, std::ostream& out, std::ostream& err) {
     r.observer_amplitude = args.observer_amplitude.value_or(preset.tolerances.observer_amplitude);
     return r;
   };
-  const Results primary = compute(request_for(preset), preset.name, args.preset, extended);
+  // A refusal may come from the preset or from --scenario's file (a 1e9 s scenario): name both.
+  const std::string on_scenario = args.scenario.empty() ? "" : " on --scenario " + args.scenario;
+  const Results primary =
+      compute(request_for(preset), preset.name, args.preset + on_scenario, extended);
   std::optional<Results> other;
-  if (compared) other = compute(request_for(*compared), compared->name, args.compare, extended);
+  if (compared) {
+    other = compute(request_for(*compared), compared->name, args.compare + on_scenario, extended);
+  }
 
   for (const Results* r : {&primary, other ? &*other : static_cast<const Results*>(nullptr)}) {
     if (r != nullptr && r->live.simulation.status == SimulationStatus::kDiverged) {
