@@ -399,8 +399,9 @@ TEST(OptimizerFailures, AnyExceptionFromEvaluateIsAFailedEvaluation) {
       {"std::bad_alloc", [] { throw std::bad_alloc(); }},
       {"out of range", [] { throw std::out_of_range("out of range"); }},
   };
-  for (const auto& [what, thrower] : throws) {
-    SCOPED_TRACE(what);
+  for (const auto& entry : throws) {
+    SCOPED_TRACE(entry.first);
+    const std::function<void()>& thrower = entry.second;  // clang 14 captures no bindings
     OptimizationProblem p = shifted_quadratic();
     int failures = 0;
     p.evaluate = [&](std::span<const double> x) {
