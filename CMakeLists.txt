@@ -20,9 +20,16 @@ option(DECOTUNE_WERROR "Treat warnings in decotune's own code as errors (the tes
 
 # ASan + UBSan for every target, the tests included; undefined behaviour stops the program like
 # a memory error, so a test cannot pass over it.
+# DECOTUNE_SANITIZER_TEST_PROPERTIES is what CTest gives every test under it: LeakSanitizer's
+# suppressions (leaks inside system libraries, tests/lsan.supp). One ENVIRONMENT_MODIFICATION
+# value, because gtest_discover_tests splits a list value into separate properties, and so that
+# a test's own ENVIRONMENT stays its own.
+set(DECOTUNE_SANITIZER_TEST_PROPERTIES "")
 if(DECOTUNE_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined)
+  set(DECOTUNE_SANITIZER_TEST_PROPERTIES ENVIRONMENT_MODIFICATION
+      "LSAN_OPTIONS=set:suppressions=${PROJECT_SOURCE_DIR}/tests/lsan.supp")
 endif()
 
 # Warnings on for every target of ours (designated initialisers may leave members to their

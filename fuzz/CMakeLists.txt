@@ -29,7 +29,7 @@ function(decotune_add_fuzzer name source)
   add_test(NAME fuzz_${name}
            COMMAND fuzz_${name} -runs=2000 -seed=1 -timeout=20 ${scratch}
                    ${CMAKE_CURRENT_SOURCE_DIR}/corpus/${name})
-  set_tests_properties(fuzz_${name} PROPERTIES TIMEOUT 600)
+  set_tests_properties(fuzz_${name} PROPERTIES TIMEOUT 600 ${DECOTUNE_SANITIZER_TEST_PROPERTIES})
 endfunction()
 
 decotune_add_fuzzer(presets fuzz_presets.cpp decotune::presets)

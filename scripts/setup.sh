@@ -8,6 +8,7 @@ packages=(
   libgtest-dev libgmock-dev libbenchmark-dev
   libyaml-cpp-dev nlohmann-json3-dev libcli11-dev libeigen3-dev libnlopt-cxx-dev
   qt6-base-dev libqcustomplot-dev xvfb xauth
+  clang libclang-rt-14-dev llvm  # the checking build: sanitizers, libFuzzer, llvm-symbolizer
   parallel  # GNU parallel: the sharded batch test (docs/cluster.md)
   gcc-avr avr-libc simavr  # the firmware on a simulated ATmega2560 (docs/firmware.md)
 )

@@ -14,7 +14,8 @@ target_compile_definitions(decotune_tests PRIVATE
   DECOTUNE_CLI="$<TARGET_FILE:decotune>")
 add_dependencies(decotune_tests decotune)
 decotune_warnings(decotune_tests)
-gtest_discover_tests(decotune_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+gtest_discover_tests(decotune_tests DISCOVERY_TIMEOUT 60
+                     PROPERTIES TIMEOUT 300 ${DECOTUNE_SANITIZER_TEST_PROPERTIES})
 
 # The window (Qt Test, offscreen).
 add_subdirectory(gui)

@@ -14,5 +14,5 @@ foreach(source ${GUI_TEST_SOURCES})
   decotune_warnings(gui_${name})
   add_test(NAME gui.${name} COMMAND gui_${name})
   set_tests_properties(gui.${name} PROPERTIES ENVIRONMENT "QT_QPA_PLATFORM=offscreen"
-                                              TIMEOUT 600)
+                                              TIMEOUT 600 ${DECOTUNE_SANITIZER_TEST_PROPERTIES})
 endforeach()
