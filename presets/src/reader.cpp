@@ -375,7 +375,7 @@ tuning::TuningSpec read_tuning(const Value& value) {
     const Map seeds(*v, "seed fields", kSeedKeys);
     for (const IntegerField& f : kSeedCountFields) {
       if (auto x = seeds.find(f.key)) {
-        spec.*f.member = integer(*x, f.least, std::numeric_limits<int>::max());
+        spec.*f.member = integer(*x, f.least, kMaxSeedCount);
       }
     }
     if (auto x = seeds.find(kBaseSeedKey)) spec.base_seed = unsigned_integer(*x);

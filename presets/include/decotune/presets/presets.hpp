@@ -64,6 +64,11 @@ class PresetError : public std::runtime_error {
   std::string field_;
 };
 
+/// The most Monte-Carlo seeds of either set (tuning.seeds.training, .validation) a preset may
+/// ask for; more is refused on load. Every seed is held in memory and runs every evaluation:
+/// two billion, which the integer field holds, would ask for 16 GB before the first run.
+inline constexpr int kMaxSeedCount = 100000;
+
 /// Loads a built-in preset by name ("paper") or a preset file by path. Throws PresetError.
 Preset load_preset(std::string_view name_or_path);
 /// Parses preset YAML text; `source` names it in messages and, unless it is "builtin:<name>",
