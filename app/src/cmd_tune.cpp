@@ -1,6 +1,8 @@
 // decotune tune: the tuning run of a preset's `tuning:` section on a scenario, its progress on
 // stderr, and its outputs: the tuned preset, report.json, report.md, params.json and the cost
 // history plot. Ctrl-C or SIGTERM stops the search cleanly; the best set so far is written.
+#include <filesystem>
+#include <memory>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <stdexcept>
@@ -9,6 +11,7 @@
 
 #include "cli.hpp"
 #include "commands.hpp"
+#include "decotune/presets/atomic_file.hpp"
 #include "decotune/presets/presets.hpp"
 #include "decotune/tuning/tune.hpp"
 #include "export.hpp"
@@ -19,6 +22,49 @@ namespace decotune::cli {
 
 namespace fs = std::filesystem;
 using tuning::Part;
+
+namespace {
+
+/// The most threads tune() runs (tuning/src/tune.cpp, resolve_threads).
+constexpr int kMaxThreads = 256;
+
+/// Writes the files of the output folder all or none. Each is written whole to its temporary
+/// file first; they are then put in place in order, and if one cannot be (a full disk shows
+/// when a file is committed), those this run already put in place that were not there before
+/// are removed again: an existing --out folder is not left with half a result (a fresh one is
+/// removed whole by OutFolder).
+void write_all_or_none(const std::vector<ExportFile>& files) {
+  std::vector<std::unique_ptr<presets::AtomicFile>> pending;
+  for (const ExportFile& f : files) {
+    pending.push_back(std::make_unique<presets::AtomicFile>(f.path));
+    pending.back()->stream() << f.text;
+  }
+  std::vector<fs::path> created;
+  try {
+    for (std::size_t i = 0; i < files.size(); ++i) {
+      std::error_code ec;
+      const bool existed = fs::exists(files[i].path, ec);
+      pending[i]->commit();
+      if (!existed) created.push_back(files[i].path);
+    }
+  } catch (...) {
+    std::error_code ignored;
+    for (const fs::path& c : created) fs::remove(c, ignored);
+    throw;
+  }
+}
+
+/// " k1 = 0.5 k2 = 30 ...": the tuned free parameters, as the summary prints them.
+std::string parameters_line(const tuning::TuningSpec& spec, const tuning::TuneResult& result) {
+  std::string line;
+  const nlohmann::json params = parameters_json(spec, result.tuned);
+  for (auto it = params.begin(); it != params.end(); ++it) {
+    line += " " + it.key() + " = " + it.value().dump();
+  }
+  return line;
+}
+
+}  // namespace
 
 int run_tune(const TuneArgs& args, std::ostream& out, std::ostream& err) {
   tuning::TuneOptions options;
@@ -35,11 +81,17 @@ int run_tune(const TuneArgs& args, std::ostream& out, std::ostream& err) {
     throw UsageError("--max-evals: expected an integer >= 1, got " +
                      std::to_string(*args.max_evaluations));
   }
-  if (args.seeds && *args.seeds < 1) {
-    throw UsageError("--seeds: expected an integer >= 1, got " + std::to_string(*args.seeds));
+  // The preset's limit (every seed is held in memory and run at every evaluation).
+  if (args.seeds && (*args.seeds < 1 || *args.seeds > presets::kMaxSeedCount)) {
+    throw UsageError("--seeds: expected an integer >= 1 and at most " +
+                     std::to_string(presets::kMaxSeedCount) + ", got " +
+                     std::to_string(*args.seeds));
   }
-  if (args.threads && *args.threads < 1) {
-    throw UsageError("--threads: expected an integer >= 1, got " + std::to_string(*args.threads));
+  // tune() runs at most kMaxThreads threads whatever it is asked; asking for more is a mistake
+  // better reported than silently capped.
+  if (args.threads && (*args.threads < 1 || *args.threads > kMaxThreads)) {
+    throw UsageError("--threads: expected an integer >= 1 and at most " +
+                     std::to_string(kMaxThreads) + ", got " + std::to_string(*args.threads));
   }
   options.max_evaluations = args.max_evaluations;
   options.training_seeds = args.seeds;
@@ -86,11 +138,13 @@ int run_tune(const TuneArgs& args, std::ostream& out, std::ostream& err) {
 
   if (folder) {
     const fs::path& dir = folder->path();
-    presets::write_file_atomic(dir / "tuned.yaml", presets::to_yaml(r.tuned));
-    presets::write_file_atomic(dir / "report.json", doc.dump(2) + "\n");
-    presets::write_file_atomic(dir / "params.json", params_json_text(job, r));
-    presets::write_file_atomic(dir / "report.md", markdown_report(job, r));
-    presets::write_file_atomic(dir / "cost_history.svg", cost_history_svg(r));
+    std::vector<ExportFile> files = {
+        {dir / "tuned.yaml", presets::to_yaml(r.tuned)},
+        {dir / "report.json", doc.dump(2) + "\n"},
+        {dir / "params.json", params_json_text(job, r)},
+        {dir / "report.md", markdown_report(job, r)},
+        {dir / "cost_history.svg", cost_history_svg(r)},
+    };
     // The firmware header of the tuned set, with the reference implementation beside it, as
     // `decotune export --format c-header` writes them (docs/firmware.md).
     std::string tuning_line =
@@ -103,9 +157,17 @@ int run_tune(const TuneArgs& args, std::ostream& out, std::ostream& err) {
     ExportProvenance provenance = export_provenance(r.tuned, args.preset);
     provenance.scenario = scenario_name;  // the scenario tuned on, which --scenario may name
     provenance.tuning = std::move(tuning_line);
-    for (const ExportFile& f : export_files(r.tuned.estimators, provenance, ExportFormat::kCHeader,
-                                            dir / "decotune_params.h")) {
-      presets::write_file_atomic(f.path, f.text);
+    for (ExportFile& f : export_files(r.tuned.estimators, provenance, ExportFormat::kCHeader,
+                                      dir / "decotune_params.h")) {
+      files.push_back(std::move(f));
+    }
+    try {
+      write_all_or_none(files);
+    } catch (const std::exception&) {
+      // The run may have taken hours: its result is not lost with the folder.
+      err << "decotune tune: " << dir.string()
+          << " not written; the tuned parameters:" << parameters_line(spec, result) << "\n";
+      throw;
     }
     folder->keep();
   }
@@ -123,12 +185,7 @@ int run_tune(const TuneArgs& args, std::ostream& out, std::ostream& err) {
         << "\n";
     out << "  cost (validation) " << text(result.initial_validation_cost) << " -> "
         << text(result.final_validation_cost) << "\n";
-    out << "  tuned:";
-    const nlohmann::json params = parameters_json(spec, result.tuned);
-    for (auto it = params.begin(); it != params.end(); ++it) {
-      out << " " << it.key() << " = " << it.value().dump();
-    }
-    out << "\n  constraints: "
+    out << "  tuned:" << parameters_line(spec, result) << "\n  constraints: "
         << (after.empty()
                 ? std::string("all satisfied")
                 : std::to_string(after.size()) + " violated (first: " + after.front() + ")")
