@@ -203,6 +203,27 @@ int run(int argc, const char* const* argv, std::ostream& out, std::ostream& err)
 
   try {
     app.parse(argc, argv);
+  } catch (const CLI::ConversionError& e) {
+    // CLI11 says only "Could not convert: --duration = long": say what the flag expects, as
+    // every other refusal does, naming the flag and the value.
+    const std::string what = e.what();
+    const std::string head = "Could not convert: ";
+    const std::size_t eq = what.find(" = ");
+    if (what.rfind(head, 0) != 0 || eq == std::string::npos) {
+      return app.exit(e, out, err) == 0 ? kExitOk : kExitBadInput;
+    }
+    const std::string flag = what.substr(head.size(), eq - head.size());
+    std::string type;
+    for (const CLI::App* sub : app.get_subcommands()) {
+      if (const CLI::Option* o = sub->get_option_no_throw(flag)) type = o->get_type_name();
+    }
+    const std::string expected = type == "FLOAT"  ? "a number"
+                                 : type == "INT"  ? "an integer"
+                                 : type == "UINT" ? "an integer >= 0"
+                                                  : "a value of the flag's type";
+    err << "decotune: " << flag << ": expected " << expected << ", got '" << what.substr(eq + 3)
+        << "'\n";
+    return kExitBadInput;
   } catch (const CLI::ParseError& e) {
     const int code = app.exit(e, out, err);
     return code == 0 ? kExitOk : kExitBadInput;

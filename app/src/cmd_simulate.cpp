@@ -546,7 +546,10 @@ void check_work_budget(const SimulateArgs& args, const presets::Scenario& scenar
 int run_simulate(const SimulateArgs& args, std::ostream& out, std::ostream& err) {
   require_positive(args.duration_s, "--duration", "a finite number of seconds > 0");
   require_positive(args.sample_period_s, "--sample-period", "a finite number of seconds > 0");
-  if (args.decimation < 1) throw UsageError("--decimation: expected an integer >= 1");
+  if (args.decimation < 1) {
+    throw UsageError("--decimation: expected an integer >= 1, got " +
+                     std::to_string(args.decimation));
+  }
 
   presets::Preset preset = presets::load_preset(args.preset);
   const presets::Scenario scenario =
