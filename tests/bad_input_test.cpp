@@ -9,6 +9,7 @@
 #include <fcntl.h>
 #include <gtest/gtest.h>
 #include <poll.h>
+#include <pwd.h>
 #include <signal.h>
 #include <sys/resource.h>
 #include <sys/stat.h>
@@ -73,6 +74,8 @@ struct ChildRun {
 /// Limits a row puts on its child besides the address space.
 struct ChildLimits {
   std::optional<rlim_t> file_size;  ///< RLIMIT_FSIZE: a disk that is full after this many bytes
+  /// Run as this user and group (nobody, for root, whom permission bits do not stop).
+  std::optional<std::pair<uid_t, gid_t>> user;
 };
 
 /// `decotune args...` in folder `cwd`, with its stdout and stderr, ended after `timeout`.
@@ -106,6 +109,9 @@ ChildRun run_binary(const std::vector<std::string>& args, const fs::path& cwd,
       ::signal(SIGXFSZ, SIG_IGN);
       const rlimit fsize{*limits.file_size, *limits.file_size};
       ::setrlimit(RLIMIT_FSIZE, &fsize);
+    }
+    if (limits.user) {
+      if (::setgid(limits.user->second) != 0 || ::setuid(limits.user->first) != 0) ::_exit(125);
     }
     ::execv(argv[0], argv.data());
     ::_exit(127);
@@ -179,8 +185,8 @@ std::string expand(const std::string& text, const fs::path& dir) {
 /// Something to do in the scratch folder before the run that files cannot say.
 enum class Setup {
   kNone,
-  kReadOnlyFolder,  ///< @/ro: a folder with mode 0500 (the row is skipped where that does not
-                    ///< stop writes: as root)
+  kReadOnlyFolder,  ///< @/ro: a folder with mode 0500 (as root, whom that does not stop, the
+                    ///< command runs as nobody)
   kJobResult,       ///< @/results: what `decotune batch` writes for the jobs file @/jobs.yaml
 };
 
@@ -248,12 +254,18 @@ TEST_P(BadInputTable, ExitsTwoNamingFileFieldAndExpectationAndWritesNothing) {
     const fs::path ro = dir.path() / "ro";
     fs::create_directories(ro);
     fs::permissions(ro, fs::perms::owner_read | fs::perms::owner_exec);
-    // Root writes through permission bits: the row would prove nothing there. The rows whose
-    // parent is a regular file or a /proc entry cover an unwritable location for root.
-    if (::access(ro.c_str(), W_OK) == 0) {
-      fs::permissions(ro, fs::perms::owner_all);
-      GTEST_SKIP() << "mode 0500 does not stop writes here (running as root)";
+  }
+  ChildLimits limits = row.limits;
+  if (row.setup == Setup::kReadOnlyFolder && ::access((dir.path() / "ro").c_str(), W_OK) == 0) {
+    // Root writes through permission bits, so the command runs as nobody (for whom mode 0500
+    // of a folder owned by root means no access at all); the scratch folder is readable to
+    // all. Without such a user the rows under a regular file and in /proc stand for it.
+    const passwd* nobody = ::getpwnam("nobody");
+    if (nobody == nullptr) {
+      fs::permissions(dir.path() / "ro", fs::perms::owner_all);
+      GTEST_SKIP() << "mode 0500 does not stop root, and there is no user nobody";
     }
+    limits.user = std::pair{nobody->pw_uid, nobody->pw_gid};
   }
   if (row.setup == Setup::kJobResult) {
     const ChildRun batch = run_binary({"batch", "--jobs", (dir.path() / "jobs.yaml").string(),
@@ -265,7 +277,7 @@ TEST_P(BadInputTable, ExitsTwoNamingFileFieldAndExpectationAndWritesNothing) {
   for (const std::string& a : row.args) args.push_back(expand(a, dir.path()));
 
   const auto before = snapshot(dir.path());
-  const ChildRun r = run_binary(args, dir.path(), row.limits, std::chrono::seconds(120));
+  const ChildRun r = run_binary(args, dir.path(), limits, std::chrono::seconds(120));
   const auto after = snapshot(dir.path());
   if (row.setup == Setup::kReadOnlyFolder) {
     fs::permissions(dir.path() / "ro", fs::perms::owner_all);
