@@ -208,10 +208,21 @@ void PrintTo(const Row& row, std::ostream* os) { *os << row.name; }
 /// built when the test program starts, for every test of the suite.
 const std::string kLargerThan16MiB = "\x01larger than 16 MiB";
 
+/// Stands for 2000 nested block maps, "a:\n a:\n  a:\n..." (one space more each level: 2 MB),
+/// made only when the row runs, for the same reason.
+const std::string kDeepBlockMaps =
+    "\x01"
+    "deep block maps";
+
 /// The bytes a row's file holds: `bytes`, or the large file it stands for.
 std::string file_bytes(const std::string& bytes) {
   if (bytes == kLargerThan16MiB) {
     return "name: t\n# " + std::string(std::size_t{17} << 20, 'x') + "\n";
+  }
+  if (bytes == kDeepBlockMaps) {
+    std::string out;
+    for (std::size_t i = 0; i < 2000; ++i) out += std::string(i, ' ') + "a:\n";
+    return out;
   }
   return bytes;
 }
@@ -378,13 +389,6 @@ std::string repeat(const std::string& s, int n) {
 
 constexpr int kDeep = 10000;
 
-/// "a:\n a:\n  a:\n..." `levels` deep (one space more each level: 2000 levels are 2 MB).
-std::string deep_block_maps(int levels) {
-  std::string out;
-  for (int i = 0; i < levels; ++i) out += std::string(static_cast<std::size_t>(i), ' ') + "a:\n";
-  return out;
-}
-
 /// A bad preset, scenario or jobs file: its name in the row, its bytes, what the message says.
 struct BadFile {
   std::string kind;
@@ -423,7 +427,7 @@ std::vector<BadFile> bad_presets() {
       {"DeepBlockLists",
        repeat("- ", kDeep) + "x\n",
        {"expected YAML nested at most 64 levels deep"}},
-      {"DeepBlockMaps", deep_block_maps(2000), {"expected YAML nested at most 64 levels deep"}},
+      {"DeepBlockMaps", kDeepBlockMaps, {"expected YAML nested at most 64 levels deep"}},
       {"LargerThan16MiB",
        kLargerThan16MiB,
        {"expected a built-in preset name (paper) or a readable YAML file",
