@@ -3,9 +3,13 @@
 // thread-count invariance, the constraints, and tune() itself on short runs of gps-large-error
 // and paper-flight.
 #include <gtest/gtest.h>
+#include <sys/resource.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include <atomic>
 #include <cmath>
+#include <fstream>
 #include <string>
 #include <variant>
 #include <vector>
@@ -344,6 +348,49 @@ TEST(TuningEvaluator, ResultsDoNotDependOnTheThreadCount) {
     EXPECT_EQ(reports[i].seed_costs, ref.seed_costs);
     EXPECT_EQ(reports[i].constraints, ref.constraints);
   }
+}
+
+// Threads the system will not start (here: no address space left for their stacks) are done
+// without: the pool runs with those it could start and the costs are those of one thread, where
+// std::thread's exception used to end the program (std::terminate from the pool's vector of
+// joinable threads). Run in a child, whose address space is limited to what it uses plus
+// 256 MiB: room for a few dozen 8 MiB stacks, not for 255. (AddressSanitizer reserves terabytes
+// of address space, so the limit cannot be set under it.)
+TEST(TuningEvaluator, ThreadsTheSystemRefusesAreDoneWithout) {
+#if defined(__SANITIZE_ADDRESS__)
+  GTEST_SKIP() << "an address-space limit cannot be set under AddressSanitizer";
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer)
+  GTEST_SKIP() << "an address-space limit cannot be set under AddressSanitizer";
+#endif
+#endif
+  const TuningSpec spec = small_spec(3, 1);
+  const Candidate c = non_default();
+  const pid_t pid = fork();
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {
+    const Evaluator one(short_gps(), paper(), DesignTolerances{}, spec, 1);
+    const CostReport ref = one.evaluate(c, SeedRole::kTraining, Part::kAll);
+    std::ifstream statm("/proc/self/statm");
+    std::size_t pages = 0;
+    statm >> pages;
+    const rlim_t used = static_cast<rlim_t>(pages) * static_cast<rlim_t>(sysconf(_SC_PAGESIZE));
+    const rlimit limit{used + (256U << 20U), used + (256U << 20U)};
+    if (pages == 0 || setrlimit(RLIMIT_AS, &limit) != 0) _exit(4);
+    int code = 5;
+    try {
+      const Evaluator many(short_gps(), paper(), DesignTolerances{}, spec, 256);
+      const CostReport r = many.evaluate(c, SeedRole::kTraining, Part::kAll);
+      code = r.cost == ref.cost && r.seed_costs == ref.seed_costs ? 0 : 3;
+    } catch (...) {
+      code = 6;
+    }
+    _exit(code);
+  }
+  int status = 0;
+  ASSERT_EQ(waitpid(pid, &status, 0), pid);
+  ASSERT_TRUE(WIFEXITED(status)) << "ended by signal " << WTERMSIG(status);
+  EXPECT_EQ(WEXITSTATUS(status), 0) << "3: other costs, 4: no limit set, 6: an exception";
 }
 
 TEST(TuningEvaluator, FlightResultsDoNotDependOnTheThreadCount) {

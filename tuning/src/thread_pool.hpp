@@ -10,6 +10,7 @@
 #include <exception>
 #include <functional>
 #include <mutex>
+#include <system_error>
 #include <thread>
 #include <utility>
 #include <vector>
@@ -18,11 +19,19 @@ namespace decotune::tuning::detail {
 
 class ThreadPool {
  public:
-  /// `threads` >= 1 threads in all (the caller's among them).
+  /// `threads` >= 1 threads in all (the caller's among them), or as many as the system lets
+  /// start: a thread it refuses (memory for its stack, a thread limit) is not an error, since
+  /// what a parallel_for computes does not depend on the number of threads.
   explicit ThreadPool(int threads) {
     const int extra = threads > 1 ? threads - 1 : 0;
     workers_.reserve(static_cast<std::size_t>(extra));
-    for (int i = 0; i < extra; ++i) workers_.emplace_back([this] { work(); });
+    for (int i = 0; i < extra; ++i) {
+      try {
+        workers_.emplace_back([this] { work(); });
+      } catch (const std::system_error&) {
+        break;  // the threads started so far do the work
+      }
+    }
   }
   ~ThreadPool() {
     {
