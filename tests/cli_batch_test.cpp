@@ -383,6 +383,21 @@ TEST(CliBatchInput, BadJobsFilesAndShardsExitTwoNamingTheField) {
             kExitBadInput);  // no --out
 }
 
+// A job that tune refuses stops the slice (exit 2, the job named); the --out folder the run
+// made for it is removed again, since it holds nothing.
+TEST(CliBatchInput, AJobTuneRefusesLeavesNoFolderBehind) {
+  TempDir dir;
+  (void)dir.write("gain.yaml",
+                  short_preset("gain") + "  parameters:\n    - {name: kp1, lower: 1, upper: 2}\n");
+  const fs::path jobs = dir.write("jobs.yaml", "presets: [gain.yaml]\n");
+  const fs::path out = dir.path() / "new" / "out";
+  const CliRun r = run_cli({"batch", "--jobs", jobs.string(), "--out", out.string()});
+  EXPECT_EQ(r.code, kExitBadInput) << r.err;
+  EXPECT_NE(r.err.find("job 0 ("), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("is a control gain"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(dir.path() / "new"));
+}
+
 TEST(CliBatchMerge, AnEmptyFolderExitsOneAndWritesNothing) {
   TempDir dir;
   fs::create_directories(dir.path() / "empty");

@@ -32,8 +32,10 @@
 #include "cli.hpp"
 #include "commands.hpp"
 #include "decotune/presets/presets.hpp"
+#include "decotune/presets/yaml_document.hpp"
 #include "decotune/tuning/tune.hpp"
 #include "json_output.hpp"
+#include "out_folder.hpp"
 #include "tune_job.hpp"
 
 namespace decotune::cli {
@@ -84,21 +86,7 @@ class JobsReader {
     return s;
   }
 
-  static std::string shorten(const std::string& s) {
-    std::string out;
-    for (const char c : s) {
-      const auto b = static_cast<unsigned char>(c);
-      if (b < 0x20U || b == 0x7FU) {
-        char hex[8];
-        std::snprintf(hex, sizeof hex, "\\x%02X", b);
-        out += hex;
-      } else {
-        out += c;
-      }
-      if (out.size() >= 60) return out + "...";
-    }
-    return out;
-  }
+  static std::string shorten(const std::string& s) { return presets::printable(s); }
 
   /// The scalar elements of a non-empty list at `field`; `value` is the node, `key` its key
   /// (where a missing value is reported).
@@ -213,26 +201,13 @@ JobList read_job_list(const std::string& path) {
   list.file = path;
   const JobsReader reader(path);
 
-  std::string text;
-  {
-    const std::string problem = file_problem(path);
-    std::ifstream in(path, std::ios::binary);
-    if (!problem.empty() || !in) {
-      throw presets::PresetError(
-          path, 0, 0, "--jobs",
-          "expected a readable jobs file (YAML), got " +
-              (problem.empty() ? std::string("a file that cannot be opened") : problem));
-    }
-    std::ostringstream s;
-    s << in.rdbuf();
-    text = s.str();
+  // Read and parsed as a preset is: at most 16 MiB, nesting refused before yaml-cpp recurses.
+  const presets::YamlText jobs_text = presets::read_yaml_text(path);
+  if (!jobs_text.text) {
+    throw presets::PresetError(path, 0, 0, "--jobs",
+                               "expected a readable jobs file (YAML), got " + jobs_text.problem);
   }
-  YAML::Node root;
-  try {
-    root = YAML::Load(text);
-  } catch (const YAML::Exception& e) {
-    reader.fail(e.mark, "", "well-formed YAML", "a syntax error: " + e.msg);
-  }
+  const YAML::Node root = presets::parse_yaml_document(*jobs_text.text, path);
   std::vector<std::string> allowed(std::begin(kJobsKeys), std::end(kJobsKeys));
   const std::string keys_text = "the keys of a jobs file (" + join(allowed) + ")";
   if (!root.IsNull() && !root.IsMap()) {
@@ -349,15 +324,21 @@ JobList read_job_list(const std::string& path) {
   // overrides
   constexpr auto kIntMax = static_cast<std::uint64_t>(std::numeric_limits<int>::max());
   std::optional<int> max_evaluations, training_seeds, validation_seeds;
-  auto read_int = [&](const char* key, std::uint64_t lo, std::optional<int>& into) {
+  auto read_int = [&](const char* key, std::uint64_t lo, std::uint64_t hi,
+                      std::optional<int>& into) {
     if (const auto* e = find(key)) {
-      into = static_cast<int>(reader.integer(e->first, e->second, key, lo, kIntMax,
-                                             "an integer >= " + std::to_string(lo)));
+      into =
+          static_cast<int>(reader.integer(e->first, e->second, key, lo, hi,
+                                          hi == kIntMax ? "an integer >= " + std::to_string(lo)
+                                                        : "an integer in [" + std::to_string(lo) +
+                                                              ", " + std::to_string(hi) + "]"));
     }
   };
-  read_int("max_evaluations", 1, max_evaluations);
-  read_int("training_seeds", 1, training_seeds);
-  read_int("validation_seeds", 0, validation_seeds);
+  read_int("max_evaluations", 1, kIntMax, max_evaluations);
+  // At most as many seeds as a preset may ask for (each costs memory before the first run).
+  constexpr auto kMaxSeeds = static_cast<std::uint64_t>(presets::kMaxSeedCount);
+  read_int("training_seeds", 1, kMaxSeeds, training_seeds);
+  read_int("validation_seeds", 0, kMaxSeeds, validation_seeds);
 
   // The product, preset-major.
   const std::size_t scenario_count = list.scenarios.empty() ? 1 : list.scenarios.size();
@@ -464,6 +445,20 @@ fs::path partial_tuned_path(const fs::path& dir, int id) {
   return dir / ("job-" + std::to_string(id) + "-partial-tuned.yaml");
 }
 
+/// A job's tuned preset, then its document, each atomically; when the document cannot be
+/// written the preset is removed again, so the pair is there whole or not at all.
+void write_pair(const fs::path& tuned, const std::string& tuned_text, const fs::path& document,
+                const std::string& document_text) {
+  presets::write_file_atomic(tuned, tuned_text);
+  try {
+    presets::write_file_atomic(document, document_text);
+  } catch (...) {
+    std::error_code ignored;
+    fs::remove(tuned, ignored);
+    throw;
+  }
+}
+
 // ---------------------------------------------------------------------------------------------
 // Merging.
 
@@ -566,8 +561,9 @@ int id_of(const std::string& name, std::string_view suffix = ".json") {
 
 int run_batch(const BatchArgs& args, std::ostream& out, std::ostream& err) {
   const auto [shard, shards] = parse_shard(args.shard);
-  if (args.threads && *args.threads < 1) {
-    throw UsageError("--threads: expected an integer >= 1, got " + std::to_string(*args.threads));
+  if (args.threads && (*args.threads < 1 || *args.threads > kMaxThreads)) {
+    throw UsageError("--threads: expected an integer >= 1 and at most " +
+                     std::to_string(kMaxThreads) + ", got " + std::to_string(*args.threads));
   }
   if (args.out_dir.empty() && !args.list) {
     throw UsageError("--out: expected the folder for the job results (required unless --list)");
@@ -606,12 +602,8 @@ int run_batch(const BatchArgs& args, std::ostream& out, std::ostream& err) {
     return kExitOk;
   }
 
-  std::error_code ec;
-  fs::create_directories(dir, ec);
-  if (ec || !fs::is_directory(dir)) {
-    throw UsageError(args.out_dir + ": --out: expected a folder that can be created or written" +
-                     (ec ? ": " + ec.message() : std::string()));
-  }
+  // A folder this run makes is removed again if the run fails before it holds a file.
+  OutFolder folder(args.out_dir);
 
   // Results already there: skipped, unless --force; one of another job is refused.
   std::vector<bool> skip(mine.size(), false);
@@ -676,8 +668,9 @@ int run_batch(const BatchArgs& args, std::ostream& out, std::ostream& err) {
       if (r.stopped) {
         // The best set so far, kept beside the results but not as one: the job is run again.
         doc["stopped"] = true;
-        presets::write_file_atomic(partial_tuned_path(dir, job.id), presets::to_yaml(r.tuned));
-        presets::write_file_atomic(partial_path(dir, job.id), doc.dump(2) + "\n");
+        write_pair(partial_tuned_path(dir, job.id), presets::to_yaml(r.tuned),
+                   partial_path(dir, job.id), doc.dump(2) + "\n");
+        folder.keep();
         err << label << ": stopped before the search finished (" << r.result.evaluations
             << " evaluations, cost " << text(r.result.initial_cost) << " -> "
             << text(r.result.final_cost) << "); no result written, the best set so far is in "
@@ -687,8 +680,9 @@ int run_batch(const BatchArgs& args, std::ostream& out, std::ostream& err) {
         break;
       }
       // The tuned preset first: a result file means the job is complete.
-      presets::write_file_atomic(tuned_path(dir, job.id), presets::to_yaml(r.tuned));
-      presets::write_file_atomic(result_path(dir, job.id), doc.dump(2) + "\n");
+      write_pair(tuned_path(dir, job.id), presets::to_yaml(r.tuned), result_path(dir, job.id),
+                 doc.dump(2) + "\n");
+      folder.keep();
       std::error_code ignored;  // a stopped earlier run's best set is superseded
       fs::remove(partial_path(dir, job.id), ignored);
       fs::remove(partial_tuned_path(dir, job.id), ignored);
@@ -704,6 +698,8 @@ int run_batch(const BatchArgs& args, std::ostream& out, std::ostream& err) {
       ran.push_back(job.id);
     }
   }
+
+  folder.keep();
 
   if (args.json) {
     out << nlohmann::json{{"shard", shard_text}, {"count", list.jobs.size()}, {"ran", ran},

@@ -25,9 +25,6 @@ using tuning::Part;
 
 namespace {
 
-/// The most threads tune() runs (tuning/src/tune.cpp, resolve_threads).
-constexpr int kMaxThreads = 256;
-
 /// Writes the files of the output folder all or none. Each is written whole to its temporary
 /// file first; they are then put in place in order, and if one cannot be (a full disk shows
 /// when a file is committed), those this run already put in place that were not there before

@@ -13,6 +13,10 @@
 
 namespace decotune::cli {
 
+/// The most threads tune() runs (tuning/src/tune.cpp, resolve_threads); `tune` and `batch`
+/// refuse a --threads above it rather than cap it silently.
+inline constexpr int kMaxThreads = 256;
+
 /// Bad input found by the command line itself (not by a loader): reported with exit code 2.
 struct UsageError : std::runtime_error {
   using std::runtime_error::runtime_error;
