@@ -14,8 +14,17 @@ target_compile_definitions(decotune_tests PRIVATE
   DECOTUNE_CLI="$<TARGET_FILE:decotune>")
 add_dependencies(decotune_tests decotune)
 decotune_warnings(decotune_tests)
-gtest_discover_tests(decotune_tests DISCOVERY_TIMEOUT 60
+gtest_discover_tests(decotune_tests DISCOVERY_TIMEOUT 60 TEST_FILTER "-BadInput*"
                      PROPERTIES TIMEOUT 300 ${DECOTUNE_SANITIZER_TEST_PROPERTIES})
+# The bad-input table (tests/bad_input_test.cpp, some 590 cases, each a run of the real binary)
+# as four CTest tests by GoogleTest's own sharding: one process per case would cost more than
+# the cases themselves in the sanitized build. A failing case is named in the test's output.
+foreach(shard RANGE 3)
+  add_test(NAME BadInput.shard${shard} COMMAND decotune_tests --gtest_filter=BadInput*)
+  set_tests_properties(BadInput.shard${shard} PROPERTIES
+                       ENVIRONMENT "GTEST_TOTAL_SHARDS=4;GTEST_SHARD_INDEX=${shard}"
+                       TIMEOUT 600 ${DECOTUNE_SANITIZER_TEST_PROPERTIES})
+endforeach()
 
 # The window (Qt Test, offscreen).
 add_subdirectory(gui)
