@@ -445,16 +445,19 @@ fs::path partial_tuned_path(const fs::path& dir, int id) {
   return dir / ("job-" + std::to_string(id) + "-partial-tuned.yaml");
 }
 
-/// A job's tuned preset, then its document, each atomically; when the document cannot be
-/// written the preset is removed again, so the pair is there whole or not at all.
+/// A job's tuned preset, then its document (the file that says the job is done), each atomically.
+/// When the document cannot be written, the preset is removed again and so is an older document
+/// of the job (a --force rerun's), so the job has both files of one run or neither and runs
+/// again.
 void write_pair(const fs::path& tuned, const std::string& tuned_text, const fs::path& document,
                 const std::string& document_text) {
-  presets::write_file_atomic(tuned, tuned_text);
   try {
+    presets::write_file_atomic(tuned, tuned_text);
     presets::write_file_atomic(document, document_text);
   } catch (...) {
     std::error_code ignored;
     fs::remove(tuned, ignored);
+    fs::remove(document, ignored);
     throw;
   }
 }

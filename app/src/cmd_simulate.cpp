@@ -69,33 +69,6 @@ std::string format(const char* fmt, double a, double b) {
   return buffer;
 }
 
-/// A finished output file of a run and where it goes.
-struct Pending {
-  presets::AtomicFile* file;
-  fs::path target;
-};
-
-/// Puts a run's files in place in order, all or none. A full disk shows only when a file is
-/// committed; if one cannot be, the files this run already put in place that were not there
-/// before are removed again, so an existing --out folder is not left with half a run in it (a
-/// fresh one is removed whole by OutFolder). The largest file goes first: it is the one a full
-/// disk stops.
-void commit_all(std::initializer_list<Pending> files) {
-  std::vector<fs::path> created;
-  try {
-    for (const Pending& p : files) {
-      std::error_code ec;
-      const bool existed = fs::exists(p.target, ec);
-      p.file->commit();
-      if (!existed) created.push_back(p.target);
-    }
-  } catch (...) {
-    std::error_code ignored;
-    for (const fs::path& c : created) fs::remove(c, ignored);
-    throw;
-  }
-}
-
 /// {"step", "t_s", "state": {name: value}} of a diverged run (a non-finite value is null).
 nlohmann::json divergence_json(const Divergence& d) {
   nlohmann::json state = nlohmann::json::object();
@@ -158,8 +131,8 @@ int simulate_double_integrator(const Run& run, DoubleIntegratorScenario scenario
   if (trace_file) {
     presets::AtomicFile metrics(folder->path() / "metrics.json");
     metrics.stream() << doc.dump(2) << '\n';
-    commit_all({{trace_file.get(), folder->path() / "trace.csv"},
-                {&metrics, folder->path() / "metrics.json"}});
+    presets::AtomicFile* const run_files[] = {trace_file.get(), &metrics};
+    presets::commit_all(run_files);
     folder->keep();
   }
 
@@ -466,8 +439,8 @@ int simulate_quadrotor(const Run& run, const QuadrotorScenario& scenario, std::o
   if (result.divergence) doc["diverged_at"] = divergence_json(*result.divergence);
 
   if (folder) {
-    // Each file is written whole or not at all, and the run's files all or none (commit_all);
-    // the folder is kept once all are.
+    // Each file is written whole or not at all, and the run's files all or none
+    // (presets::commit_all); the folder is kept once all are.
     const fs::path& dir = folder->path();
     std::array<std::unique_ptr<presets::AtomicFile>, 5> files;
     std::array<fs::path, 5> names{dir / "position_error.svg", dir / "uncertainty_x.svg",
@@ -481,12 +454,9 @@ int simulate_quadrotor(const Run& run, const QuadrotorScenario& scenario, std::o
       files[1 + axis]->stream() << render_svg(plots.uncertainty_plot(axis));
     }
     files[4]->stream() << doc.dump(2) << '\n';
-    commit_all({{trace_file.get(), dir / "trace.csv"},
-                {files[0].get(), names[0]},
-                {files[1].get(), names[1]},
-                {files[2].get(), names[2]},
-                {files[3].get(), names[3]},
-                {files[4].get(), names[4]}});
+    presets::AtomicFile* const run_files[] = {trace_file.get(), files[0].get(), files[1].get(),
+                                              files[2].get(),   files[3].get(), files[4].get()};
+    presets::commit_all(run_files);
     folder->keep();
   }
 

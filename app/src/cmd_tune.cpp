@@ -2,7 +2,6 @@
 // stderr, and its outputs: the tuned preset, report.json, report.md, params.json and the cost
 // history plot. Ctrl-C or SIGTERM stops the search cleanly; the best set so far is written.
 #include <filesystem>
-#include <memory>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <stdexcept>
@@ -11,7 +10,6 @@
 
 #include "cli.hpp"
 #include "commands.hpp"
-#include "decotune/presets/atomic_file.hpp"
 #include "decotune/presets/presets.hpp"
 #include "decotune/tuning/tune.hpp"
 #include "export.hpp"
@@ -24,32 +22,6 @@ namespace fs = std::filesystem;
 using tuning::Part;
 
 namespace {
-
-/// Writes the files of the output folder all or none. Each is written whole to its temporary
-/// file first; they are then put in place in order, and if one cannot be (a full disk shows
-/// when a file is committed), those this run already put in place that were not there before
-/// are removed again: an existing --out folder is not left with half a result (a fresh one is
-/// removed whole by OutFolder).
-void write_all_or_none(const std::vector<ExportFile>& files) {
-  std::vector<std::unique_ptr<presets::AtomicFile>> pending;
-  for (const ExportFile& f : files) {
-    pending.push_back(std::make_unique<presets::AtomicFile>(f.path));
-    pending.back()->stream() << f.text;
-  }
-  std::vector<fs::path> created;
-  try {
-    for (std::size_t i = 0; i < files.size(); ++i) {
-      std::error_code ec;
-      const bool existed = fs::exists(files[i].path, ec);
-      pending[i]->commit();
-      if (!existed) created.push_back(files[i].path);
-    }
-  } catch (...) {
-    std::error_code ignored;
-    for (const fs::path& c : created) fs::remove(c, ignored);
-    throw;
-  }
-}
 
 /// " k1 = 0.5 k2 = 30 ...": the tuned free parameters, as the summary prints them.
 std::string parameters_line(const tuning::TuningSpec& spec, const tuning::TuneResult& result) {

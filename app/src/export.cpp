@@ -385,6 +385,16 @@ std::vector<ExportFile> export_files(const EstimatorSet& set, const ExportProven
   }
   return files;
 }
+void write_all_or_none(const std::vector<ExportFile>& files) {
+  std::vector<std::unique_ptr<presets::AtomicFile>> pending;
+  std::vector<presets::AtomicFile*> order;
+  for (const ExportFile& f : files) {
+    pending.push_back(std::make_unique<presets::AtomicFile>(f.path));
+    pending.back()->stream() << f.text;
+    order.push_back(pending.back().get());
+  }
+  presets::commit_all(order);
+}
 
 namespace {
 std::string refusal_text(const std::vector<std::string>& failed_rules) {
@@ -411,23 +421,7 @@ std::vector<fs::path> export_set(const EstimatorSet& set, const ExportProvenance
   // one cannot be committed.
   const fs::path parent = target.parent_path();
   OutFolder folder(parent.empty() ? std::string(".") : parent.string());
-  std::vector<std::unique_ptr<presets::AtomicFile>> pending;
-  for (const ExportFile& f : files) {
-    pending.push_back(std::make_unique<presets::AtomicFile>(f.path));
-    pending.back()->stream() << f.text;
-  }
-  std::vector<fs::path> created;
-  std::error_code ec;
-  try {
-    for (std::size_t i = 0; i < files.size(); ++i) {
-      const bool existed = fs::exists(files[i].path, ec);
-      pending[i]->commit();
-      if (!existed) created.push_back(files[i].path);
-    }
-  } catch (...) {
-    for (const fs::path& p : created) fs::remove(p, ec);
-    throw;
-  }
+  write_all_or_none(files);
   folder.keep();
   std::vector<fs::path> written;
   for (const ExportFile& f : files) written.push_back(f.path);

@@ -105,6 +105,11 @@ struct ExportFile {
   std::string text;
 };
 
+/// Writes `files` all or none: each whole to its temporary file first, then put in place in order
+/// (presets::commit_all); throws, with none of the files this call created left, when one cannot
+/// be written.
+void write_all_or_none(const std::vector<ExportFile>& files);
+
 /// What an export of `set` in `format` to `target` writes, in the order it writes them: for
 /// c-header decotune_estimators.h and decotune_estimators.c beside `target`, then the parameter
 /// header; otherwise `target` alone. The last file is always `target`. Writes nothing; throws

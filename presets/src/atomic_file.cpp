@@ -8,6 +8,7 @@
 #include <stdexcept>
 #include <string>
 #include <system_error>
+#include <vector>
 
 namespace decotune::presets {
 
@@ -111,6 +112,22 @@ void AtomicFile::commit() {
   fs::rename(temp_, path_, ec);
   if (ec) fail(ec);
   temp_.clear();
+}
+
+void commit_all(std::span<AtomicFile* const> files) {
+  std::vector<fs::path> created;
+  try {
+    for (AtomicFile* file : files) {
+      std::error_code ec;
+      const bool existed = fs::exists(file->path(), ec);
+      file->commit();
+      if (!existed) created.push_back(file->path());
+    }
+  } catch (...) {
+    std::error_code ignored;
+    for (const fs::path& c : created) fs::remove(c, ignored);
+    throw;
+  }
 }
 
 }  // namespace decotune::presets

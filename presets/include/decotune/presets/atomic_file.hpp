@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <memory>
 #include <ostream>
+#include <span>
 #include <streambuf>
 
 namespace decotune::presets {
@@ -26,6 +27,9 @@ class AtomicFile {
   /// Flushes, syncs to disk and renames onto the target; throws std::runtime_error naming the
   /// path (and removes the temporary file) when any of it fails. Call at most once.
   void commit();
+
+  /// The target.
+  [[nodiscard]] const std::filesystem::path& path() const noexcept { return path_; }
 
  private:
   // Unbuffered adaptor from std::ostream to the C stream, which does the buffering.
@@ -55,5 +59,12 @@ class AtomicFile {
   std::unique_ptr<FileBuf> buf_;
   std::ostream stream_{nullptr};
 };
+
+/// Commits the files of one output in order, all or none: a full disk shows only when a file is
+/// committed, and when one cannot be, the targets this call created are removed again and the
+/// rest are left uncommitted (their temporary files go with them), so a folder is not left with
+/// half an output in it. The error is rethrown. Put the largest file first: it is the one a full
+/// disk stops.
+void commit_all(std::span<AtomicFile* const> files);
 
 }  // namespace decotune::presets
