@@ -78,6 +78,19 @@ struct ChildLimits {
   std::optional<std::pair<uid_t, gid_t>> user;
 };
 
+/// Whether `user` can run the binary and read folder `cwd`: a clone under a folder closed to
+/// others (a home folder of mode 0700) lets root run the tests but not nobody.
+bool can_run_as(std::pair<uid_t, gid_t> user, const fs::path& cwd) {
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    if (::setgid(user.second) != 0 || ::setuid(user.first) != 0) ::_exit(1);
+    ::_exit(::access(DECOTUNE_CLI, X_OK) == 0 && ::access(cwd.c_str(), R_OK | X_OK) == 0 ? 0 : 1);
+  }
+  int status = 0;
+  return pid > 0 && ::waitpid(pid, &status, 0) == pid && WIFEXITED(status) &&
+         WEXITSTATUS(status) == 0;
+}
+
 /// `decotune args...` in folder `cwd`, with its stdout and stderr, ended after `timeout`.
 ChildRun run_binary(const std::vector<std::string>& args, const fs::path& cwd,
                     const ChildLimits& limits, std::chrono::seconds timeout) {
@@ -277,6 +290,11 @@ TEST_P(BadInputTable, ExitsTwoNamingFileFieldAndExpectationAndWritesNothing) {
       GTEST_SKIP() << "mode 0500 does not stop root, and there is no user nobody";
     }
     limits.user = std::pair{nobody->pw_uid, nobody->pw_gid};
+    if (!can_run_as(*limits.user, dir.path())) {
+      fs::permissions(dir.path() / "ro", fs::perms::owner_all);
+      GTEST_SKIP() << "mode 0500 does not stop root, and nobody cannot run " << DECOTUNE_CLI
+                   << " from here (a folder above it is closed to others)";
+    }
   }
   if (row.setup == Setup::kJobResult) {
     const ChildRun batch = run_binary({"batch", "--jobs", (dir.path() / "jobs.yaml").string(),
