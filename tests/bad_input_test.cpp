@@ -1018,12 +1018,17 @@ std::vector<Row> flag_rows() {
       row("FullDisk_PlotOneFigure", {"plot", "--figure", "bode-magnitude", "--out", "@/fig.png"},
           {"@/fig.png", "File too large"}, {"@/fig.png"}),
       full_at_16k));
-  // batch leaves the folder it made when the job's first file cannot be written
-  // (app/src/cmd_batch.cpp): an existing folder shows that the job leaves nothing in it.
+  // A job's first file cannot be written: nothing of it is left in the existing folder (a new
+  // one would be removed again, empty).
   rows.push_back(
       limited(row("FullDisk_BatchIntoAnExistingFolder",
                   {"batch", "--jobs", "@/jobs.yaml", "--out", "@/dir"},
                   {"cannot write '@/dir/job-0-tuned.yaml': File too large"}, {"@/dir/job-0.json"}),
+              full_at_0));
+  rows.push_back(
+      limited(row("FullDisk_BatchIntoANewFolder",
+                  {"batch", "--jobs", "@/jobs.yaml", "--out", "@/new/results"},
+                  {"cannot write '@/new/results/job-0-tuned.yaml': File too large"}, {"@/new"}),
               full_at_0));
   Row merge_full = row("FullDisk_Merge", {"merge", "@/results", "--out", "@/ranking.json"},
                        {"@/ranking.json", "File too large"}, {"@/ranking.json"});

@@ -19,6 +19,7 @@
 #include "cli.hpp"
 #include "cli_support.hpp"
 #include "decotune/presets/presets.hpp"
+#include "out_folder.hpp"
 
 namespace decotune::cli {
 namespace {
@@ -396,6 +397,27 @@ TEST(CliBatchInput, AJobTuneRefusesLeavesNoFolderBehind) {
   EXPECT_NE(r.err.find("job 0 ("), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("is a control gain"), std::string::npos) << r.err;
   EXPECT_FALSE(fs::exists(dir.path() / "new"));
+}
+
+// Shards started together by `parallel` may each find --out missing and make it: the one that
+// fails removes the folders it made only while they are empty, never another shard's results.
+TEST(CliBatchInput, AFailingShardRemovesOnlyAnEmptyFolder) {
+  TempDir dir;
+  const fs::path out = dir.path() / "new" / "out";
+  {
+    const OutFolder mine(out.string(), OutFolder::OnFailure::kRemoveIfEmpty);
+    (void)dir.write("new/out/job-1.json", "{}\n");  // another shard's result
+  }
+  EXPECT_TRUE(fs::exists(out / "job-1.json"));
+  fs::remove(out / "job-1.json");
+  { const OutFolder mine(out.string(), OutFolder::OnFailure::kRemoveIfEmpty); }
+  EXPECT_TRUE(fs::exists(out));  // not made by this one
+  fs::remove_all(dir.path() / "new");
+  {
+    const OutFolder mine(out.string(), OutFolder::OnFailure::kRemoveIfEmpty);
+    EXPECT_TRUE(fs::is_directory(out));
+  }
+  EXPECT_FALSE(fs::exists(dir.path() / "new"));  // both levels it made, empty, are gone
 }
 
 TEST(CliBatchMerge, AnEmptyFolderExitsOneAndWritesNothing) {

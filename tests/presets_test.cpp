@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "decotune/engine/simulator.hpp"
+#include "decotune/presets/atomic_file.hpp"
 
 namespace decotune::presets {
 namespace {
@@ -702,6 +703,33 @@ TEST(Presets, WriteFileAtomicLeavesNothingOnFailure) {
   fs::create_directories(dir.path() / "target" / "inside");
   EXPECT_THROW(write_file_atomic(dir.path() / "target", "text"), std::runtime_error);
   EXPECT_EQ(dir.entries(), std::vector<std::string>{"target"});
+}
+
+// commit_all on a folder holding an earlier output: when a later file cannot be put in place
+// (here its target is a non-empty folder), the files already replaced get their old contents
+// back, a file that was new is removed, and no hidden copy or temporary file is left.
+TEST(Presets, CommitAllPutsTheOldOutputBackWhenALaterFileFails) {
+  TempDir dir;
+  write_file_atomic(dir.path() / "a.txt", "old a\n");
+  fs::create_directories(dir.path() / "c" / "inside");
+  AtomicFile a(dir.path() / "a.txt"), b(dir.path() / "b.txt"), c(dir.path() / "c");
+  a.stream() << "new a\n";
+  b.stream() << "new b\n";
+  c.stream() << "new c\n";
+  AtomicFile* const files[] = {&a, &b, &c};
+  EXPECT_THROW(commit_all(files), std::runtime_error);
+  EXPECT_EQ(read_all(dir.path() / "a.txt"), "old a\n");
+  EXPECT_EQ(dir.entries(), (std::vector<std::string>{"a.txt", "c"}));
+
+  // All in place: the new output, and no copy of the old one left.
+  AtomicFile a2(dir.path() / "a.txt"), b2(dir.path() / "b.txt");
+  a2.stream() << "new a\n";
+  b2.stream() << "new b\n";
+  AtomicFile* const both[] = {&a2, &b2};
+  commit_all(both);
+  EXPECT_EQ(read_all(dir.path() / "a.txt"), "new a\n");
+  EXPECT_EQ(read_all(dir.path() / "b.txt"), "new b\n");
+  EXPECT_EQ(dir.entries(), (std::vector<std::string>{"a.txt", "b.txt", "c"}));
 }
 
 }  // namespace

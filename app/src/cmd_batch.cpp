@@ -34,6 +34,7 @@
 #include "decotune/presets/presets.hpp"
 #include "decotune/presets/yaml_document.hpp"
 #include "decotune/tuning/tune.hpp"
+#include "export.hpp"
 #include "json_output.hpp"
 #include "out_folder.hpp"
 #include "tune_job.hpp"
@@ -444,22 +445,11 @@ fs::path partial_path(const fs::path& dir, int id) {
 fs::path partial_tuned_path(const fs::path& dir, int id) {
   return dir / ("job-" + std::to_string(id) + "-partial-tuned.yaml");
 }
-
-/// A job's tuned preset, then its document (the file that says the job is done), each atomically.
-/// When the document cannot be written, the preset is removed again and so is an older document
-/// of the job (a --force rerun's), so the job has both files of one run or neither and runs
-/// again.
-void write_pair(const fs::path& tuned, const std::string& tuned_text, const fs::path& document,
-                const std::string& document_text) {
-  try {
-    presets::write_file_atomic(tuned, tuned_text);
-    presets::write_file_atomic(document, document_text);
-  } catch (...) {
-    std::error_code ignored;
-    fs::remove(tuned, ignored);
-    fs::remove(document, ignored);
-    throw;
-  }
+/// Removes a job's best set so far, which its result supersedes.
+void remove_partial(const fs::path& dir, int id) {
+  std::error_code ignored;
+  fs::remove(partial_path(dir, id), ignored);
+  fs::remove(partial_tuned_path(dir, id), ignored);
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -605,8 +595,9 @@ int run_batch(const BatchArgs& args, std::ostream& out, std::ostream& err) {
     return kExitOk;
   }
 
-  // A folder this run makes is removed again if the run fails before it holds a file.
-  OutFolder folder(args.out_dir);
+  // A folder this run makes is removed again if the run fails before it holds a file, and only
+  // if it is empty: another shard may be writing into it (parallel ... --shard {}/N --out DIR).
+  OutFolder folder(args.out_dir, OutFolder::OnFailure::kRemoveIfEmpty);
 
   // Results already there: skipped, unless --force; one of another job is refused.
   std::vector<bool> skip(mine.size(), false);
@@ -637,6 +628,7 @@ int run_batch(const BatchArgs& args, std::ostream& out, std::ostream& err) {
       const BatchJob& job = *mine[i];
       const std::string label = "decotune batch: job " + std::to_string(job.id);
       if (skip[i]) {
+        remove_partial(dir, job.id);  // of a stopped --force rerun: the result stands
         err << label << ": skipped, " << result_path(dir, job.id).string() << " exists\n";
         skipped.push_back(job.id);
         continue;
@@ -671,8 +663,8 @@ int run_batch(const BatchArgs& args, std::ostream& out, std::ostream& err) {
       if (r.stopped) {
         // The best set so far, kept beside the results but not as one: the job is run again.
         doc["stopped"] = true;
-        write_pair(partial_tuned_path(dir, job.id), presets::to_yaml(r.tuned),
-                   partial_path(dir, job.id), doc.dump(2) + "\n");
+        write_all_or_none({{partial_tuned_path(dir, job.id), presets::to_yaml(r.tuned)},
+                           {partial_path(dir, job.id), doc.dump(2) + "\n"}});
         folder.keep();
         err << label << ": stopped before the search finished (" << r.result.evaluations
             << " evaluations, cost " << text(r.result.initial_cost) << " -> "
@@ -683,12 +675,10 @@ int run_batch(const BatchArgs& args, std::ostream& out, std::ostream& err) {
         break;
       }
       // The tuned preset first: a result file means the job is complete.
-      write_pair(tuned_path(dir, job.id), presets::to_yaml(r.tuned), result_path(dir, job.id),
-                 doc.dump(2) + "\n");
+      write_all_or_none({{tuned_path(dir, job.id), presets::to_yaml(r.tuned)},
+                         {result_path(dir, job.id), doc.dump(2) + "\n"}});
       folder.keep();
-      std::error_code ignored;  // a stopped earlier run's best set is superseded
-      fs::remove(partial_path(dir, job.id), ignored);
-      fs::remove(partial_tuned_path(dir, job.id), ignored);
+      remove_partial(dir, job.id);
       const tuning::TuneResult& t = r.result;
       err << label << ": done in " << format_seconds(t.elapsed_s) << ", cost "
           << text(t.initial_cost) << " -> " << text(t.final_cost) << " (validation "

@@ -12,10 +12,14 @@
 namespace decotune::cli {
 
 /// The folder --out names, created if need be. A folder this run creates is removed again if the
-/// run fails before keep() (nothing half-written is left behind).
+/// run fails before keep() (nothing half-written is left behind): with everything in it, or,
+/// for a folder other runs may write into at the same time (batch shards), only while empty.
 class OutFolder {
  public:
-  explicit OutFolder(const std::string& out_dir) : dir_(out_dir) {
+  enum class OnFailure { kRemoveAll, kRemoveIfEmpty };
+
+  explicit OutFolder(const std::string& out_dir, OnFailure on_failure = OnFailure::kRemoveAll)
+      : dir_(out_dir), on_failure_(on_failure) {
     std::error_code ec;
     // The outermost folder this run creates, so a failure can remove all it made.
     for (std::filesystem::path p = std::filesystem::absolute(dir_, ec);
@@ -32,8 +36,17 @@ class OutFolder {
   OutFolder(const OutFolder&) = delete;
   OutFolder& operator=(const OutFolder&) = delete;
   ~OutFolder() {
-    std::error_code ignored;
-    if (!keep_ && !created_.empty()) std::filesystem::remove_all(created_, ignored);
+    if (keep_ || created_.empty()) return;
+    std::error_code ec;
+    if (on_failure_ == OnFailure::kRemoveAll) {
+      std::filesystem::remove_all(created_, ec);
+      return;
+    }
+    // Innermost first; a folder that is not empty (another run's files) stops the walk.
+    for (std::filesystem::path p = std::filesystem::absolute(dir_, ec); !ec && !p.empty();
+         p = p.parent_path()) {
+      if (!std::filesystem::remove(p, ec) || p == created_) break;
+    }
   }
   [[nodiscard]] const std::filesystem::path& path() const noexcept { return dir_; }
   void keep() noexcept { keep_ = true; }
@@ -41,6 +54,7 @@ class OutFolder {
  private:
   std::filesystem::path dir_;
   std::filesystem::path created_;
+  OnFailure on_failure_;
   bool keep_ = false;
 };
 

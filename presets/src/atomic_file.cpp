@@ -115,18 +115,39 @@ void AtomicFile::commit() {
 }
 
 void commit_all(std::span<AtomicFile* const> files) {
-  std::vector<fs::path> created;
+  // Each target's old contents are kept under a hidden name (a hard link: no copy, and a rename
+  // puts it back atomically) until every file is in place.
+  struct Placed {
+    fs::path target;
+    fs::path old;  ///< the old contents; empty when the target did not exist or cannot be kept
+    bool existed;
+  };
+  std::vector<Placed> placed;
+  std::error_code ignored;
   try {
     for (AtomicFile* file : files) {
-      std::error_code ec;
-      const bool existed = fs::exists(file->path(), ec);
+      Placed p{file->path(), {}, fs::exists(file->path(), ignored)};
+      if (p.existed) {
+        std::error_code ec;
+        p.old = temporary_name(p.target);
+        fs::create_hard_link(p.target, p.old, ec);
+        if (ec) p.old.clear();
+      }
+      placed.push_back(p);
       file->commit();
-      if (!existed) created.push_back(file->path());
     }
   } catch (...) {
-    std::error_code ignored;
-    for (const fs::path& c : created) fs::remove(c, ignored);
+    for (const Placed& p : placed) {
+      if (!p.old.empty()) {
+        fs::rename(p.old, p.target, ignored);
+      } else if (!p.existed) {
+        fs::remove(p.target, ignored);
+      }
+    }
     throw;
+  }
+  for (const Placed& p : placed) {
+    if (!p.old.empty()) fs::remove(p.old, ignored);
   }
 }
 

@@ -61,10 +61,11 @@ class AtomicFile {
 };
 
 /// Commits the files of one output in order, all or none: a full disk shows only when a file is
-/// committed, and when one cannot be, the targets this call created are removed again and the
-/// rest are left uncommitted (their temporary files go with them), so a folder is not left with
-/// half an output in it. The error is rethrown. Put the largest file first: it is the one a full
-/// disk stops.
+/// committed, and when one cannot be, the targets this call created are removed again, those it
+/// replaced get their old contents back (kept under a hidden hard link until the end), and the
+/// rest are left uncommitted (their temporary files go with them), so a folder holds the whole
+/// new output or what it held before. The error is rethrown. Put the largest file first: it is
+/// the one a full disk stops.
 void commit_all(std::span<AtomicFile* const> files);
 
 }  // namespace decotune::presets
