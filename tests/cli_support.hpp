@@ -37,8 +37,7 @@ class TempDir {
  public:
   TempDir()
       : path_(std::filesystem::temp_directory_path() /
-              ("decotune-test-" + std::to_string(std::random_device{}()) + "-" +
-               ::testing::UnitTest::GetInstance()->current_test_info()->name())) {
+              ("decotune-test-" + std::to_string(std::random_device{}()) + "-" + test_name())) {
     std::filesystem::remove_all(path_);
     std::filesystem::create_directories(path_);
   }
@@ -56,6 +55,16 @@ class TempDir {
   }
 
  private:
+  /// The running test's name as one path component: a parameterised test's name holds a '/'
+  /// ("Exits.../Row"), which would make a folder inside a folder that is never removed.
+  static std::string test_name() {
+    std::string name = ::testing::UnitTest::GetInstance()->current_test_info()->name();
+    for (char& c : name) {
+      if (c == '/') c = '_';
+    }
+    return name;
+  }
+
   std::filesystem::path path_;
 };
 

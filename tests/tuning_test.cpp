@@ -353,8 +353,8 @@ TEST(TuningEvaluator, ResultsDoNotDependOnTheThreadCount) {
 // Threads the system will not start (here: no address space left for their stacks) are done
 // without: the pool runs with those it could start and the costs are those of one thread, where
 // std::thread's exception used to end the program (std::terminate from the pool's vector of
-// joinable threads). Run in a child, whose address space is limited to what it uses plus
-// 256 MiB: room for a few dozen 8 MiB stacks, not for 255. (AddressSanitizer reserves terabytes
+// joinable threads). Run in a child, whose address space is limited to what it uses plus room
+// for the evaluation and about 16 thread stacks, not for 255. (AddressSanitizer reserves terabytes
 // of address space, so the limit cannot be set under it.)
 TEST(TuningEvaluator, ThreadsTheSystemRefusesAreDoneWithout) {
 #if defined(__SANITIZE_ADDRESS__)
@@ -375,13 +375,25 @@ TEST(TuningEvaluator, ThreadsTheSystemRefusesAreDoneWithout) {
     std::size_t pages = 0;
     statm >> pages;
     const rlim_t used = static_cast<rlim_t>(pages) * static_cast<rlim_t>(sysconf(_SC_PAGESIZE));
-    const rlimit limit{used + (256U << 20U), used + (256U << 20U)};
+    // Room for the evaluation and about 16 thread stacks (glibc gives a thread RLIMIT_STACK,
+    // 8 MiB by default), not for 255.
+    rlimit stack{};
+    getrlimit(RLIMIT_STACK, &stack);
+    const rlim_t stack_bytes = stack.rlim_cur == RLIM_INFINITY || stack.rlim_cur < (1U << 20U)
+                                   ? (8U << 20U)
+                                   : stack.rlim_cur;
+    const rlim_t margin = (64U << 20U) + 16 * stack_bytes;
+    const rlimit limit{used + margin, used + margin};
     if (pages == 0 || setrlimit(RLIMIT_AS, &limit) != 0) _exit(4);
     int code = 5;
     try {
-      const Evaluator many(short_gps(), paper(), DesignTolerances{}, spec, 256);
+      const Evaluator many(short_gps(), paper(), DesignTolerances{}, spec, kMaxThreads);
       const CostReport r = many.evaluate(c, SeedRole::kTraining, Part::kAll);
-      code = r.cost == ref.cost && r.seed_costs == ref.seed_costs ? 0 : 3;
+      if (many.threads() >= kMaxThreads) {
+        code = 7;  // every thread started: the limit refused none, the test proves nothing
+      } else {
+        code = r.cost == ref.cost && r.seed_costs == ref.seed_costs ? 0 : 3;
+      }
     } catch (...) {
       code = 6;
     }
@@ -390,7 +402,8 @@ TEST(TuningEvaluator, ThreadsTheSystemRefusesAreDoneWithout) {
   int status = 0;
   ASSERT_EQ(waitpid(pid, &status, 0), pid);
   ASSERT_TRUE(WIFEXITED(status)) << "ended by signal " << WTERMSIG(status);
-  EXPECT_EQ(WEXITSTATUS(status), 0) << "3: other costs, 4: no limit set, 6: an exception";
+  EXPECT_EQ(WEXITSTATUS(status), 0)
+      << "3: other costs, 4: no limit set, 6: an exception, 7: no thread was refused";
 }
 
 TEST(TuningEvaluator, FlightResultsDoNotDependOnTheThreadCount) {

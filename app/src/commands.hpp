@@ -10,12 +10,13 @@
 #include <vector>
 
 #include "decotune/engine/parameters.hpp"
+#include "decotune/tuning/tune.hpp"
 
 namespace decotune::cli {
 
-/// The most threads tune() runs (tuning/src/tune.cpp, resolve_threads); `tune` and `batch`
-/// refuse a --threads above it rather than cap it silently.
-inline constexpr int kMaxThreads = 256;
+/// `tune` and `batch` refuse a --threads above what tune() runs (tuning::kMaxThreads) rather
+/// than cap it silently.
+using tuning::kMaxThreads;
 
 /// Bad input found by the command line itself (not by a loader): reported with exit code 2.
 struct UsageError : std::runtime_error {

@@ -28,8 +28,8 @@ class ThreadPool {
     for (int i = 0; i < extra; ++i) {
       try {
         workers_.emplace_back([this] { work(); });
-      } catch (const std::system_error&) {
-        break;  // the threads started so far do the work
+      } catch (...) {  // std::system_error, or std::bad_alloc for the thread's state
+        break;         // the threads started so far do the work
       }
     }
   }

@@ -193,9 +193,9 @@ struct Evaluator::Impl {
 namespace {
 
 int resolve_threads(int threads) {
-  if (threads > 0) return std::min(threads, 256);
+  if (threads > 0) return std::min(threads, kMaxThreads);
   const unsigned hw = std::thread::hardware_concurrency();
-  return hw == 0 ? 1 : static_cast<int>(std::min(hw, 256u));
+  return hw == 0 ? 1 : static_cast<int>(std::min(hw, static_cast<unsigned>(kMaxThreads)));
 }
 
 void require(bool ok, const std::string& message) {
@@ -286,6 +286,8 @@ Evaluator::Evaluator(Scenario scenario, Candidate base, DesignTolerances toleran
 Evaluator::~Evaluator() { delete impl_; }
 
 bool Evaluator::open_loop() const noexcept { return impl_->open != nullptr; }
+
+int Evaluator::threads() const noexcept { return impl_->pool.threads(); }
 
 const std::vector<std::uint64_t>& Evaluator::seeds(SeedRole role) const noexcept {
   return role == SeedRole::kTraining ? impl_->training : impl_->validation;

@@ -98,6 +98,9 @@ double aggregate(std::span<const double> costs, const Objective& objective);
 /// g = 0 only in the limit. Open loop uses analysis::rule_context(scenario); a flight, its
 /// sensors (L_d the GPS or IMU error bound, noise and rates of GPS and radar for x, y, z, of IMU
 /// and gyro for the angles) with L_p = 0 (no a priori bound of x2'' in closed loop).
+/// The most threads an evaluation runs its seeds on; a larger request is capped.
+inline constexpr int kMaxThreads = 256;
+
 class Evaluator {
  public:
   /// Throws std::invalid_argument for an invalid spec or scenario (the message names the field).
@@ -113,6 +116,9 @@ class Evaluator {
   [[nodiscard]] std::vector<std::string> constraint_ids(Part part) const;
   [[nodiscard]] bool open_loop() const noexcept;
   [[nodiscard]] const std::vector<std::uint64_t>& seeds(SeedRole role) const noexcept;
+  /// The threads the seeds run on: those asked for (at most kMaxThreads), or fewer when the
+  /// system would not start them all.
+  [[nodiscard]] int threads() const noexcept;
 
  private:
   struct Impl;
