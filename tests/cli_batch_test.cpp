@@ -28,6 +28,7 @@ namespace fs = std::filesystem;
 using test_support::CliRun;
 using test_support::read_all;
 using test_support::run_cli;
+using test_support::signal_cli_when;
 using test_support::TempDir;
 
 /// A file of the folder, as a command-line argument.
@@ -255,26 +256,11 @@ void expect_signal_keeps_the_stopped_jobs_best_set(int sig) {
   (void)dir.write("slow.yaml", short_preset("slow", 30, 100000));
   const fs::path jobs = dir.write("jobs.yaml", "presets: [a.yaml, slow.yaml]\n");
   const std::string out = path_of(dir, "out"), err_file = path_of(dir, "stderr.txt");
-  const pid_t pid = fork();
-  ASSERT_GE(pid, 0);
-  if (pid == 0) {
-    if (!std::freopen(err_file.c_str(), "w", stderr) || !std::freopen("/dev/null", "w", stdout)) {
-      _exit(127);
-    }
-    execl(DECOTUNE_CLI, DECOTUNE_CLI, "batch", "--jobs", jobs.c_str(), "--out", out.c_str(),
-          static_cast<char*>(nullptr));
-    _exit(127);
-  }
-  // Wait for the slow job's search to be under way, then stop it.
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
-  while (read_all(err_file).find("job 1: corrector") == std::string::npos &&
-         std::chrono::steady_clock::now() < deadline) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(50));
-  }
-  std::this_thread::sleep_for(std::chrono::milliseconds(200));
-  ASSERT_EQ(kill(pid, sig), 0);
-  int status = 0;
-  ASSERT_EQ(waitpid(pid, &status, 0), pid);
+  // Stopped once the slow job's search is under way.
+  const int status =
+      signal_cli_when({"batch", "--jobs", jobs.string(), "--out", out}, "/dev/null", err_file,
+                      "job 1: corrector", std::chrono::milliseconds(200), sig);
+  ASSERT_NE(status, -1);
   ASSERT_TRUE(WIFEXITED(status)) << "killed by the signal instead of stopping: " << status;
   EXPECT_EQ(WEXITSTATUS(status), kExitNegative) << read_all(err_file);
   const fs::path o = dir.path() / "out";

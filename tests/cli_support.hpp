@@ -1,15 +1,22 @@
 #pragma once
-// What the CLI tests share: running the command line in process, and a scratch folder.
+// What the CLI tests share: running the command line in process, a scratch folder, and the real
+// binary stopped by a signal.
 
 #include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include <algorithm>
+#include <chrono>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <random>
 #include <sstream>
 #include <string>
 #include <system_error>
+#include <thread>
 #include <vector>
 
 #include "cli.hpp"
@@ -84,6 +91,40 @@ inline std::string read_all(const std::filesystem::path& path) {
   std::ostringstream s;
   s << in.rdbuf();
   return s.str();
+}
+
+/// The real binary (DECOTUNE_CLI) run with `args` in a child, its stdout to `out_file` and its
+/// stderr to `err_file`, sent `sig` once stderr shows `under_way` (and `settle` later, so the
+/// search has a best set): the child's wait status, or -1 when it could not be started or
+/// waited for. The tests of a signal stopping a long search.
+inline int signal_cli_when(const std::vector<std::string>& args,
+                           const std::filesystem::path& out_file,
+                           const std::filesystem::path& err_file, const std::string& under_way,
+                           std::chrono::milliseconds settle, int sig) {
+  std::vector<std::string> words{DECOTUNE_CLI};
+  words.insert(words.end(), args.begin(), args.end());
+  std::vector<char*> argv;
+  for (std::string& w : words) argv.push_back(w.data());
+  argv.push_back(nullptr);
+  const pid_t pid = fork();
+  if (pid < 0) return -1;
+  if (pid == 0) {
+    if (!std::freopen(err_file.c_str(), "w", stderr) ||
+        !std::freopen(out_file.c_str(), "w", stdout)) {
+      _exit(127);
+    }
+    execv(argv[0], argv.data());
+    _exit(127);
+  }
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+  while (read_all(err_file).find(under_way) == std::string::npos &&
+         std::chrono::steady_clock::now() < deadline) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+  std::this_thread::sleep_for(settle);
+  if (kill(pid, sig) != 0) return -1;
+  int status = 0;
+  return waitpid(pid, &status, 0) == pid ? status : -1;
 }
 
 }  // namespace decotune::cli::test_support

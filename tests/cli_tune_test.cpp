@@ -26,6 +26,7 @@ namespace fs = std::filesystem;
 using test_support::CliRun;
 using test_support::read_all;
 using test_support::run_cli;
+using test_support::signal_cli_when;
 using test_support::TempDir;
 
 // The paper's set on gps-large-error shortened to 20 s, with a small tuning budget: a tuning
@@ -154,27 +155,11 @@ void expect_signal_keeps_the_best_set_so_far(int sig) {
   const fs::path out = dir.path() / "out";
   const fs::path err_file = dir.path() / "stderr.txt";
   const fs::path out_file = dir.path() / "stdout.txt";
-  const pid_t pid = fork();
-  ASSERT_GE(pid, 0);
-  if (pid == 0) {
-    if (!std::freopen(err_file.c_str(), "w", stderr) ||
-        !std::freopen(out_file.c_str(), "w", stdout)) {
-      _exit(127);
-    }
-    execl(DECOTUNE_CLI, DECOTUNE_CLI, "tune", "--preset", preset.c_str(), "--out", out.c_str(),
-          "--json", static_cast<char*>(nullptr));
-    _exit(127);
-  }
-  // Wait for the search to be under way (its first progress line), then stop it.
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
-  while (read_all(err_file).find("evaluations, best cost") == std::string::npos &&
-         std::chrono::steady_clock::now() < deadline) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(50));
-  }
-  std::this_thread::sleep_for(std::chrono::milliseconds(300));
-  ASSERT_EQ(kill(pid, sig), 0);
-  int status = 0;
-  ASSERT_EQ(waitpid(pid, &status, 0), pid);
+  // Stopped once the search is under way (its first progress line).
+  const int status = signal_cli_when(
+      {"tune", "--preset", preset.string(), "--out", out.string(), "--json"}, out_file, err_file,
+      "evaluations, best cost", std::chrono::milliseconds(300), sig);
+  ASSERT_NE(status, -1);
   ASSERT_TRUE(WIFEXITED(status)) << "killed by the signal instead of stopping: " << status;
   EXPECT_EQ(WEXITSTATUS(status), kExitNegative);
   const auto doc = nlohmann::json::parse(read_all(out_file));

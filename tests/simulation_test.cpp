@@ -7,6 +7,7 @@
 #include <cstring>
 #include <numbers>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "decotune/engine/simulator.hpp"
@@ -194,13 +195,19 @@ TEST(Simulation, PlantIntegratorIsExactWhenPositionIsCubic) {
   }
 }
 
-TEST(Simulation, ReportsDivergenceWithTimeAndState) {
+// Forward Euler at Ts = 0.5 s, far beyond the stiff observer's stability limit, on sensors
+// sampled at that rate: a run that diverges within a few steps.
+std::pair<DoubleIntegratorScenario, EstimatorSet> diverging_run() {
   DoubleIntegratorScenario s = circle_axis(20.0);
-  // Forward Euler with a step far beyond the stiff observer's stability limit.
   EstimatorSet set = paper_estimators(Discretisation::kForwardEuler, 0.5);
   set.channels[0].observer = {2000.0, 400.0, 1.0, 0.01};
   s.position_sensor.rate_hz = 2.0;
   s.velocity_sensor.rate_hz = 2.0;
+  return {s, set};
+}
+
+TEST(Simulation, ReportsDivergenceWithTimeAndState) {
+  const auto [s, set] = diverging_run();
   const SimulationResult r = simulate(s, set, {.seed = 1});
   ASSERT_EQ(r.status, SimulationStatus::kDiverged);
   EXPECT_NE(r.message.find("diverged at t = "), std::string::npos) << r.message;
@@ -211,11 +218,7 @@ TEST(Simulation, ReportsDivergenceWithTimeAndState) {
 // step (the result of the steps before it) is in range, the diverged step is the last traced,
 // and the state reported is that step's result, at least one value of it out of range.
 TEST(Simulation, DivergenceIsTheFirstStepOutOfRange) {
-  DoubleIntegratorScenario s = circle_axis(20.0);
-  EstimatorSet set = paper_estimators(Discretisation::kForwardEuler, 0.5);
-  set.channels[0].observer = {2000.0, 400.0, 1.0, 0.01};
-  s.position_sensor.rate_hz = 2.0;
-  s.velocity_sensor.rate_hz = 2.0;
+  const auto [s, set] = diverging_run();
   std::vector<TraceSample> rows;
   SimulationOptions o{.seed = 1};
   o.trace = [&](const TraceSample& t) { rows.push_back(t); };
