@@ -82,12 +82,10 @@ class JobsReader {
     if (!n.IsDefined() || n.IsNull()) return "no value";
     if (n.IsSequence()) return n.size() == 0 ? "an empty list" : "a list";
     if (n.IsMap()) return "a map";
-    std::string s = "'" + shorten(n.Scalar()) + "'";
+    std::string s = "'" + presets::printable(n.Scalar()) + "'";
     if (n.Tag() == "!") s += " (a quoted string)";
     return s;
   }
-
-  static std::string shorten(const std::string& s) { return presets::printable(s); }
 
   /// The scalar elements of a non-empty list at `field`; `value` is the node, `key` its key
   /// (where a missing value is reported).
@@ -222,8 +220,8 @@ JobList read_job_list(const std::string& path) {
       if (!key.IsScalar()) reader.fail(key, "", "a key that is a name", JobsReader::describe(key));
       const std::string& name = key.Scalar();
       if (std::find(allowed.begin(), allowed.end(), name) == allowed.end()) {
-        reader.fail(key, JobsReader::shorten(name), "one of " + keys_text,
-                    "'" + JobsReader::shorten(name) + "'", presets::did_you_mean(name, allowed));
+        reader.fail(key, presets::printable(name), "one of " + keys_text,
+                    "'" + presets::printable(name) + "'", presets::did_you_mean(name, allowed));
       }
       if (entries.count(name) != 0) {
         reader.fail(key, name, "each key at most once",
