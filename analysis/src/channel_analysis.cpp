@@ -16,7 +16,13 @@ ChannelAnalysis analyze_channel(const ChannelEstimators& e, Channel channel, Dis
   ChannelAnalysis a;
   a.corrector_amplitude = corrector_amplitude;
   a.observer_amplitude = observer_amplitude;
-  a.corrector = corrector_at_amplitude(e.corrector, corrector_amplitude);
+  {
+    const double w_c = corrector_quasi_linear(e.corrector, corrector_amplitude, 1.0)
+                           .natural_frequency();
+    const CorrectorBalance b = corrector_balance(e.corrector, corrector_amplitude, w_c);
+    a.corrector = b.model;
+    a.corrector_velocity_amplitude = b.a_c2;
+  }
   a.observer = observer_quasi_linear(e.observer, observer_amplitude);
   a.corrector_bandwidth = low_pass_bandwidth(a.corrector);
   a.observer_bandwidth = low_pass_bandwidth(a.observer);
@@ -68,7 +74,13 @@ ChannelAnalysis analyze_channel(const ChannelEstimators& e, Channel channel, Dis
   for (double amplitude : a.map_amplitude) {
     a.observer_spectral_radius.push_back(
         observer_spectral_radius(e.observer, scheme, ts, amplitude));
+    a.corrector_spectral_radius.push_back(
+        corrector_spectral_radius(e.corrector, scheme, ts, amplitude));
   }
+  a.corrector_pass_through =
+      analysis::corrector_pass_through(e.corrector, scheme, ts, context, tol.corrector_amplitude);
+  a.observer_pass_through =
+      analysis::observer_pass_through(e.observer, ts, context, tol.observer_amplitude);
   const DiscreteFigures discrete{&a.chatter, a.observer_chatter_band, a.observer_boundary};
   a.rules = check_channel(e, channel, scheme, ts, tol, context, &discrete);
   return a;

@@ -1,5 +1,6 @@
 #include "decotune/analysis/quasi_linear.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <stdexcept>
@@ -29,11 +30,48 @@ SecondOrder corrector_quasi_linear(const CorrectorParams& p, double a_c1, double
   return {a0, a1};
 }
 
+CorrectorBalance corrector_balance(const CorrectorParams& p, double a_c1, double w) {
+  require_amplitude(a_c1, "corrector A_c1");
+  if (!(w > 0.0) || !std::isfinite(w)) {
+    throw std::domain_error("corrector balance: frequency must be a finite number > 0");
+  }
+  if (!(p.k1 > 0.0 && p.k2 > 0.0)) throw std::domain_error("corrector balance: needs k1, k2 > 0");
+  const double a0 = corrector_quasi_linear(p, a_c1, 1.0).a0;
+  const double gain = p.k2 * omega(p.alpha_c) * std::pow(p.eps_c, -3.0);  // a1 = gain A_c2^(a-1)
+  const double a = p.alpha_c;
+  // f(u) = u - log(gain) - (a - 1) (log(a0 A_c1) - log|j w + e^u|), u = log a1; f' >= a > 0
+  // (and f' = 1 at a = 1, where a1 = gain). The root is bracketed by growing steps from the
+  // amplitude-free guess log(gain).
+  const double log_w = std::log(w);
+  auto f = [&](double u) {
+    // log|j w + e^u| without overflow for any u.
+    const double log_mag = u > log_w ? u + 0.5 * std::log1p(std::exp(2.0 * (log_w - u)))
+                                     : log_w + 0.5 * std::log1p(std::exp(2.0 * (u - log_w)));
+    return u - std::log(gain) - (a - 1.0) * (std::log(a0 * a_c1) - log_mag);
+  };
+  double lo = std::log(gain), hi = lo;
+  double step = 1.0;
+  for (int k = 0; k < 64 && f(lo) > 0.0; ++k, step *= 2.0) lo -= step;
+  step = 1.0;
+  for (int k = 0; k < 64 && f(hi) < 0.0; ++k, step *= 2.0) hi += step;
+  if (!(f(lo) <= 0.0 && f(hi) >= 0.0)) {
+    throw std::domain_error("corrector balance: no finite a1 at this amplitude");
+  }
+  for (int i = 0; i < 200 && hi - lo > 1e-15 * std::max(1.0, std::fabs(hi)); ++i) {
+    const double mid = 0.5 * (lo + hi);
+    (f(mid) < 0.0 ? lo : hi) = mid;
+  }
+  // a1 may exceed the range of a double (alpha_c near 0 at a small amplitude): then it is +inf
+  // and A_c2 is 0, the velocity term pinning xh2 to y2 exactly.
+  const double a1 = std::exp(0.5 * (lo + hi));
+  return {{a0, a1}, a_c1, std::isfinite(a1) ? a0 * a_c1 / std::hypot(w, a1) : 0.0, w};
+}
+
 SecondOrder corrector_at_amplitude(const CorrectorParams& p, double amplitude) {
   require_amplitude(amplitude, "corrector");
-  // a0 does not depend on A_c2: take w_c from it, then A_c2 = w_c A.
+  // a0 does not depend on A_c2: take w_c from it, then balance A_c2 at w_c.
   const double w_c = corrector_quasi_linear(p, amplitude, 1.0).natural_frequency();
-  return corrector_quasi_linear(p, amplitude, w_c * amplitude);
+  return corrector_balance(p, amplitude, w_c).model;
 }
 
 SecondOrder observer_quasi_linear(const ObserverParams& p, double a_o) {

@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "decotune/analysis/discrete.hpp"
+#include "decotune/analysis/pass_through.hpp"
 #include "decotune/analysis/quasi_linear.hpp"
 
 namespace decotune::analysis {
@@ -22,6 +23,35 @@ RuleContext rule_context(const DoubleIntegratorScenario& s) {
   c.position_rate_hz = s.position_sensor.rate_hz;
   c.velocity_noise_std = s.velocity_sensor.noise.standard_deviation();
   c.velocity_rate_hz = s.velocity_sensor.rate_hz;
+  c.velocity_noise = s.velocity_sensor.noise;
+  c.window_start_s = std::min(s.settle_after_s, s.duration_s);
+  c.window_end_s = s.duration_s;
+  // RMS of d: each component's mean square (a drift's over the clamp), at most L_d.
+  using K = ErrorComponent::Kind;
+  double d2 = 0.0;
+  for (const ErrorComponent& e : s.measurement_error.components) {
+    switch (e.kind) {
+      case K::kConstant:
+      case K::kStep:
+        d2 += e.value * e.value;
+        break;
+      case K::kSine:
+        d2 += 0.5 * e.amplitude * e.amplitude;
+        break;
+      case K::kDrift:
+        d2 += c.l_d * c.l_d / 3.0;
+        break;
+      case K::kJumps:
+        d2 += e.amplitude * e.amplitude / 3.0;
+        break;
+      case K::kGaussMarkov:
+        d2 += e.std * e.std;
+        break;
+    }
+  }
+  if (c.l_d > 0.0) d2 = std::min(d2, c.l_d * c.l_d);
+  const double n1 = c.position_noise_std;
+  c.position_error_std = std::sqrt(d2 + (std::isfinite(n1) ? n1 * n1 : 0.0));
   return c;
 }
 
@@ -41,6 +71,8 @@ double passed_noise_band_pass(double b0, double b1, double std, double rate_hz) 
 }
 
 namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 bool compare(double value, const std::string& relation, double threshold) {
   if (relation == ">") return value > threshold;
@@ -107,29 +139,26 @@ std::vector<Rule> check_channel(const ChannelEstimators& e, Channel channel, Dis
         "eq. (62): delta_c = 2^(1-rho) k1 L_d^rho + L_p", Severity::kWarning,
         "lower k1 or alpha_c (or raise tolerances.sensing_error_max)");
 
-  // Filtering: the quasi-linear models at the design amplitudes, against the scenario's noise.
-  // The estimators see each sensor at the slower of its own rate (held readings) and 1/Ts (a
-  // faster sensor's samples in between are never read): that rate sets the noise density.
-  const double position_rate = std::min(ctx.position_rate_hz, 1.0 / ts);
-  const double velocity_rate = std::min(ctx.velocity_rate_hz, 1.0 / ts);
+  // Filtering: the sensors' noise in the estimates, predicted at the operating point the
+  // scenario sets (pass_through.hpp; docs/theory.md 7a).
   if (c.k1 > 0 && c.k2 > 0 && c.eps_c > 0) {
-    const SecondOrder m = corrector_at_amplitude(c, tol.corrector_amplitude);
-    const double from_position =
-        passed_noise_low_pass(m.a0, m.a1, ctx.position_noise_std, position_rate);
-    const double from_velocity =
-        passed_noise_scaled(m.a1, m.a0, m.a1, ctx.velocity_noise_std, velocity_rate);
-    r.add("corrector.filtering", std::hypot(from_position, from_velocity),
-          "<=", tol.position_noise_max,
-          "section 4.2: noise through a0/(s^2+a1 s+a0) and a1/(s^2+a1 s+a0) at A_c1",
-          Severity::kWarning, "raise eps_c or alpha_c to narrow the band (section 4.3, filtering)");
+    const CorrectorPassThrough pass =
+        corrector_pass_through(c, scheme, ts, ctx, tol.corrector_amplitude);
+    r.add("corrector.filtering", pass.position_noise.value.value_or(kNaN), "<=",
+          tol.position_noise_max,
+          "docs/theory.md 7a: GPS noise n1 in xh1, " +
+              std::string(to_string(pass.operating_point.regime)) + " corrector" +
+              (scheme == Discretisation::kSemiImplicit ? "" : " (semi-implicit model)"),
+          Severity::kWarning,
+          "raise eps_c or alpha_c, or lower k1, to narrow the band (section 4.3, filtering)");
+    r.rules.back().source = "predicted";
   }
   if (o.k3 > 0 && o.k4 > 0 && o.eps_o > 0) {
-    const SecondOrder m = observer_quasi_linear(o, tol.observer_amplitude);
-    r.add("observer.filtering",
-          passed_noise_band_pass(m.a0, m.a1, ctx.velocity_noise_std, velocity_rate),
-          "<=", tol.uncertainty_noise_max,
+    const Prediction pass = observer_pass_through(o, ts, ctx, tol.observer_amplitude);
+    r.add("observer.filtering", pass.value.value_or(kNaN), "<=", tol.uncertainty_noise_max,
           "section 4.2: noise n2 through b0 s/(s^2+b1 s+b0) at A_o", Severity::kWarning,
           "raise eps_o or alpha_o to narrow the band (section 4.3, filtering)");
+    r.rules.back().source = "predicted";
   }
 
   // Discrete time: the chatter the firmware's Ts leaves in the corrector's velocity error.
@@ -141,6 +170,7 @@ std::vector<Rule> check_channel(const ChannelEstimators& e, Channel channel, Dis
     if (band.predicted) eq << " (period-2 prediction " << *band.predicted << " m/s)";
     r.add("corrector.chatter", band.simulated, "<=", tol.chatter_max, eq.str(), Severity::kWarning,
           "use the semi-implicit discretisation, shorten Ts, or raise alpha_c or eps_c");
+    r.rules.back().source = "simulated";
   }
   if (o.is_valid()) {
     const double band = discrete ? discrete->observer_band : observer_chatter(o, scheme, ts);
@@ -151,8 +181,16 @@ std::vector<Rule> check_channel(const ChannelEstimators& e, Channel channel, Dis
        << " (quasi-linear boundary " << 2.0 * boundary << " m/s)";
     r.add("observer.chatter", band, "<=", tol.chatter_max, eq.str(), Severity::kWarning,
           "use the semi-implicit discretisation, shorten Ts, or raise alpha_o or eps_o");
+    r.rules.back().source = "simulated";
   }
   return r.rules;
+}
+
+void use_measured(Rule& rule, double measured, const std::string& how) {
+  rule.value = measured;
+  rule.passed = std::isfinite(measured) && compare(measured, rule.relation, rule.threshold);
+  rule.source = "measured";
+  rule.equation += "; measured: " + how;
 }
 
 bool CheckReport::passed() const {

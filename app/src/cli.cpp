@@ -70,6 +70,12 @@ int run(int argc, const char* const* argv, std::ostream& out, std::ostream& err)
                           "observer; default: the preset's tolerances");
   analyze_cmd->add_option("--channel", analyze.channel, "x, y, z, psi, theta or phi")
       ->capture_default_str();
+  analyze_cmd->add_option("--scenario", analyze.scenario,
+                          "Double-integrator scenario (built-in name or file) whose sensors and "
+                          "errors the rules and --verify use; default: the preset's");
+  analyze_cmd->add_flag("--verify", analyze.verify,
+                        "Measure every prediction on the discrete estimator simulated (the "
+                        "scenario's noise on 3 seeds, sine tests, chatter) and print it beside");
   analyze_cmd->add_flag("--json", analyze.json,
                         "Print one JSON document (with Bode arrays and maps) on stdout");
 

@@ -2,6 +2,7 @@
 #include <cmath>
 #include <cstdio>
 #include <map>
+#include <optional>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <variant>
@@ -14,6 +15,7 @@
 #include "decotune/analysis/discrete.hpp"
 #include "decotune/analysis/quasi_linear.hpp"
 #include "decotune/analysis/rules.hpp"
+#include "decotune/analysis/verification.hpp"
 #include "decotune/presets/presets.hpp"
 
 namespace decotune::cli {
@@ -88,7 +90,8 @@ json rule_json(const an::Rule& r) {
           {"threshold", r.threshold},
           {"equation", r.equation},
           {"severity", an::to_string(r.severity)},
-          {"hint", r.hint}};
+          {"hint", r.hint},
+          {"source", r.source}};
 }
 
 }  // namespace
@@ -128,31 +131,66 @@ int run_analyze(const AnalyzeArgs& args, std::ostream& out) {
           (a_c1 == a_o ? "" : " / " + text(a_o)));
     }
   }
-  const an::ChannelAnalysis a =
-      an::analyze_channel(e, channel, scheme, ts, preset.tolerances,
-                          an::rule_context(rule_scenario(preset.scenario, "--preset",
-                                                         "a preset whose scenario is a "
-                                                         "double-integrator one")),
-                          a_c1, a_o);
+  const presets::Scenario loaded =
+      args.scenario.empty() ? preset.scenario : presets::load_scenario(args.scenario);
+  const DoubleIntegratorScenario& scenario =
+      args.scenario.empty()
+          ? rule_scenario(loaded, "--preset", "a preset whose scenario is a double-integrator one")
+          : rule_scenario(loaded, "--scenario", "a double-integrator scenario");
+  const an::ChannelAnalysis a = an::analyze_channel(e, channel, scheme, ts, preset.tolerances,
+                                                    an::rule_context(scenario), a_c1, a_o);
+  std::optional<an::Verification> verification;
+  if (args.verify) {
+    verification = an::verify_channel(e, channel, scheme, ts, preset.tolerances, scenario);
+  }
+  const std::vector<an::Rule>& rule_list = verification ? verification->rules : a.rules;
+  const an::CorrectorPassThrough& pass = a.corrector_pass_through;
+  const an::CorrectorOperatingPoint& op = pass.operating_point;
 
   if (!args.json) {
-    out << "decotune analyze: preset '" << preset.name << "', channel " << args.channel << "\n"
-        << "  corrector (eq. 13) at A_c1 = " << a.corrector_amplitude << " (A_c2 = w_c A_c1 = "
-        << fmt("%.6g", a.corrector.natural_frequency() * a.corrector_amplitude) << "):\n"
+    out << "decotune analyze: preset '" << preset.name << "', channel " << args.channel
+        << ", scenario '" << scenario.name << "'\n"
+        << "  corrector (eq. 13) at A_c1 = " << a.corrector_amplitude
+        << " (A_c2 = " << fmt("%.6g", a.corrector_velocity_amplitude)
+        << ", balanced at w_c):\n"
         << "    omega_n = " << fmt("%.6g", a.corrector.natural_frequency())
         << " rad/s, zeta = " << fmt("%.6g", a.corrector.damping())
         << ", y1 -> xh1 bandwidth (-3 dB) = " << fmt("%.6g", a.corrector_bandwidth) << " rad/s\n"
+        << "    on the scenario: " << an::to_string(op.regime) << " (velocity error "
+        << fmt("%.3g", op.balance.a_c2) << " m/s against radar steps of "
+        << fmt("%.3g", op.velocity_step_std) << " m/s RMS), GPS pull "
+        << fmt("%.3g", op.pull_gain) << " 1/s\n"
         << "  observer (eq. 14) at A_o = " << a.observer_amplitude << ":\n"
         << "    omega_n = " << fmt("%.6g", a.observer.natural_frequency())
         << " rad/s, zeta = " << fmt("%.6g", a.observer.damping())
         << ", sigma -> xh4 bandwidth (-3 dB) = " << fmt("%.6g", a.observer_bandwidth) << " rad/s\n"
         << "  discrete time, Ts = " << ts << " s, " << to_string(scheme)
         << ": corrector velocity chatter " << fmt("%.4g", a.chatter.simulated)
-        << " m/s peak-to-peak"
+        << " m/s"
         << (a.chatter.predicted ? " (period-2 prediction " + fmt("%.4g", *a.chatter.predicted) + ")"
                                 : std::string())
-        << "\n\n"
-        << "  amplitude    corrector omega_n  zeta        observer omega_n  zeta\n";
+        << "\n";
+    if (verification) {
+      out << "\n  quantity                                   predicted     measured      agree\n";
+      for (const an::VerifiedQuantity& q : verification->quantities) {
+        char line[200];
+        std::snprintf(line, sizeof line, "  %-40s %-13s %-13s %s %s\n", q.id.c_str(),
+                      q.predicted ? fmt("%.4g", *q.predicted).c_str() : "-",
+                      q.measured ? fmt("%.4g", *q.measured).c_str() : "-",
+                      !q.agrees ? "-  " : *q.agrees ? "yes" : "NO ", q.unit.c_str());
+        out << line;
+      }
+      for (const an::Rule& r : verification->rules) {
+        if (r.source == "measured") {
+          out << "  rule " << r.id << " uses the measured value " << fmt("%.4g", r.value) << ": "
+              << (r.passed ? "pass" : "FAIL") << "\n";
+        }
+      }
+      out << "\n";
+    } else {
+      out << "\n";
+    }
+    out << "  amplitude    corrector omega_n  zeta        observer omega_n  zeta\n";
     for (double amplitude : {1e-3, 1e-2, 1e-1, 1.0, 10.0}) {
       const an::SecondOrder ca = an::corrector_at_amplitude(e.corrector, amplitude);
       const an::SecondOrder oa = an::observer_quasi_linear(e.observer, amplitude);
@@ -164,26 +202,47 @@ int run_analyze(const AnalyzeArgs& args, std::ostream& out) {
     return kExitOk;
   }
 
+  auto optional_json = [](const std::optional<double>& v) {
+    return v && std::isfinite(*v) ? json(*v) : json(nullptr);
+  };
+  auto prediction_json = [&](const an::Prediction& p) {
+    return json{{"value", optional_json(p.value)}, {"model", p.model}};
+  };
   json rules = json::array();
-  for (const an::Rule& r : a.rules) rules.push_back(rule_json(r));
-  const json doc = {
+  for (const an::Rule& r : rule_list) rules.push_back(rule_json(r));
+  json doc = {
       {"preset", preset.name},
       {"channel", args.channel},
+      {"scenario", scenario.name},
       {"corrector",
        {{"amplitude", a.corrector_amplitude},
-        {"velocity_amplitude", a.corrector.natural_frequency() * a.corrector_amplitude},
+        {"velocity_amplitude", a.corrector_velocity_amplitude},
         {"a0", a.corrector.a0},
         {"a1", a.corrector.a1},
         {"omega_n", a.corrector.natural_frequency()},
         {"zeta", a.corrector.damping()},
-        {"bandwidth_rad_s", a.corrector_bandwidth}}},
+        {"bandwidth_rad_s", a.corrector_bandwidth},
+        {"operating_point",
+         {{"regime", an::to_string(op.regime)},
+          {"position_error_std", op.position_error_std},
+          {"velocity_step_std", op.velocity_step_std},
+          {"position_amplitude", op.balance.a_c1},
+          {"velocity_amplitude", op.balance.a_c2},
+          {"a0", op.balance.model.a0},
+          {"a1", op.balance.model.a1},
+          {"bandwidth_rad_s", an::low_pass_bandwidth(op.balance.model)},
+          {"dither_share", op.dither_share},
+          {"pull_gain", op.pull_gain}}},
+        {"position_noise_rms", prediction_json(pass.position_noise)},
+        {"velocity_noise_rms", prediction_json(pass.velocity_noise)}}},
       {"observer",
        {{"amplitude", a.observer_amplitude},
         {"b0", a.observer.a0},
         {"b1", a.observer.a1},
         {"omega_n", a.observer.natural_frequency()},
         {"zeta", a.observer.damping()},
-        {"bandwidth_rad_s", a.observer_bandwidth}}},
+        {"bandwidth_rad_s", a.observer_bandwidth},
+        {"velocity_noise_rms", prediction_json(a.observer_pass_through)}}},
       {"discrete",
        {{"sample_period_s", ts},
         {"discretisation", to_string(scheme)},
@@ -210,6 +269,20 @@ int run_analyze(const AnalyzeArgs& args, std::ostream& out) {
         {"observer_zeta", a.observer_zeta.values}}},
       {"rules", rules},
   };
+  if (verification) {
+    json quantities = json::array();
+    for (const an::VerifiedQuantity& q : verification->quantities) {
+      quantities.push_back({{"id", q.id},
+                            {"unit", q.unit},
+                            {"predicted", optional_json(q.predicted)},
+                            {"measured", optional_json(q.measured)},
+                            {"tolerance", q.tolerance},
+                            {"agrees", q.agrees ? json(*q.agrees) : json(nullptr)},
+                            {"model", q.model},
+                            {"measurement", q.measurement}});
+    }
+    doc["verification"] = {{"scenario", scenario.name}, {"seeds", 3}, {"quantities", quantities}};
+  }
   out << doc.dump(2) << '\n';
   return kExitOk;
 }

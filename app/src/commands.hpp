@@ -60,6 +60,8 @@ struct AnalyzeArgs {
   std::string preset{"paper"};
   std::optional<double> amplitude;  ///< A_c1 for the corrector and A_o for the observer
   std::string channel{"x"};
+  std::string scenario;  ///< default: the preset's
+  bool verify{false};    ///< measure every prediction on the nonlinear discrete estimator
   bool json{false};
 };
 int run_analyze(const AnalyzeArgs& args, std::ostream& out);

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "decotune/analysis/discrete.hpp"
+#include "decotune/analysis/pass_through.hpp"
 #include "decotune/analysis/quasi_linear.hpp"
 #include "decotune/analysis/rules.hpp"
 
@@ -28,7 +29,8 @@ struct Map2d {
 struct ChannelAnalysis {
   double corrector_amplitude;  ///< A_c1 the corrector model is evaluated at
   double observer_amplitude;   ///< A_o
-  SecondOrder corrector;       ///< at A_c1 with A_c2 = w_c A_c1
+  SecondOrder corrector;       ///< at A_c1, A_c2 balanced at w_c (corrector_at_amplitude)
+  double corrector_velocity_amplitude;  ///< that A_c2 (m/s)
   SecondOrder observer;
   double corrector_bandwidth;           ///< -3 dB of y1 -> xh1 (rad/s)
   double observer_bandwidth;            ///< -3 dB of sigma -> xh4 (rad/s)
@@ -41,6 +43,9 @@ struct ChannelAnalysis {
   double observer_boundary;      ///< quasi-linear A_o below which the step is unstable
   std::vector<double> observer_spectral_radius;   ///< of the step, on map_amplitude
   std::vector<double> corrector_spectral_radius;  ///< of the step, on map_amplitude (A_c1)
+  /// The scenario's noise in the estimates, at the operating point the scenario sets.
+  CorrectorPassThrough corrector_pass_through;
+  Prediction observer_pass_through;
   std::vector<Rule> rules;
 };
 

@@ -3,7 +3,8 @@
 // replaced by its describing-function gain at the amplitude of its error, which leaves a
 // second-order linear filter per estimator.
 //
-// Corrector (eq. 13), with A_c1 the amplitude of xh1 - y1 and A_c2 that of xh2 - y2:
+// Corrector (eq. 13), with A_c1 the amplitude of xh1 - y1 and A_c2 that of xh2 - y2 (the two
+// are solved together: corrector_balance):
 //   xh2' = -a0 (xh1 - y1) - a1 (xh2 - y2),
 //   a0 = k1 Omega(rho) eps_c^(rho - 3) A_c1^(rho - 1),   a1 = k2 Omega(alpha_c) eps_c^-3
 //   A_c2^(alpha_c - 1).
@@ -32,9 +33,24 @@ struct SecondOrder {
 /// The corrector's quasi-linear model at error amplitudes A_c1 (m) and A_c2 (m/s), both > 0.
 SecondOrder corrector_quasi_linear(const CorrectorParams& p, double a_c1, double a_c2);
 
-/// The corrector's model at position-error amplitude A (m), with the velocity-error amplitude
-/// taken consistently as A_c2 = w_c A (an error A sin(w t) has the derivative amplitude w A,
-/// here at the model's own natural frequency w_c = sqrt(a0), which does not depend on A_c2).
+/// The corrector's quasi-linear model with both amplitudes consistent with each other: a
+/// position error of amplitude A_c1 at frequency w (a GPS error A sin(w t) with an exact
+/// velocity reading) has, through the model itself, the velocity error
+///   e2 / e1 = -a0 / (s + a1),   so A_c2 = a0 A_c1 / |j w + a1|
+/// (docs/theory.md section 7). a0 depends on A_c1 only; a1 is the unique root of
+/// a1 = k2 Omega(alpha_c) eps_c^-3 (a0 A_c1 / |j w + a1|)^(alpha_c - 1) (its left side minus
+/// its right grows in log a1 with slope >= alpha_c), found by bisection in log a1.
+struct CorrectorBalance {
+  SecondOrder model;
+  double a_c1;  ///< position-error amplitude (m)
+  double a_c2;  ///< velocity-error amplitude the model gives at that amplitude (m/s)
+  double w;     ///< frequency of the error the balance is taken at (rad/s)
+};
+/// Precondition: k1, k2 > 0, a_c1 > 0, w > 0 (throws std::domain_error otherwise).
+CorrectorBalance corrector_balance(const CorrectorParams& p, double a_c1, double w);
+
+/// The corrector's model at position-error amplitude A (m): the balance at the model's own
+/// natural frequency w_c = sqrt(a0), which depends on A only.
 SecondOrder corrector_at_amplitude(const CorrectorParams& p, double amplitude);
 
 /// The observer's quasi-linear model at error amplitude A_o (m/s) > 0. Its damping

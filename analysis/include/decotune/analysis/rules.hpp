@@ -27,6 +27,10 @@ struct Rule {
   std::string equation;  ///< where it comes from: "section 4.3", "eq. (62)", ...
   Severity severity;
   std::string hint;  ///< what to change to pass
+  /// Where the value comes from: "closed form" (the parameters alone), "predicted" (a model of
+  /// the estimator on the scenario), "simulated" (the discrete estimator itself, at rest) or
+  /// "measured" (the estimator simulated on the scenario, analyze --verify).
+  std::string source{"closed form"};
 };
 
 /// What the rules need from a scenario: the bounds of eq. (62) and the sensors' noise.
@@ -37,6 +41,12 @@ struct RuleContext {
   double position_rate_hz{1.0};    ///< of the position sensor
   double velocity_noise_std{0.0};  ///< of n2 (m/s)
   double velocity_rate_hz{1.0};    ///< of the velocity sensor
+  /// RMS of the position reading's whole error d + n1 (m): sets the corrector's operating point
+  /// (0: none given, the design amplitude is used).
+  double position_error_std{0.0};
+  NoiseModel velocity_noise;    ///< n2's model: its steps set the pinned corrector's pull
+  double window_start_s{0.0};   ///< the scenario's metric window (s): a random walk's length
+  double window_end_s{0.0};
 };
 RuleContext rule_context(const DoubleIntegratorScenario& scenario);
 
@@ -64,6 +74,11 @@ std::vector<Rule> check_channel(const ChannelEstimators& estimators, Channel cha
                                 Discretisation scheme, double ts, const DesignTolerances& tol,
                                 const RuleContext& context,
                                 const DiscreteFigures* discrete = nullptr);
+
+/// Gives `rule` a measured value in place of its prediction: the verdict is taken again, the
+/// source becomes "measured" and `how` (what was simulated, and the prediction it replaces) is
+/// appended to its equation.
+void use_measured(Rule& rule, double measured, const std::string& how);
 
 /// The existence exponents of Theorem 4.1 (informational: no verdict). The estimate errors are
 /// O(eps_c^(rho gamma_c - 1)) and O(eps_o^(2 gamma_o - 1)) for some gamma_c above

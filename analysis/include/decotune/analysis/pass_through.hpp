@@ -1,0 +1,74 @@
+#pragma once
+// What the scenario's sensor noise does to the estimates, predicted at the operating point the
+// scenario sets (docs/theory.md section 7a). The corrector's two terms are described together:
+// the position error's amplitude comes from the scenario's GPS error, the velocity error's from
+// the model itself (corrector_balance), and where the radar's reading steps by more than that
+// velocity error the velocity term no longer has a quasi-linear description: it pins xh2 to y2,
+// xh1 integrates y2, and the GPS enters only through what the velocity term lets through of the
+// position term (the pull).
+
+#include <optional>
+#include <string>
+#include <string_view>
+
+#include "decotune/analysis/quasi_linear.hpp"
+#include "decotune/analysis/rules.hpp"
+
+namespace decotune::analysis {
+
+/// Gain of sig(x, a) for a zero-mean Gaussian input of standard deviation sigma > 0 (the
+/// random-input describing function, statistical linearisation):
+///   E[x sig(x, a)] / sigma^2 = 2^((a+1)/2) Gamma(a/2 + 1) / sqrt(pi) * sigma^(a-1).
+double random_input_gain(double a, double sigma);
+
+/// Density of the difference of two independent draws of `noise` at x (the step of a held
+/// reading between two fresh samples). Closed forms for gaussian, laplace, uniform and the
+/// outlier mixture; a numerical convolution for student-t; 0 everywhere for none.
+double difference_density(const NoiseModel& noise, double x);
+
+enum class CorrectorRegime {
+  /// Both terms follow their describing-function gains at the balanced amplitudes.
+  kQuasiLinear,
+  /// The radar's steps exceed the balanced velocity error: xh2 is pinned to y2, xh1 integrates
+  /// y2, and the GPS pulls through the position term only as far as the velocity term passes it.
+  kPinned,
+};
+std::string_view to_string(CorrectorRegime r) noexcept;
+
+struct CorrectorOperatingPoint {
+  CorrectorBalance balance;  ///< at A_c1 = sqrt(2) times the GPS error's RMS (the scenario's)
+  double position_error_std;  ///< RMS of xh1 - y1 assumed: the GPS error and noise (m)
+  double velocity_step_std;   ///< RMS of the radar reading's step between fresh samples (m/s)
+  CorrectorRegime regime;
+  /// Pinned, semi-implicit: the share E[Z'] of the position term that reaches xh2 per step,
+  /// averaged over the radar's steps (0 without radar noise).
+  double dither_share;
+  /// The GPS error's effective gain into xh1' (1/s): the low-pass g/(s + g) it passes through.
+  double pull_gain;
+};
+
+/// A predicted RMS, or none with the reason.
+struct Prediction {
+  std::optional<double> value;
+  std::string model;  ///< which model gave the value, or why there is none
+};
+
+struct CorrectorPassThrough {
+  CorrectorOperatingPoint operating_point;
+  Prediction position_noise;  ///< RMS of the position sensor's noise n1 in xh1 (m)
+  Prediction velocity_noise;  ///< RMS of the velocity sensor's noise n2 in xh1 (m)
+};
+
+/// The corrector on the scenario of `context` at Ts by `scheme`. Precondition: the corrector's
+/// gains are > 0 (throws std::domain_error otherwise). The explicit schemes get the
+/// semi-implicit step's prediction, marked so in `model`: their response to the radar's steps
+/// (their discrete orbits, docs/theory.md section 4) is not modelled.
+CorrectorPassThrough corrector_pass_through(const CorrectorParams& p, Discretisation scheme,
+                                            double ts, const RuleContext& context,
+                                            double design_amplitude);
+
+/// RMS of the velocity sensor's noise in xh4 (m/s^2) through b0 s/(s^2 + b1 s + b0) at A_o.
+Prediction observer_pass_through(const ObserverParams& p, double ts, const RuleContext& context,
+                                 double observer_amplitude);
+
+}  // namespace decotune::analysis
