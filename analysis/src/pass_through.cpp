@@ -69,7 +69,7 @@ double difference_density(const NoiseModel& n, double x) {
       // int f(t) f(t - x) dt over t = x/2 + scale sinh(v): the tails of both factors are
       // reached in a few units of v whatever the degrees of freedom.
       double sum = 0.0;
-      const double dv = 0.02;
+      const double dv = 0.04;
       for (double v = -12.0; v <= 12.0; v += dv) {
         const double t = 0.5 * x + n.scale * std::sinh(v);
         sum += student_t_density(n.scale, n.dof, t) * student_t_density(n.scale, n.dof, t - x) *
@@ -87,48 +87,83 @@ std::string_view to_string(CorrectorRegime r) noexcept {
 
 namespace {
 
-// The semi-implicit velocity step without its position term: z + C sig(z, a) = u. Returns the
-// slope dz/du = 1 / (1 + C a |z|^(a-1)) at the root, 0 at u = 0 (where it is 0 for a < 1).
-double velocity_step_slope(double u, double c, double a) {
+// The semi-implicit velocity step without its position term: the root z of z + C sig(z, a) = u
+// (0 at u = 0), and its slope dz/du = 1 / (1 + C a |z|^(a-1)) there (0 at u = 0 for a < 1).
+struct VelocityStep {
+  double z;
+  double slope;
+};
+VelocityStep velocity_step(double u, double c, double a) {
   const double au = std::fabs(u);
-  if (au == 0.0) return a < 1.0 ? 0.0 : 1.0 / (1.0 + c);
-  // The root lies in (0, min(au, (au / c)^(1/a))]; bisect in log z.
-  double hi = std::min(au, a > 0.0 ? std::pow(au / c, 1.0 / a) : au);
-  double lo = hi * 1e-300 > 0.0 ? hi * 1e-300 : std::numeric_limits<double>::min();
+  if (au == 0.0) return {0.0, a < 1.0 ? 0.0 : 1.0 / (1.0 + c)};
+  // The root lies in (0, min(|u|, (|u| / c)^(1/a))]; bisect in log z.
+  const double hi0 = std::min(au, a > 0.0 ? std::pow(au / c, 1.0 / a) : au);
+  double hi = hi0, lo = std::max(hi0 * 1e-300, std::numeric_limits<double>::min());
   auto f = [&](double z) { return z + c * std::pow(z, a) - au; };
-  if (f(hi) <= 0.0) lo = hi;
   for (int i = 0; i < 80 && lo < hi * (1.0 - 1e-13); ++i) {
     const double mid = std::sqrt(lo * hi);
     (f(mid) < 0.0 ? lo : hi) = mid;
   }
   const double z = std::sqrt(lo * hi);
-  return 1.0 / (1.0 + c * a * std::pow(z, a - 1.0));
+  return {std::copysign(z, u), 1.0 / (1.0 + c * a * std::pow(z, a - 1.0))};
 }
 
-// E[dz/du] over the radar's step between fresh samples, times the share of steps with a fresh
-// sample; steps without one have u ~ 0 and pass nothing.
-double dither_share(const NoiseModel& noise, double step_std, double c, double a, double fresh) {
-  if (!(step_std > 0.0)) return 0.0;
-  // Trapezoid over u on a log grid from 1e-9 to 1e3 step standard deviations (both halves).
+}  // namespace
+
+DitherShare dither_share(const NoiseModel& noise, double step_std, double c, double a,
+                         int steps_per_reading) {
+  DitherShare d{0.0, 0.0};
+  if (!(step_std > 0.0) || steps_per_reading < 1) return d;
+  // After a fresh reading moves y2 by u, the velocity error relaxes as z_(k+1) = Z(z_k), and a
+  // constant position term p reaches z_(k+1) as r_(k+1) p with r_(k+1) = Z'(z_k) (1 + r_k): the
+  // chain's total R = sum r_k over the steps until the next reading. Its first two moments
+  // over u, by the trapezoid rule on a log grid from 1e-9 to 1e3 step deviations (both halves).
   const int n = 1500;
   const double lo = std::log(1e-9 * step_std), hi = std::log(1e3 * step_std);
-  double sum = 0.0, previous_u = 0.0, previous_f = 0.0;
+  double previous_u = 0.0, previous_m1 = 0.0, previous_m2 = 0.0;
   for (int i = 0; i <= n; ++i) {
     const double u = std::exp(lo + (hi - lo) * i / n);
-    const double f = difference_density(noise, u) * velocity_step_slope(u, c, a);
-    if (i > 0) sum += 0.5 * (f + previous_f) * (u - previous_u);
+    double z = u, r = 0.0, total = 0.0;
+    for (int k = 0; k < steps_per_reading; ++k) {
+      const VelocityStep v = velocity_step(z, c, a);
+      r = v.slope * (1.0 + r);
+      z = v.z;
+      total += r;
+      if (r < 1e-300) break;
+    }
+    const double f = difference_density(noise, u);
+    const double m1 = f * total, m2 = f * total * total;
+    if (i > 0) {
+      d.mean += (m1 + previous_m1) * (u - previous_u);  // 2 halves x trapezoid's 1/2
+      d.mean_square += (m2 + previous_m2) * (u - previous_u);
+    }
     previous_u = u;
-    previous_f = f;
+    previous_m1 = m1;
+    previous_m2 = m2;
   }
-  return fresh * 2.0 * sum;
+  return d;
 }
 
-// Mean square of a random walk of intensity q (m^2/s) over the window, bounded by the
-// low-pass g/(s + g) that the pull puts around it: q min(mean t over the window, 1/(2 g)).
-double walk_mean_square(double q, double g, const RuleContext& ctx) {
-  const double mean_t = 0.5 * (ctx.window_start_s + ctx.window_end_s);
-  const double stationary = g > 0.0 ? 1.0 / (2.0 * g) : std::numeric_limits<double>::infinity();
-  return q * std::min(mean_t > 0.0 ? mean_t : stationary, stationary);
+namespace {
+
+// Mean square about its own mean, over a window of length L, of a stationary first-order
+// process of variance s2 and rate g (1/s): s2 h(g L), h(x) = 1 - 2/x + 2 (1 - e^-x)/x^2, which
+// is x/3 - x^2/12 + ... for a slow process (a random walk of intensity 2 g s2: its window
+// variance 2 g s2 L / 6) and 1 - 2/x for a fast one. L <= 0 gives s2.
+double window_mean_square(double s2, double g, double window) {
+  if (!(window > 0.0) || !std::isfinite(window)) return s2;
+  const double x = g * window;
+  if (!(x > 0.0)) return 0.0;
+  const double h = x < 1e-4 ? x / 3.0 - x * x / 12.0
+                            : 1.0 - 2.0 / x + 2.0 * (-std::expm1(-x)) / (x * x);
+  return s2 * h;
+}
+
+// The slowest pole's rate of s^2 + a1 s + a0 (1/s): the real part of the pair, or the slow real
+// pole 2 a0 / (a1 + sqrt(a1^2 - 4 a0)) without cancellation.
+double slowest_rate(const SecondOrder& m) {
+  const double disc = m.a1 * m.a1 - 4.0 * m.a0;
+  return disc <= 0.0 ? 0.5 * m.a1 : 2.0 * m.a0 / (m.a1 + std::sqrt(disc));
 }
 
 }  // namespace
@@ -163,35 +198,52 @@ CorrectorPassThrough corrector_pass_through(const CorrectorParams& p, Discretisa
           : "; the semi-implicit step's model: " + std::string(decotune::to_string(scheme)) +
                 "'s response at Ts is not modelled (measure it: analyze --verify)";
 
+  const double window = ctx.window_end_s - ctx.window_start_s;
   if (op.regime == CorrectorRegime::kQuasiLinear) {
     op.dither_share = 0.0;
-    op.pull_gain = m.a0 / m.a1;  // the slow pole of s^2 + a1 s + a0 when heavily damped
-    r.position_noise = {s1 > 0.0 ? std::optional(passed_noise_low_pass(m.a0, m.a1, s1, f1))
-                                 : std::optional(0.0),
+    op.pull_gain = slowest_rate(m);
+    const double s1_stationary = passed_noise_low_pass(m.a0, m.a1, s1, f1);
+    const double s2_stationary = passed_noise_scaled(m.a1, m.a0, m.a1, s2, f2);
+    r.position_noise = {std::sqrt(window_mean_square(s1_stationary * s1_stationary,
+                                                     op.pull_gain, window)),
                         "quasi-linear: n1 through a0/(s^2 + a1 s + a0) at the balanced "
-                        "amplitudes" + explicit_note};
-    const double stationary = passed_noise_scaled(m.a1, m.a0, m.a1, s2, f2);
-    const double walk = std::sqrt(walk_mean_square(s2 * s2 / f2, op.pull_gain, ctx));
-    r.velocity_noise = {std::min(stationary, walk),
-                        "quasi-linear: n2 through a1/(s^2 + a1 s + a0), at most its random walk "
-                        "over the metric window" + explicit_note};
+                        "amplitudes, over the metric window" + explicit_note};
+    r.velocity_noise = {std::sqrt(window_mean_square(s2_stationary * s2_stationary,
+                                                     op.pull_gain, window)),
+                        "quasi-linear: n2 through a1/(s^2 + a1 s + a0), over the metric window" +
+                            explicit_note};
     return r;
   }
-  // Pinned: per step the velocity term answers the radar's step u with z = Z(u), and the
-  // position term p = Ts c1 sig(e1, rho) moves z by Z'(u) p; xh1 moves by Ts z.
-  op.dither_share = dither_share(ctx.velocity_noise, op.velocity_step_std, ts * corrector.c2(), a,
-                                 std::min(1.0, f2 * ts));
+  // Pinned: a fresh radar reading moves y2 by u, the velocity term answers with the chain z_k
+  // of dither_share, and the position term p = Ts c1 sig(e1, rho) reaches xh1 by Ts r_k p a
+  // step. Linearised with the random-input gain N of sig(., rho) at sigma_e1, the GPS noise n1
+  // (held for H1 steps, M = H1 / H2 readings of the radar) walks xh1 with intensity
+  //   q = (Ts Ts c1 N std1)^2 (M E[R^2] + M (M - 1) E[R]^2) / (H1 Ts)
+  // and the pull g = E[R] / H2 Ts c1 N holds it (docs/theory.md 7a).
+  const double steps_per_reading = 1.0 / (f2 * ts);       // H2 (>= 1: f2 <= 1/Ts)
+  const double steps_per_fix = std::max(1.0, 1.0 / (f1 * ts));  // H1
+  const int chain = std::max(1, static_cast<int>(std::lround(steps_per_reading)));
+  const DitherShare d =
+      dither_share(ctx.velocity_noise, op.velocity_step_std, ts * corrector.c2(), a, chain);
+  const double readings_per_fix = std::max(1.0, steps_per_fix / chain);  // M
+  const double n_rho = random_input_gain(rho, op.position_error_std);
+  op.dither_share = d.mean / chain;
   const double slow_manifold = std::pow(corrector.c1() / corrector.c2(), 1.0 / a) *
                                random_input_gain(rho / a, op.position_error_std);
-  op.pull_gain = std::max(op.dither_share * ts * corrector.c1() *
-                              random_input_gain(rho, op.position_error_std),
-                          slow_manifold);
-  r.position_noise = {s1 * std::sqrt(op.pull_gain / (2.0 * f1)),
-                      "pinned: n1 through the pull g/(s + g), g = E[Z'] Ts c1 N_rho(sigma_e1) "
-                      "(the velocity term's answer to the radar's steps)" + explicit_note};
-  r.velocity_noise = {std::sqrt(walk_mean_square(s2 * s2 / f2, op.pull_gain, ctx)),
-                      "pinned: xh1 integrates y2, so n2 enters as a random walk over the "
-                      "metric window" + explicit_note};
+  op.pull_gain = std::max(op.dither_share * ts * corrector.c1() * n_rho, slow_manifold);
+  const double increment = ts * ts * corrector.c1() * n_rho * s1;
+  const double q = increment * increment *
+                   (readings_per_fix * d.mean_square +
+                    readings_per_fix * (readings_per_fix - 1.0) * d.mean * d.mean) /
+                   (steps_per_fix * ts);
+  r.position_noise = {std::sqrt(window_mean_square(q / (2.0 * op.pull_gain), op.pull_gain, window)),
+                      "pinned: n1 through the share of the position term the velocity term's "
+                      "answer to the radar's steps lets through, over the metric window" +
+                          explicit_note};
+  r.velocity_noise = {std::sqrt(window_mean_square(s2 * s2 / f2 / (2.0 * op.pull_gain),
+                                                   op.pull_gain, window)),
+                      "pinned: xh1 integrates y2, so n2 walks xh1 over the metric window" +
+                          explicit_note};
   return r;
 }
 
@@ -199,8 +251,10 @@ Prediction observer_pass_through(const ObserverParams& p, double ts, const RuleC
                                  double observer_amplitude) {
   const SecondOrder m = observer_quasi_linear(p, observer_amplitude);
   const double f2 = std::min(ctx.velocity_rate_hz, 1.0 / ts);
-  return {passed_noise_band_pass(m.a0, m.a1, ctx.velocity_noise_std, f2),
-          "quasi-linear: n2 through b0 s/(s^2 + b1 s + b0) at A_o"};
+  const double stationary = passed_noise_band_pass(m.a0, m.a1, ctx.velocity_noise_std, f2);
+  return {std::sqrt(window_mean_square(stationary * stationary, slowest_rate(m),
+                                       ctx.window_end_s - ctx.window_start_s)),
+          "quasi-linear: n2 through b0 s/(s^2 + b1 s + b0) at A_o, over the metric window"};
 }
 
 }  // namespace decotune::analysis

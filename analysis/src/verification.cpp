@@ -27,7 +27,7 @@ std::string num(double v) {
 
 // The tolerances of docs/theory.md 7b, with the reason for each there.
 constexpr double kGpsNoiseFactor = 10.0;    // heavy-tailed: a few radar steps make the pull
-constexpr double kRadarWalkFactor = 2.0;    // a random walk's mean square over a few seeds
+constexpr double kRadarNoiseFactor = 3.0;   // a random walk over a few seeds; the DF at alpha_c 0.5
 constexpr double kObserverNoiseFactor = 1.25;
 constexpr double kGainFactor = 1.25;        // describing functions at alpha_c >= 0.05
 constexpr double kPhaseDegrees = 10.0;
@@ -68,11 +68,15 @@ Run run(const DoubleIntegratorScenario& s, const EstimatorSet& set, std::uint64_
   return r;
 }
 
+// Mean square of a - b about its mean: the noise's share that varies within the window.
 double mean_square_difference(const std::vector<double>& a, const std::vector<double>& b) {
   const std::size_t n = std::min(a.size(), b.size());
   if (n == 0) return std::nan("");
+  double mean = 0.0;
+  for (std::size_t i = 0; i < n; ++i) mean += a[i] - b[i];
+  mean /= static_cast<double>(n);
   double s = 0.0;
-  for (std::size_t i = 0; i < n; ++i) s += (a[i] - b[i]) * (a[i] - b[i]);
+  for (std::size_t i = 0; i < n; ++i) s += (a[i] - b[i] - mean) * (a[i] - b[i] - mean);
   return s / static_cast<double>(n);
 }
 
@@ -106,7 +110,8 @@ MeasuredNoise measure_noise(const DoubleIntegratorScenario& s, const EstimatorSe
   m.position_in_xh1 = std::sqrt(p1 / n);
   m.velocity_in_xh1 = std::sqrt(v1 / n);
   m.velocity_in_xh4 = std::sqrt(v4 / n);
-  m.note = "RMS over t >= " + num(s.settle_after_s) + " s of the change with that noise off, " +
+  m.note = "RMS about its mean over t >= " + num(s.settle_after_s) +
+           " s of the change with that noise off, " +
            std::to_string(opt.seeds) + " seeds from " + std::to_string(opt.first_seed) +
            " of '" + s.name + "'";
   return m;
@@ -180,7 +185,7 @@ Verification verify_channel(const ChannelEstimators& e, Channel channel, Discret
     settle(q);
     v.quantities.push_back(q);
     VerifiedQuantity r{"corrector.velocity_noise_rms", "m", std::nullopt, noise.velocity_in_xh1,
-                       kRadarWalkFactor, 1e-12, std::nullopt,
+                       kRadarNoiseFactor, 1e-12, std::nullopt,
                        implicit ? cp.velocity_noise.model : explicit_why, noise.note};
     if (implicit) r.predicted = cp.velocity_noise.value;
     settle(r);

@@ -281,7 +281,7 @@ int run_analyze(const AnalyzeArgs& args, std::ostream& out) {
                             {"model", q.model},
                             {"measurement", q.measurement}});
     }
-    doc["verification"] = {{"scenario", scenario.name}, {"seeds", 3}, {"quantities", quantities}};
+    doc["verification"] = {{"scenario", scenario.name}, {"seeds", an::VerifyOptions{}.seeds}, {"quantities", quantities}};
   }
   out << doc.dump(2) << '\n';
   return kExitOk;

@@ -26,6 +26,17 @@ double random_input_gain(double a, double sigma);
 /// outlier mixture; a numerical convolution for student-t; 0 everywhere for none.
 double difference_density(const NoiseModel& noise, double x);
 
+/// The pinned semi-implicit corrector's answer to the radar: after a fresh reading moves y2 by
+/// u, the velocity error relaxes through steps_per_reading steps, each passing the share r_k of
+/// a constant position term; R is their sum. Its mean and mean square over u, whose density is
+/// difference_density(noise, .). `c` is Ts c2, `a` alpha_c.
+struct DitherShare {
+  double mean;         ///< E[R]
+  double mean_square;  ///< E[R^2]
+};
+DitherShare dither_share(const NoiseModel& noise, double step_std, double c, double a,
+                         int steps_per_reading);
+
 enum class CorrectorRegime {
   /// Both terms follow their describing-function gains at the balanced amplitudes.
   kQuasiLinear,
@@ -40,14 +51,16 @@ struct CorrectorOperatingPoint {
   double position_error_std;  ///< RMS of xh1 - y1 assumed: the GPS error and noise (m)
   double velocity_step_std;   ///< RMS of the radar reading's step between fresh samples (m/s)
   CorrectorRegime regime;
-  /// Pinned, semi-implicit: the share E[Z'] of the position term that reaches xh2 per step,
-  /// averaged over the radar's steps (0 without radar noise).
+  /// Pinned, semi-implicit: the share E[R] / H2 of the position term that reaches xh2 per step,
+  /// averaged over the radar's steps (0 without radar noise or when quasi-linear).
   double dither_share;
   /// The GPS error's effective gain into xh1' (1/s): the low-pass g/(s + g) it passes through.
   double pull_gain;
 };
 
 /// A predicted RMS, or none with the reason.
+/// Noise is what varies within the scenario's metric window: its RMS about its mean there (an
+/// offset the noise left before the window, at the start for instance, is not counted).
 struct Prediction {
   std::optional<double> value;
   std::string model;  ///< which model gave the value, or why there is none

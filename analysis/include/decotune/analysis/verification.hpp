@@ -36,7 +36,9 @@ struct VerifiedQuantity {
 };
 
 struct VerifyOptions {
-  int seeds{3};                 ///< Monte-Carlo seeds of the scenario (>= 1)
+  /// Monte-Carlo seeds of the scenario (>= 1). The pinned corrector's GPS pass-through is
+  /// heavy-tailed (a few large radar steps make it): its expectation needs about 8.
+  int seeds{8};
   std::uint64_t first_seed{1};  ///< seeds first_seed, first_seed + 1, ...
 };
 

@@ -1,0 +1,136 @@
+// analyze --verify's library: every prediction beside its measurement on the discrete estimator
+// (docs/theory.md 7b). On the paper's set with each discretisation at Ts = 1 and 10 ms, and on
+// the main job's tuned set, every quantity that has a prediction agrees with its measurement
+// within its stated tolerance; what the models cannot predict says so and is measured.
+#include "decotune/analysis/verification.hpp"
+
+#include <gtest/gtest.h>
+
+#include <string>
+#include <tuple>
+#include <variant>
+
+#include "decotune/presets/presets.hpp"
+
+namespace decotune::analysis {
+namespace {
+
+const ChannelEstimators kPaper{{1.0, 30.0, 0.1, 1 / 1.2}, {20.0, 4.0, 0.6, 1 / 1.1}};
+// The main job's result (`tune --preset paper --scenario gps-large-error`, README).
+const ChannelEstimators kTuned{{0.01, 1.5286307108301647, 0.05, 0.8355777667520687},
+                               {10.101705953360673, 6.357924326219101, 0.656666108624812, 0.99}};
+
+DoubleIntegratorScenario gps_large_error() {
+  return std::get<DoubleIntegratorScenario>(presets::load_scenario("gps-large-error"));
+}
+
+const VerifiedQuantity& quantity(const Verification& v, const std::string& id) {
+  for (const VerifiedQuantity& q : v.quantities) {
+    if (q.id == id) return q;
+  }
+  throw std::runtime_error("no quantity " + id);
+}
+
+const Rule& rule(const Verification& v, const std::string& id) {
+  for (const Rule& r : v.rules) {
+    if (r.id == id) return r;
+  }
+  throw std::runtime_error("no rule " + id);
+}
+
+class PaperSet : public ::testing::TestWithParam<std::tuple<Discretisation, double>> {};
+
+TEST_P(PaperSet, EveryReportedPredictionAgreesWithItsMeasurement) {
+  const auto [scheme, ts] = GetParam();
+  const Verification v =
+      verify_channel(kPaper, Channel::kX, scheme, ts, DesignTolerances{}, gps_large_error());
+  int predicted = 0;
+  for (const VerifiedQuantity& q : v.quantities) {
+    ASSERT_TRUE(q.measured) << q.id << ": " << q.measurement;
+    if (!q.predicted) {
+      EXPECT_FALSE(q.agrees);
+      EXPECT_NE(q.model.find("no prediction"), std::string::npos) << q.id << ": " << q.model;
+      continue;
+    }
+    ++predicted;
+    ASSERT_TRUE(q.agrees);
+    EXPECT_TRUE(*q.agrees) << q.id << ": predicted " << *q.predicted << ", measured "
+                           << *q.measured << " (" << q.model << ")";
+  }
+  // The observer's predictions hold at every scheme; the corrector's only where its step is a
+  // contraction (semi-implicit).
+  EXPECT_TRUE(quantity(v, "observer.velocity_noise_rms").predicted);
+  EXPECT_TRUE(quantity(v, "observer.omega_n").predicted);
+  const bool implicit = scheme == Discretisation::kSemiImplicit;
+  EXPECT_EQ(quantity(v, "corrector.position_noise_rms").predicted.has_value(), implicit);
+  EXPECT_GE(predicted, implicit ? 19 : 9);
+  // A rule whose prediction is missing takes the measured value and says so.
+  const Rule& filtering = rule(v, "corrector.filtering");
+  EXPECT_EQ(filtering.source, implicit ? "predicted" : "measured");
+  if (!implicit) {
+    EXPECT_DOUBLE_EQ(filtering.value, *quantity(v, "corrector.position_noise_rms").measured);
+    EXPECT_NE(filtering.equation.find("measured:"), std::string::npos);
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    SchemesAndPeriods, PaperSet,
+    ::testing::Combine(::testing::Values(Discretisation::kSemiImplicit, Discretisation::kRk4,
+                                         Discretisation::kForwardEuler),
+                       ::testing::Values(0.001, 0.01)),
+    [](const auto& info) {
+      std::string name(decotune::to_string(std::get<0>(info.param)));
+      for (char& c : name) {
+        if (c == '-') c = '_';
+      }
+      return name + (std::get<1>(info.param) < 0.005 ? "_1ms" : "_10ms");
+    });
+
+TEST(Verification, TheMainJobsTunedSetAgreesEverywhere) {
+  const Verification v = verify_channel(kTuned, Channel::kX, Discretisation::kSemiImplicit, 0.01,
+                                        DesignTolerances{}, gps_large_error());
+  for (const VerifiedQuantity& q : v.quantities) {
+    ASSERT_TRUE(q.predicted && q.measured) << q.id;
+    EXPECT_TRUE(q.agrees.value_or(false))
+        << q.id << ": predicted " << *q.predicted << ", measured " << *q.measured;
+  }
+  for (const Rule& r : v.rules) EXPECT_NE(r.source, "measured") << r.id;
+}
+
+// The paper's corrector.filtering: the old model's 0.103 m FAIL was false; the prediction at
+// the operating point is within a factor of 10 of the pass-through measured on seeds 1-8.
+TEST(Verification, PaperCorrectorFilteringAgreesWithTheMeasuredPassThrough) {
+  const Verification v = verify_channel(kPaper, Channel::kX, Discretisation::kSemiImplicit, 0.01,
+                                        DesignTolerances{}, gps_large_error());
+  const Rule& r = rule(v, "corrector.filtering");
+  EXPECT_TRUE(r.passed);
+  const double measured = *quantity(v, "corrector.position_noise_rms").measured;
+  EXPECT_NEAR(measured, 5.7e-6, 0.1e-6);  // seeds 1-8, 1.2e-7 to 1.1e-5 m each
+  EXPECT_LT(std::max(r.value / measured, measured / r.value), 10.0) << r.value;
+}
+
+// A measured value replaces a prediction and the verdict follows it.
+TEST(Verification, UseMeasuredRetakesTheVerdict) {
+  Rule r{"corrector.filtering", Channel::kX, true, 1e-4, "<=", 0.1, "model", Severity::kWarning,
+         "", "predicted"};
+  use_measured(r, 0.2, "3 seeds");
+  EXPECT_FALSE(r.passed);
+  EXPECT_EQ(r.source, "measured");
+  EXPECT_EQ(r.value, 0.2);
+  EXPECT_EQ(r.equation, "model; measured: 3 seeds");
+}
+
+TEST(Verification, IsDeterministic) {
+  const auto run = [] {
+    return verify_channel(kPaper, Channel::kX, Discretisation::kSemiImplicit, 0.01,
+                          DesignTolerances{}, gps_large_error());
+  };
+  const Verification a = run(), b = run();
+  ASSERT_EQ(a.quantities.size(), b.quantities.size());
+  for (std::size_t i = 0; i < a.quantities.size(); ++i) {
+    EXPECT_EQ(a.quantities[i].measured, b.quantities[i].measured) << a.quantities[i].id;
+  }
+}
+
+}  // namespace
+}  // namespace decotune::analysis
