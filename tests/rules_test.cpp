@@ -227,7 +227,8 @@ TEST(Chatter, QuasiLinearMultiplierCrossesOneAtTheBoundary) {
 // How good the describing function is at this: for forward Euler its band 2 A* is wider than
 // the discrete corrector's by a constant factor (measured 0.767, 0.781, 0.794 for alpha_c =
 // 0.1, 0.3, 0.5; A*/e* = Omega(alpha)^(1/(1-alpha)), less the position term's 2-3%); for RK4
-// it predicts a band where the discrete corrector at rest has none.
+// the corrector at rest does not oscillate but holds a false equilibrium, and 2 A* overstates
+// its band 2 max|e2| by a factor of 2.2 to 2.8.
 TEST(Chatter, QuasiLinearBoundaryAgainstTheDiscreteCorrector) {
   for (double alpha : {0.1, 0.3, 0.5}) {
     for (double ts : {0.005, 0.01, 0.02}) {
@@ -238,7 +239,12 @@ TEST(Chatter, QuasiLinearBoundaryAgainstTheDiscreteCorrector) {
       EXPECT_LT(ratio, 0.80) << alpha << " " << ts;
       const ChatterBand rk4 = corrector_chatter(p, Discretisation::kRk4, ts);
       EXPECT_GT(rk4.quasi_linear, 0.02);
-      EXPECT_LT(rk4.simulated, 1e-3 * rk4.quasi_linear);
+      // RK4 has no oscillating band (its peak-to-peak is below 1e-3 of 2 A*), but it sits on a
+      // false equilibrium 0.36 (alpha_c = 0.1), 0.39 (0.3), 0.45 (0.5) times 2 A* wide.
+      EXPECT_LT(rk4.peak_to_peak, 1e-3 * rk4.quasi_linear);
+      const double rk4_ratio = rk4.simulated / rk4.quasi_linear;
+      EXPECT_GT(rk4_ratio, 0.34) << alpha << " " << ts;
+      EXPECT_LT(rk4_ratio, 0.47) << alpha << " " << ts;
     }
   }
 }
@@ -301,14 +307,25 @@ TEST(Chatter, CorrectorStepSpectralRadiusAgainstAmplitude) {
   EXPECT_LT(corrector_spectral_radius(p, Discretisation::kForwardEuler, 0.01, 10.0), 1.0);
 }
 
-TEST(Chatter, SemiImplicitHasNoBandAndRk4IsFarBelowEuler) {
+// Semi-implicit: no orbit and no band. RK4: no peak-to-peak (1.4e-17), but a false equilibrium
+// at xh2 - y2 = 0.0704 m/s, so its band 2 max|e2| is 0.141 m/s, a third of forward Euler's
+// 0.433 (docs/theory.md 4.1).
+TEST(Chatter, SemiImplicitHasNoBandAndRk4SitsOnItsFalseEquilibrium) {
   const CorrectorParams p{1.0, 30.0, 0.1, 1 / 1.2};
   const ChatterBand si = corrector_chatter(p, Discretisation::kSemiImplicit, 0.01);
   EXPECT_FALSE(si.predicted.has_value());
+  EXPECT_FALSE(si.orbit_band.has_value());
+  EXPECT_TRUE(si.orbits.empty());
   EXPECT_LT(si.simulated, 1e-12);
   const ChatterBand rk4 = corrector_chatter(p, Discretisation::kRk4, 0.01);
   const ChatterBand euler = corrector_chatter(p, Discretisation::kForwardEuler, 0.01);
-  EXPECT_LT(rk4.simulated, 0.01 * euler.simulated);
+  EXPECT_LT(rk4.peak_to_peak, 1e-15);
+  EXPECT_NEAR(rk4.simulated, 0.1409, 5e-4);
+  ASSERT_TRUE(rk4.orbit_band.has_value());
+  EXPECT_NEAR(*rk4.orbit_band, 2 * 0.07379, 1e-4);
+  EXPECT_TRUE(rk4.orbit_false_equilibrium);
+  EXPECT_NEAR(euler.simulated, 0.433, 0.001);
+  EXPECT_NEAR(euler.peak_to_peak, euler.simulated, 1e-6);  // the symmetric orbit +-lambda
 }
 
 // firmware.step_time: only when a flight computer is named; the six-channel step measured on the

@@ -63,6 +63,7 @@ ChannelAnalysis analyze_channel(const ChannelEstimators& e, Channel channel, Dis
     }
   }
   a.chatter = corrector_chatter(e.corrector, scheme, ts);
+  a.corrector_orbits = a.chatter.orbits;
   a.observer_chatter_band = observer_chatter(e.observer, scheme, ts);
   a.observer_boundary = observer_quasi_linear_boundary(e.observer, scheme, ts);
   for (double amplitude : a.map_amplitude) {

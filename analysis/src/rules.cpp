@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <limits>
 #include <sstream>
+#include <string>
 
 #include "decotune/analysis/discrete.hpp"
 #include "decotune/analysis/quasi_linear.hpp"
@@ -137,8 +138,17 @@ std::vector<Rule> check_channel(const ChannelEstimators& e, Channel channel, Dis
     const ChatterBand band =
         discrete ? *discrete->corrector_band : corrector_chatter(c, scheme, ts);
     std::ostringstream eq;
-    eq << "docs/theory.md 4.1: discrete corrector at Ts = " << ts << " s, " << to_string(scheme);
-    if (band.predicted) eq << " (period-2 prediction " << *band.predicted << " m/s)";
+    eq << "docs/theory.md 4.1: 2 max|xh2 - y2| of the settled discrete corrector at Ts = " << ts
+       << " s, " << to_string(scheme);
+    if (band.orbit_band) {
+      eq << " (orbit prediction " << *band.orbit_band << " m/s: "
+         << (band.orbit_false_equilibrium ? "false equilibrium"
+                                          : "period-" + std::to_string(band.orbit_period) +
+                                                " orbit")
+         << " of the tau map)";
+    } else {
+      eq << " (no attracting orbit of the tau map)";
+    }
     r.add("corrector.chatter", band.simulated, "<=", tol.chatter_max, eq.str(), Severity::kWarning,
           "use the semi-implicit discretisation, shorten Ts, or raise alpha_c or eps_c");
   }

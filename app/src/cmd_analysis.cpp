@@ -148,9 +148,14 @@ int run_analyze(const AnalyzeArgs& args, std::ostream& out) {
         << ", sigma -> xh4 bandwidth (-3 dB) = " << fmt("%.6g", a.observer_bandwidth) << " rad/s\n"
         << "  discrete time, Ts = " << ts << " s, " << to_string(scheme)
         << ": corrector velocity chatter " << fmt("%.4g", a.chatter.simulated)
-        << " m/s peak-to-peak"
-        << (a.chatter.predicted ? " (period-2 prediction " + fmt("%.4g", *a.chatter.predicted) + ")"
-                                : std::string())
+        << " m/s (2 max|xh2 - y2|)"
+        << (a.chatter.orbit_band
+                ? " (orbit prediction " + fmt("%.4g", *a.chatter.orbit_band) + ", " +
+                      (a.chatter.orbit_false_equilibrium
+                           ? std::string("false equilibrium")
+                           : "period " + std::to_string(a.chatter.orbit_period)) +
+                      ")"
+                : std::string(" (no attracting orbit)"))
         << "\n\n"
         << "  amplitude    corrector omega_n  zeta        observer omega_n  zeta\n";
     for (double amplitude : {1e-3, 1e-2, 1e-1, 1.0, 10.0}) {
@@ -194,7 +199,18 @@ int run_analyze(const AnalyzeArgs& args, std::ostream& out) {
         {"observer_chatter_band", a.observer_chatter_band},
         {"observer_chatter_band_quasi_linear", 2.0 * a.observer_boundary},
         {"observer_step_spectral_radius", a.observer_spectral_radius},
-        {"corrector_step_spectral_radius", a.corrector_spectral_radius}}},
+        {"corrector_step_spectral_radius", a.corrector_spectral_radius},
+        {"corrector_orbits", [&] {
+           json orbits = json::array();
+           for (const an::DiscreteOrbit& o : a.corrector_orbits) {
+             orbits.push_back({{"period", o.period},
+                               {"attracting", o.attracting},
+                               {"false_equilibrium", o.false_equilibrium},
+                               {"max_amplitude", o.max_amplitude},
+                               {"tau", o.tau}});
+           }
+           return orbits;
+         }()}}},
       {"bode",
        {{"frequency_rad_s", a.frequency_rad_s},
         {"y1_to_xh1", bode_json(a.y1_to_xh1)},

@@ -37,6 +37,9 @@ struct ChannelAnalysis {
   std::vector<double> map_amplitude, map_alpha;
   Map2d corrector_omega_n, corrector_zeta, observer_omega_n, observer_zeta;
   ChatterBand chatter;           ///< the corrector's
+  /// The periodic orbits of the corrector's velocity term at Ts (corrector_orbits; the same as
+  /// chatter.orbits): fixed points (false equilibria), period-2 orbits and longer ones.
+  std::vector<DiscreteOrbit> corrector_orbits;
   double observer_chatter_band;  ///< simulated peak-to-peak of xh3 - y2 at Ts (m/s)
   double observer_boundary;      ///< quasi-linear A_o below which the step is unstable
   std::vector<double> observer_spectral_radius;   ///< of the step, on map_amplitude
