@@ -242,6 +242,29 @@ TEST(DiscreteOrbits, Rk4FalseEquilibriumOfThePaperCorrectorAtTenMilliseconds) {
   }
 }
 
+// What the false equilibrium does to the position estimate: with a constant GPS reading 10 m off
+// (y1 = 0, xh1 = 10, y2 = xh2 = 0) the RK4 corrector at 10 ms pulls xh1 toward it at 0.054 m/s
+// (measured, mean over 40 s), about 1e13 times the continuous pull (c1 |e1|^rho / c2)^(1/alpha_c)
+// = 5.2e-15 m/s: xh1 moves by Ts times the mean of the RK4 stage velocities, which overshoot
+// within the step at the equilibrium. The semi-implicit corrector moves it by less than 1e-6 m.
+TEST(DiscreteOrbits, Rk4PullsTheEstimateTowardTheGps) {
+  const SignalCorrector corrector(kPaper);
+  const double continuous =
+      std::pow(corrector.c1() * std::pow(10.0, kPaper.rho()) / corrector.c2(), 1.0 / kPaper.alpha_c);
+  EXPECT_GT(continuous, 1e-15);
+  EXPECT_LT(continuous, 1e-14);
+  CorrectorState rk4{10.0, 0.0}, semi{10.0, 0.0};
+  for (int k = 0; k < 4000; ++k) {
+    corrector.step(rk4, 0.0, 0.0, 0.01, Discretisation::kRk4);
+    corrector.step(semi, 0.0, 0.0, 0.01, Discretisation::kSemiImplicit);
+  }
+  const double pull = (10.0 - rk4.x1) / 40.0;
+  EXPECT_GT(pull, 0.045);
+  EXPECT_LT(pull, 0.06);
+  EXPECT_GT(pull / continuous, 1e12);
+  EXPECT_LT(std::fabs(semi.x1 - 10.0), 1e-6);
+}
+
 // The orbit prediction against the chatter band the discrete corrector measures (2 max|e2|), over
 // alpha_c and Ts. Measured band / (2 max_amplitude): forward Euler 0.970, 0.977, 0.983, 0.988,
 // 0.989 (alpha_c = 0.1 .. 0.9); RK4 0.954, 1.105, 1.182, 1.113, 1.024, the same at every Ts

@@ -4,11 +4,12 @@
 // Near zero error a fractional term c sig(e, a), a < 1, has unbounded local gain, so an explicit
 // scheme cannot follow it below some amplitude. For the scalar dynamics e' = -c sig(e, a) the
 // map of one step is homogeneous: scaling e by lambda scales the step's effective length by
-// lambda^(a-1). So the period-2 orbit +-lambda of the map, which is where the discrete error
-// settles, follows from one number per scheme and exponent, tau*(a): the step length at which one
-// step from 1 lands on -1. Then lambda = (Ts c / tau*)^(1/(1-a)).
-//   forward Euler: tau* = 2 exactly; RK4: tau* found numerically; semi-implicit (backward Euler):
-//   no period-2 orbit exists (the step is a contraction), so no band.
+// lambda^(a-1). So the period-2 orbit +-lambda of the map follows from one number per scheme
+// and exponent, tau*(a): the step length at which one step from 1 lands on -1. Then
+// lambda = (Ts c / tau*)^(1/(1-a)).
+//   forward Euler: tau* = 2 exactly; RK4: none (its step from 1 never reaches -1; it has a false
+//   equilibrium instead, where the step returns to 1, see the tau map below); semi-implicit
+//   (backward Euler): none (the step is a contraction), so no band.
 
 #include <functional>
 #include <optional>
@@ -20,7 +21,7 @@
 namespace decotune::analysis {
 
 /// tau*(a) of the scheme for e' = -sig(e, a), or nullopt when the scheme has no period-2 orbit
-/// (semi-implicit), a in [0, 1).
+/// (RK4, semi-implicit), a in [0, 1). The false equilibria are found by unit_orbits().
 std::optional<double> period_two_step(Discretisation scheme, double a);
 
 /// Half-width lambda of the period-2 orbit of e' = -c sig(e, a) stepped at Ts (units of e), or 0
