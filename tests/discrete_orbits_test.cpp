@@ -101,8 +101,8 @@ TEST(DiscreteOrbits, SemiImplicitHasNone) {
       EXPECT_NEAR(g + tau * std::pow(g, a), 1.0, 1e-12) << a << " " << tau;
       EXPECT_GT(tau_map(Discretisation::kSemiImplicit, a, tau), tau);
     }
-    EXPECT_TRUE(corrector_orbits({1.0, 30.0, a, 1 / 1.2}, Discretisation::kSemiImplicit, 0.01)
-                    .empty());
+    EXPECT_TRUE(
+        corrector_orbits({1.0, 30.0, a, 1 / 1.2}, Discretisation::kSemiImplicit, 0.01).empty());
   }
 }
 
@@ -113,7 +113,8 @@ TEST(DiscreteOrbits, TauMapIsInfiniteWhereTheStepLandsOnZero) {
             std::numeric_limits<double>::infinity());
   double lo = 1.0, hi = 5.0;  // g(1) > 0 > g at its minimum, near tau = 2.5
   double below = 1.0;
-  for (double tau = 1.0; tau < 5.0; tau += 1e-3) below = std::min(below, unit_step(Discretisation::kRk4, 0.1, tau));
+  for (double tau = 1.0; tau < 5.0; tau += 1e-3)
+    below = std::min(below, unit_step(Discretisation::kRk4, 0.1, tau));
   EXPECT_LT(below, -0.04);
   EXPECT_GT(below, -0.05);
   for (double tau = 1.0; tau < 5.0; tau += 1e-3) {
@@ -176,10 +177,8 @@ TEST(PeriodicOrbits, LogisticMapCyclesAtR383) {
 
   // Stability against iteration: the attracting 3-cycle is where x = 0.3 ends up; a start 1e-9
   // off a repelling cycle leaves it.
-  const PeriodicOrbit& stable =
-      by_period[3][0]->attracting ? *by_period[3][0] : *by_period[3][1];
-  const PeriodicOrbit& unstable =
-      by_period[3][0]->attracting ? *by_period[3][1] : *by_period[3][0];
+  const PeriodicOrbit& stable = by_period[3][0]->attracting ? *by_period[3][0] : *by_period[3][1];
+  const PeriodicOrbit& unstable = by_period[3][0]->attracting ? *by_period[3][1] : *by_period[3][0];
   double x = 0.3;
   for (int k = 0; k < 3000; ++k) x = f(x);
   double distance = 1.0;
@@ -249,8 +248,8 @@ TEST(DiscreteOrbits, Rk4FalseEquilibriumOfThePaperCorrectorAtTenMilliseconds) {
 // within the step at the equilibrium. The semi-implicit corrector moves it by less than 1e-6 m.
 TEST(DiscreteOrbits, Rk4PullsTheEstimateTowardTheGps) {
   const SignalCorrector corrector(kPaper);
-  const double continuous =
-      std::pow(corrector.c1() * std::pow(10.0, kPaper.rho()) / corrector.c2(), 1.0 / kPaper.alpha_c);
+  const double continuous = std::pow(corrector.c1() * std::pow(10.0, kPaper.rho()) / corrector.c2(),
+                                     1.0 / kPaper.alpha_c);
   EXPECT_GT(continuous, 1e-15);
   EXPECT_LT(continuous, 1e-14);
   CorrectorState rk4{10.0, 0.0}, semi{10.0, 0.0};
@@ -334,7 +333,8 @@ namespace {
 // lists the orbit under discrete.corrector_orbits.
 TEST(CliDiscreteOrbits, PaperPresetWithRk4FailsTheChatterRule) {
   const test_support::TempDir dir;
-  std::string text = test_support::read_all(std::string(DECOTUNE_SOURCE_DIR) + "/presets/paper.yaml");
+  std::string text =
+      test_support::read_all(std::string(DECOTUNE_SOURCE_DIR) + "/presets/paper.yaml");
   const std::string from = "discretisation: semi-implicit";
   const auto at = text.find(from);
   ASSERT_NE(at, std::string::npos);
@@ -348,7 +348,8 @@ TEST(CliDiscreteOrbits, PaperPresetWithRk4FailsTheChatterRule) {
     }
     return nlohmann::json();
   };
-  const test_support::CliRun bad = test_support::run_cli({"check", "--preset", rk4.string(), "--json"});
+  const test_support::CliRun bad =
+      test_support::run_cli({"check", "--preset", rk4.string(), "--json"});
   const auto bad_rule = chatter(bad);
   ASSERT_FALSE(bad_rule.is_null()) << bad.out << bad.err;
   EXPECT_FALSE(bad_rule["passed"].get<bool>());
@@ -368,7 +369,8 @@ TEST(CliDiscreteOrbits, PaperPresetWithRk4FailsTheChatterRule) {
   EXPECT_TRUE(orbits[0]["false_equilibrium"].get<bool>());
   EXPECT_NEAR(orbits[0]["max_amplitude"].get<double>(), 0.07379, 1e-5);
   EXPECT_NEAR(orbits[0]["tau"][0].get<double>(), 5.4133, 1e-4);
-  const test_support::CliRun semi = test_support::run_cli({"analyze", "--preset", "paper", "--json"});
+  const test_support::CliRun semi =
+      test_support::run_cli({"analyze", "--preset", "paper", "--json"});
   ASSERT_EQ(semi.code, kExitOk) << semi.err;
   EXPECT_TRUE(nlohmann::json::parse(semi.out)["discrete"]["corrector_orbits"].empty());
 }

@@ -7,8 +7,8 @@
 #include <limits>
 #include <map>
 #include <mutex>
-#include <tuple>
 #include <stdexcept>
+#include <tuple>
 
 #include "decotune/analysis/describing_function.hpp"
 #include "decotune/analysis/quasi_linear.hpp"
@@ -111,8 +111,9 @@ std::vector<PeriodicOrbit> periodic_orbits(const std::function<double(double)>& 
                                            const OrbitSearch& search) {
   if (!(search.lo < search.hi) || search.grid_points < 2 || search.max_period < 1 ||
       (search.log_grid && !(search.lo > 0.0))) {
-    throw std::invalid_argument("periodic_orbits: need lo < hi (lo > 0 on a log grid), "
-                                "grid_points >= 2, max_period >= 1");
+    throw std::invalid_argument(
+        "periodic_orbits: need lo < hi (lo > 0 on a log grid), "
+        "grid_points >= 2, max_period >= 1");
   }
   std::vector<double> x(static_cast<std::size_t>(search.grid_points));
   for (std::size_t i = 0; i < x.size(); ++i) {
@@ -194,8 +195,9 @@ std::vector<PeriodicOrbit> tau_map_orbits(Discretisation scheme, double a,
   using Key = std::tuple<int, double, double, double, int, bool, int>;
   static std::mutex mutex;
   static std::map<Key, std::vector<PeriodicOrbit>> cache;
-  const Key key{static_cast<int>(scheme), a,           search.lo,        search.hi,
-                search.grid_points,       search.log_grid, search.max_period};
+  const Key key{
+      static_cast<int>(scheme), a, search.lo, search.hi, search.grid_points, search.log_grid,
+      search.max_period};
   {
     const std::lock_guard<std::mutex> lock(mutex);
     if (const auto it = cache.find(key); it != cache.end()) return it->second;
@@ -461,9 +463,8 @@ ChatterBand corrector_chatter(const CorrectorParams& c, Discretisation scheme, d
   for (const double start : {10.0, 0.01}) {
     CorrectorState s{0.0, start * natural};
     double peak_to_peak = 0.0;
-    const double largest =
-        settled_band([&] { corrector.step(s, 0.0, 0.0, ts, scheme); }, [&] { return s.x2; }, 4000,
-                     400, &peak_to_peak);
+    const double largest = settled_band([&] { corrector.step(s, 0.0, 0.0, ts, scheme); },
+                                        [&] { return s.x2; }, 4000, 400, &peak_to_peak);
     if (start == 10.0) band.peak_to_peak = peak_to_peak;
     band.simulated = std::max(band.simulated, 2.0 * largest);
   }

@@ -142,9 +142,9 @@ std::vector<Rule> check_channel(const ChannelEstimators& e, Channel channel, Dis
        << " s, " << to_string(scheme);
     if (band.orbit_band) {
       eq << " (orbit prediction " << *band.orbit_band << " m/s: "
-         << (band.orbit_false_equilibrium ? "false equilibrium"
-                                          : "period-" + std::to_string(band.orbit_period) +
-                                                " orbit")
+         << (band.orbit_false_equilibrium
+                 ? "false equilibrium"
+                 : "period-" + std::to_string(band.orbit_period) + " orbit")
          << " of the tau map)";
     } else {
       eq << " (no attracting orbit of the tau map)";

@@ -200,7 +200,8 @@ int run_analyze(const AnalyzeArgs& args, std::ostream& out) {
         {"observer_chatter_band_quasi_linear", 2.0 * a.observer_boundary},
         {"observer_step_spectral_radius", a.observer_spectral_radius},
         {"corrector_step_spectral_radius", a.corrector_spectral_radius},
-        {"corrector_orbits", [&] {
+        {"corrector_orbits",
+         [&] {
            json orbits = json::array();
            for (const an::DiscreteOrbit& o : a.corrector_orbits) {
              orbits.push_back({{"period", o.period},

@@ -49,19 +49,19 @@ double tau_map(Discretisation scheme, double a, double tau);
 
 /// A periodic orbit of a scalar map f found by periodic_orbits().
 struct PeriodicOrbit {
-  int period;                 ///< minimal period n
-  std::vector<double> points; ///< x, f(x), ..., f^(n-1)(x), starting at the smallest point
-  double multiplier;          ///< d f^n / dx at the orbit: the product of f' over its points
-  bool attracting;            ///< |multiplier| < 1
+  int period;                  ///< minimal period n
+  std::vector<double> points;  ///< x, f(x), ..., f^(n-1)(x), starting at the smallest point
+  double multiplier;           ///< d f^n / dx at the orbit: the product of f' over its points
+  bool attracting;             ///< |multiplier| < 1
 };
 
 /// Where and how finely periodic_orbits() looks.
 struct OrbitSearch {
-  double lo{1e-3};           ///< the scanned interval [lo, hi] of starting points
+  double lo{1e-3};  ///< the scanned interval [lo, hi] of starting points
   double hi{1e3};
-  int grid_points{6001};     ///< scan points (log-spaced when log_grid, else uniform)
+  int grid_points{6001};  ///< scan points (log-spaced when log_grid, else uniform)
   bool log_grid{true};
-  int max_period{4};         ///< periods 1 .. max_period
+  int max_period{4};  ///< periods 1 .. max_period
 };
 
 /// Every periodic orbit of f with a point in [lo, hi] and period 1..max_period that the scan
@@ -165,8 +165,8 @@ struct ChatterBand {
   std::vector<DiscreteOrbit> orbits;
   /// 2 max_amplitude of the largest attracting orbit, nullopt when none attracts.
   std::optional<double> orbit_band;
-  int orbit_period{0};                 ///< that orbit's period in e (error_period)
-  bool orbit_false_equilibrium{false}; ///< whether it is a false equilibrium
+  int orbit_period{0};                  ///< that orbit's period in e (error_period)
+  bool orbit_false_equilibrium{false};  ///< whether it is a false equilibrium
 };
 ChatterBand corrector_chatter(const CorrectorParams& c, Discretisation scheme, double ts);
 
