@@ -124,8 +124,13 @@ std::vector<PeriodicOrbit> periodic_orbits(const std::function<double(double)>& 
   x.back() = search.hi;
   std::vector<PeriodicOrbit> found;
   std::vector<double> h(x.size());
+  std::vector<double> y = x;  // f^n(x) on the grid, one more f per period
   for (int n = 1; n <= search.max_period; ++n) {
-    for (std::size_t i = 0; i < x.size(); ++i) h[i] = iterate(f, x[i], n) - x[i];
+    for (std::size_t i = 0; i < x.size(); ++i) {
+      if (std::isfinite(y[i])) y[i] = f(y[i]);
+      if (!std::isfinite(y[i])) y[i] = std::numeric_limits<double>::quiet_NaN();
+      h[i] = y[i] - x[i];
+    }
     for (std::size_t i = 0; i + 1 < x.size(); ++i) {
       if (!std::isfinite(h[i]) || !std::isfinite(h[i + 1])) continue;
       double root;
