@@ -89,6 +89,28 @@ TEST(DiscreteOrbits, Rk4HasAnAttractingFalseEquilibriumWhereTheStepReturnsToOne)
   EXPECT_NEAR((tau_map(Discretisation::kRk4, 0.1, tau + d) - tau) / d, o.multiplier, 1e-3);
 }
 
+// As a -> 1 the RK4 step becomes linear, g(tau) -> R(-tau) = 1 - tau + tau^2/2 - tau^3/6 +
+// tau^4/24, and the false equilibrium tends to where R(-tau) = +1 besides 0, the root of
+// tau^3 - 4 tau^2 + 12 tau - 24 = 0 (2.7853, the quasi-linear tau_max of section 4.3): the
+// false equilibrium is the nonlinear form of RK4's multiplier leaving the unit circle through +1.
+// Measured tau* = 2.7958 at a = 0.99; the gap closes like 1 - a.
+TEST(DiscreteOrbits, Rk4FalseEquilibriumTendsToTheLinearStabilityLimit) {
+  double lo = 2.0, hi = 3.0;  // p(2) = -16 < 0 < p(3) = 3
+  for (int i = 0; i < 200; ++i) {
+    const double mid = 0.5 * (lo + hi);
+    (mid * mid * mid - 4 * mid * mid + 12 * mid - 24 < 0 ? lo : hi) = mid;
+  }
+  const double tau_max = 0.5 * (lo + hi);
+  EXPECT_NEAR(tau_max, 2.7853, 1e-4);
+  const std::vector<DiscreteOrbit> near_one = unit_orbits(Discretisation::kRk4, 0.999);
+  ASSERT_EQ(near_one.size(), 1u);
+  EXPECT_TRUE(near_one[0].false_equilibrium);
+  EXPECT_NEAR(near_one[0].tau[0], tau_max, 2e-3);
+  const std::vector<DiscreteOrbit> at_99 = unit_orbits(Discretisation::kRk4, 0.99);
+  ASSERT_EQ(at_99.size(), 1u);
+  EXPECT_NEAR(at_99[0].tau[0] - tau_max, 0.0105, 1e-3);
+}
+
 // Semi-implicit (backward Euler): g in (0, 1) solves g + tau g^a = 1, so T(tau) > tau everywhere:
 // no orbit of any period.
 TEST(DiscreteOrbits, SemiImplicitHasNone) {
