@@ -93,12 +93,13 @@ TEST(CliTune, OutWritesAPresetEveryCommandLoads) {
   EXPECT_EQ(params["k1"].get<double>(), tuned.estimators[Channel::kX].corrector.k1);
   EXPECT_EQ(params["k4"].get<double>(), tuned.estimators[Channel::kPsi].observer.k4);
   // The tuned preset runs, and check agrees with the tuning's verdict on the rules. The paper's
-  // set fails three warnings (observer.no_oscillation and both filtering rules); the tuned set
+  // set fails two warnings (observer.no_oscillation and observer.filtering; corrector.filtering
+  // passes at its operating point, docs/theory.md 7a); the tuned set
   // meets every rule, so check --strict passes, and it beats the paper's set on the held-out
   // seeds too.
   EXPECT_EQ(run_cli({"simulate", "--preset", (out / "tuned.yaml").string()}).code, kExitOk);
   EXPECT_EQ(r.code, kExitOk) << r.err;
-  EXPECT_EQ(report["constraints"]["violated_before"].size(), 3u);
+  EXPECT_EQ(report["constraints"]["violated_before"].size(), 2u);
   EXPECT_TRUE(report["constraints"]["satisfied"].get<bool>());
   const CliRun check = run_cli({"check", "--preset", (out / "tuned.yaml").string(), "--strict"});
   EXPECT_EQ(check.code, kExitOk) << check.out;

@@ -231,11 +231,15 @@ CorrectorPassThrough corrector_pass_through(const CorrectorParams& p, Discretisa
   const double slow_manifold = std::pow(corrector.c1() / corrector.c2(), 1.0 / a) *
                                random_input_gain(rho / a, op.position_error_std);
   op.pull_gain = std::max(op.dither_share * ts * corrector.c1() * n_rho, slow_manifold);
-  const double increment = ts * ts * corrector.c1() * n_rho * s1;
-  const double q = increment * increment *
-                   (readings_per_fix * d.mean_square +
-                    readings_per_fix * (readings_per_fix - 1.0) * d.mean * d.mean) /
-                   (steps_per_fix * ts);
+  // The walk's intensity: the dither's bursts, plus the continuous slow manifold's low-pass of
+  // the held noise (s1^2 g^2 / f1, the intensity whose stationary variance is s1^2 g / (2 f1)).
+  const double hold_moments = readings_per_fix * d.mean_square +
+                              readings_per_fix * (readings_per_fix - 1.0) * d.mean * d.mean;
+  const double increment = ts * ts * corrector.c1() * n_rho * s1;  // per unit share (m)
+  const double q_dither =
+      hold_moments > 0.0 ? std::pow(increment * std::sqrt(hold_moments), 2) / (steps_per_fix * ts)
+                         : 0.0;
+  const double q = q_dither + s1 * s1 * slow_manifold * slow_manifold / f1;
   r.position_noise = {std::sqrt(window_mean_square(q / (2.0 * op.pull_gain), op.pull_gain, window)),
                       "pinned: n1 through the share of the position term the velocity term's "
                       "answer to the radar's steps lets through, over the metric window" +

@@ -32,7 +32,7 @@ constexpr double kObserverNoiseFactor = 1.25;
 constexpr double kGainFactor = 1.25;        // describing functions at alpha_c >= 0.05
 constexpr double kPhaseDegrees = 10.0;
 constexpr double kObserverModeFactor = 1.15;
-constexpr double kBandFactor = 1.1;         // the position term narrows the period-2 band 2-3%
+constexpr double kBandFactor = 1.2;  // the position term moves the orbit: Euler 1-3%, RK4 to 18%
 
 void settle(VerifiedQuantity& q, bool absolute = false) {
   if (!q.predicted || !q.measured) return;
@@ -265,21 +265,25 @@ Verification verify_channel(const ChannelEstimators& e, Channel channel, Discret
   // Chatter bands at rest.
   const ChatterBand band = corrector_chatter(e.corrector, scheme, ts);
   {
+    // Below a thousandth of chatter_max a band counts as none (the continuous corrector's own
+    // slow pull leaves up to 5e-5 m/s at alpha_c = 0.9).
+    const double floor = 1e-3 * tol.chatter_max;
     VerifiedQuantity q{"corrector.chatter_band", "m/s", std::nullopt, band.simulated, kBandFactor,
-                       1e-12, std::nullopt, "", "the discrete corrector at rest, settled"};
-    if (implicit) {
-      q.predicted = 0.0;
-      q.model = "semi-implicit: a contraction, no orbit (docs/theory.md 4.2)";
-    } else if (band.predicted) {
-      q.predicted = *band.predicted;
-      q.model = "the period-2 orbit of the velocity term (docs/theory.md 4.1)";
+                       floor, std::nullopt, "", "the discrete corrector at rest, settled: 2 max|xh2 - y2|"};
+    if (band.orbit_band) {
+      q.predicted = *band.orbit_band;
+      q.model = std::string("the largest attracting orbit of the tau map: ") +
+                (band.orbit_false_equilibrium ? "a false equilibrium"
+                                              : "period " + std::to_string(band.orbit_period)) +
+                " (docs/theory.md 4.1)";
     } else {
-      q.model = "no prediction of this scheme's orbits";
+      q.predicted = 0.0;
+      q.model = "no attracting orbit of the tau map (docs/theory.md 4.1)";
     }
     settle(q);
     v.quantities.push_back(q);
     VerifiedQuantity o{"observer.chatter_band", "m/s", std::nullopt,
-                       observer_chatter(e.observer, scheme, ts), kBandFactor, 1e-12, std::nullopt,
+                       observer_chatter(e.observer, scheme, ts), kBandFactor, floor, std::nullopt,
                        "", "the discrete observer at rest, settled"};
     if (implicit) {
       o.predicted = 0.0;
