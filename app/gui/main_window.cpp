@@ -22,6 +22,7 @@
 #include "plot_area.hpp"
 #include "recent_files.hpp"
 #include "rule_panel.hpp"
+#include "verification_panel.hpp"
 #include "tuning_panel.hpp"
 
 namespace decotune::gui {
@@ -64,6 +65,14 @@ MainWindow::MainWindow(QWidget* parent) : QMainWindow(parent) {
   bottom->setFeatures(QDockWidget::DockWidgetMovable | QDockWidget::DockWidgetFloatable);
   bottom->setWidget(rules_);
   addDockWidget(Qt::BottomDockWidgetArea, bottom);
+  verification_ = new VerificationPanel;
+  auto* measured = new QDockWidget(tr("Predicted against measured"));
+  measured->setObjectName("verification_dock");
+  measured->setFeatures(QDockWidget::DockWidgetMovable | QDockWidget::DockWidgetFloatable);
+  measured->setWidget(verification_);
+  addDockWidget(Qt::BottomDockWidgetArea, measured);
+  tabifyDockWidget(bottom, measured);
+  bottom->raise();
   resizeDocks({bottom}, {220}, Qt::Vertical);
 
   status_ = new QLabel;
@@ -246,6 +255,7 @@ void MainWindow::on_live(const LiveUpdate& update) {
 
 void MainWindow::on_extended(const ExtendedUpdate& update) {
   plots_->show_extended(update);
+  if (update.extended) verification_->show_verification(update.extended->verification);
   QString text = status_->text();
   text.replace(tr("describing function and chatter..."),
                tr("describing function and chatter in %1 ms").arg(update.seconds * 1e3, 0, 'f', 0));
@@ -258,6 +268,7 @@ void MainWindow::on_failed(const FailedUpdate& update) {
   // Nothing of an earlier set stays on show as if it were this one's.
   plots_->show_not_computed(update.message, update.extended_only);
   if (update.check) rules_->show_report(*update.check, true);
+  verification_->clear(tr("Not measured: %1").arg(update.message));
   status_->setText(
       update.extended_only
           ? tr("Cannot compute the describing function and chatter: %1").arg(update.message)

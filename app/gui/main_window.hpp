@@ -21,6 +21,7 @@ class ParameterEditor;
 class PlotArea;
 class RecentFiles;
 class RulePanel;
+class VerificationPanel;
 class TuningPanel;
 
 class MainWindow : public QMainWindow {
@@ -51,6 +52,7 @@ class MainWindow : public QMainWindow {
   LiveController& controller() noexcept { return controller_; }
   ParameterEditor* editor() const noexcept { return editor_; }
   RulePanel* rules() const noexcept { return rules_; }
+  VerificationPanel* verification() const noexcept { return verification_; }
   PlotArea* plots() const noexcept { return plots_; }
   /// The panel of the "Tuning" tab (of the plot area), and the tab itself.
   TuningPanel* tuning() const noexcept { return tuning_; }
@@ -104,6 +106,7 @@ class MainWindow : public QMainWindow {
   LiveController controller_;
   ParameterEditor* editor_{nullptr};
   RulePanel* rules_{nullptr};
+  VerificationPanel* verification_{nullptr};
   PlotArea* plots_{nullptr};
   RecentFiles* recent_{nullptr};
   TuningPanel* tuning_{nullptr};

@@ -2,6 +2,7 @@
 // edits give one result for the last of them, undo/redo restores values and results, presets
 // round-trip through files, a compared set is overlaid dashed, and bad files change nothing.
 #include "main_window.hpp"
+#include "verification_panel.hpp"
 
 #include <qcustomplot.h>
 
@@ -129,6 +130,28 @@ class MainWindowTest : public QObject {
     }
     QVERIFY(w_->rules()->table()->rowCount() > 0);
     QCOMPARE(w_->rules()->verdict_text("corrector.no_oscillation", Channel::kX), QString("pass"));
+  }
+
+  // The slower stage measures every prediction on the estimator: the panel shows each quantity
+  // with the library's numbers, and the paper's set at 10 ms agrees everywhere it predicts.
+  void showsEveryPredictionBesideItsMeasurement() {
+    decotune::gui::VerificationPanel* panel = w_->verification();
+    QVERIFY(panel->table()->rowCount() > 10);
+    const auto& preset = w_->document().preset();
+    const decotune::analysis::Verification v = decotune::analysis::verify_channel(
+        preset.estimators[Channel::kX], Channel::kX, preset.estimators.discretisation,
+        preset.estimators.sample_period_s, preset.tolerances, w_->document().scenario());
+    QCOMPARE(panel->table()->rowCount(), static_cast<int>(v.quantities.size()));
+    for (const auto& q : v.quantities) {
+      const int row = panel->row_of(QString::fromStdString(q.id));
+      QVERIFY2(row >= 0, q.id.c_str());
+      QCOMPARE(panel->table()->item(row, decotune::gui::VerificationPanel::kMeasured)->text(),
+               QString::number(*q.measured, 'g', 4));
+      QCOMPARE(panel->table()->item(row, decotune::gui::VerificationPanel::kAgrees)->text(),
+               QString("yes"));
+    }
+    QVERIFY2(panel->summary()->text().startsWith("Every prediction agrees"),
+             qPrintable(panel->summary()->text()));
   }
 
   void typingK2FlipsNoOscillationAndChangesThePlots() {

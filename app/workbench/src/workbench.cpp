@@ -229,6 +229,9 @@ std::optional<ExtendedResult> compute_extended(const Request& request,
     c.quasi_linear.push_back(band.quasi_linear);
     c.simulated.push_back(band.simulated);
   }
+  if (cancelled()) return std::nullopt;
+  x.verification = analysis::verify_channel(e, request.scenario.channel, scheme, ts,
+                                            request.tolerances, request.scenario);
   return x;
 }
 

@@ -6,8 +6,9 @@
 //
 // The work comes in two stages so that an edit redraws quickly: compute_live() (the simulation,
 // the quasi-linear analysis at the design amplitudes, the rules of every channel) and
-// compute_extended() (describing-function identification by simulation and the chatter sweep
-// over Ts), which takes longer and may be cancelled.
+// compute_extended() (describing-function identification by simulation, the chatter sweep over
+// Ts, and every prediction measured on the estimator, analysis::verify_channel), which takes
+// longer and may be cancelled.
 #include <atomic>
 #include <cstddef>
 #include <cstdint>
@@ -18,6 +19,7 @@
 
 #include "decotune/analysis/channel_analysis.hpp"
 #include "decotune/analysis/rules.hpp"
+#include "decotune/analysis/verification.hpp"
 #include "decotune/engine/parameters.hpp"
 #include "decotune/engine/scenario.hpp"
 #include "decotune/engine/simulator.hpp"
@@ -99,6 +101,9 @@ struct ExtendedResult {
   /// observer (that path's identified gain is sigma -> xh4's with the derivative: b0 s / den).
   std::vector<IdentificationPoint> corrector, observer;
   ChatterSweep chatter;
+  /// Every prediction of the analysis beside its measurement on the scenario's channel
+  /// (analysis::verify_channel at the request's tolerances, on its scenario).
+  analysis::Verification verification;
 };
 
 /// The rules of a channel depend on its estimators, the scheme, Ts, the tolerances and the
