@@ -10,7 +10,8 @@ target_link_libraries(decotune_step_profile PRIVATE decotune::engine)
 decotune_warnings(decotune_step_profile)
 
 add_executable(decotune_bench_analysis analysis_bench.cpp)
-target_link_libraries(decotune_bench_analysis PRIVATE decotune::analysis benchmark::benchmark)
+target_link_libraries(decotune_bench_analysis PRIVATE decotune::analysis decotune::presets
+                                                      benchmark::benchmark)
 decotune_warnings(decotune_bench_analysis)
 
 add_executable(decotune_bench_flight flight_bench.cpp)

@@ -96,16 +96,18 @@ struct VelocityStep {
 VelocityStep velocity_step(double u, double c, double a) {
   const double au = std::fabs(u);
   if (au == 0.0) return {0.0, a < 1.0 ? 0.0 : 1.0 / (1.0 + c)};
-  // The root lies in (0, min(|u|, (|u| / c)^(1/a))]; bisect in log z.
-  const double hi0 = std::min(au, a > 0.0 ? std::pow(au / c, 1.0 / a) : au);
-  double hi = hi0, lo = std::max(hi0 * 1e-300, std::numeric_limits<double>::min());
-  auto f = [&](double z) { return z + c * std::pow(z, a) - au; };
-  for (int i = 0; i < 80 && lo < hi * (1.0 - 1e-13); ++i) {
-    const double mid = std::sqrt(lo * hi);
-    (f(mid) < 0.0 ? lo : hi) = mid;
+  // In v = log z, phi(v) = e^v + c e^(a v) - |u| is increasing and convex, so Newton's method
+  // from hi = min(|u|, (|u| / c)^(1/a)), which is not below the root, falls monotonically onto it.
+  // Worked in logs throughout: z underflows for small |u| at small a.
+  const double log_u = std::log(au);
+  double v = a > 0.0 ? std::min(log_u, (log_u - std::log(c)) / a) : log_u;
+  for (int i = 0; i < 100; ++i) {
+    const double z = std::exp(v), za = c * std::exp(a * v);
+    const double step = (z + za - au) / (z + a * za);
+    v -= step;
+    if (!(std::fabs(step) > 1e-14)) break;
   }
-  const double z = std::sqrt(lo * hi);
-  return {std::copysign(z, u), 1.0 / (1.0 + c * a * std::pow(z, a - 1.0))};
+  return {std::copysign(std::exp(v), u), 1.0 / (1.0 + c * a * std::exp((a - 1.0) * v))};
 }
 
 }  // namespace
@@ -118,7 +120,7 @@ DitherShare dither_share(const NoiseModel& noise, double step_std, double c, dou
   // constant position term p reaches z_(k+1) as r_(k+1) p with r_(k+1) = Z'(z_k) (1 + r_k): the
   // chain's total R = sum r_k over the steps until the next reading. Its first two moments
   // over u, by the trapezoid rule on a log grid from 1e-9 to 1e3 step deviations (both halves).
-  const int n = 1500;
+  const int n = 400;
   const double lo = std::log(1e-9 * step_std), hi = std::log(1e3 * step_std);
   double previous_u = 0.0, previous_m1 = 0.0, previous_m2 = 0.0;
   for (int i = 0; i <= n; ++i) {
@@ -129,7 +131,7 @@ DitherShare dither_share(const NoiseModel& noise, double step_std, double c, dou
       r = v.slope * (1.0 + r);
       z = v.z;
       total += r;
-      if (r < 1e-300) break;
+      if (r < 1e-300 || z == 0.0) break;
     }
     const double f = difference_density(noise, u);
     const double m1 = f * total, m2 = f * total * total;

@@ -57,10 +57,23 @@ CorrectorBalance corrector_balance(const CorrectorParams& p, double a_c1, double
   if (!(f(lo) <= 0.0 && f(hi) >= 0.0)) {
     throw std::domain_error("corrector balance: no finite a1 at this amplitude");
   }
+  // Newton in u, f'(u) = 1 + (a - 1) e^(2u) / (w^2 + e^(2u)) >= a, kept inside the bracket.
+  double u = 0.5 * (lo + hi);
   for (int i = 0; i < 200 && hi - lo > 1e-15 * std::max(1.0, std::fabs(hi)); ++i) {
-    const double mid = 0.5 * (lo + hi);
-    (f(mid) < 0.0 ? lo : hi) = mid;
+    const double fu = f(u);
+    if (fu == 0.0) break;
+    (fu < 0.0 ? lo : hi) = u;
+    const double share = 1.0 / (1.0 + std::exp(2.0 * (log_w - u)));  // e^(2u) / (w^2 + e^(2u))
+    const double next = u - fu / (1.0 + (a - 1.0) * share);
+    if (!(next > lo && next < hi)) {
+      u = 0.5 * (lo + hi);  // Newton left the bracket: bisect
+      continue;
+    }
+    const double change = std::fabs(next - u);
+    u = next;
+    if (change <= 1e-15 * std::max(1.0, std::fabs(u))) break;
   }
+  lo = hi = u;
   // a1 may exceed the range of a double (alpha_c near 0 at a small amplitude): then it is +inf
   // and A_c2 is 0, the velocity term pinning xh2 to y2 exactly.
   const double a1 = std::exp(0.5 * (lo + hi));
