@@ -15,6 +15,7 @@
 #include <variant>
 
 #include "decotune/analysis/channel_analysis.hpp"
+#include "decotune/analysis/pass_through.hpp"
 #include "decotune/analysis/verification.hpp"
 #include "decotune/presets/presets.hpp"
 
@@ -45,6 +46,34 @@ BENCHMARK(BM_AnalyzeChannel)
     ->Args({static_cast<int>(Discretisation::kSemiImplicit), 10})
     ->Args({static_cast<int>(Discretisation::kSemiImplicit), 1})
     ->Unit(benchmark::kMillisecond);
+
+// The quasi-linear part's costliest pieces: the corrector's balance on the maps' 200 amplitudes x
+// 50 alphas, and the noise pass-through at the scenario's operating point.
+void BM_CorrectorBalanceMaps(benchmark::State& state) {
+  const AnalysisGrid grid;
+  const std::vector<double> amplitudes =
+      log_grid(grid.amplitude_min, grid.amplitude_max, grid.map_amplitudes);
+  for (auto _ : state) {
+    for (int i = 0; i < grid.map_alphas; ++i) {
+      CorrectorParams p = kPaper.corrector;
+      p.alpha_c = (i + 0.5) / grid.map_alphas;
+      for (double a : amplitudes) benchmark::DoNotOptimize(corrector_at_amplitude(p, a).a1);
+    }
+  }
+}
+BENCHMARK(BM_CorrectorBalanceMaps)->Unit(benchmark::kMillisecond);
+
+void BM_CorrectorPassThrough(benchmark::State& state) {
+  const double ts = 1e-3 * static_cast<double>(state.range(0));
+  state.SetLabel("semi-implicit, Ts " + std::to_string(state.range(0)) + " ms");
+  const RuleContext context = rule_context(gps_large_error());
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(
+        corrector_pass_through(kPaper.corrector, Discretisation::kSemiImplicit, ts, context, 1.0)
+            .position_noise.value);
+  }
+}
+BENCHMARK(BM_CorrectorPassThrough)->Arg(10)->Arg(1)->Unit(benchmark::kMillisecond);
 
 void BM_VerifyChannel(benchmark::State& state) {
   const auto scheme = static_cast<Discretisation>(state.range(0));

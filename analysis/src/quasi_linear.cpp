@@ -40,8 +40,7 @@ CorrectorBalance corrector_balance(const CorrectorParams& p, double a_c1, double
   const double gain = p.k2 * omega(p.alpha_c) * std::pow(p.eps_c, -3.0);  // a1 = gain A_c2^(a-1)
   const double a = p.alpha_c;
   // f(u) = u - log(gain) - (a - 1) (log(a0 A_c1) - log|j w + e^u|), u = log a1; f' >= a > 0
-  // (and f' = 1 at a = 1, where a1 = gain). The root is bracketed by growing steps from the
-  // amplitude-free guess log(gain).
+  // (and f' = 1 at a = 1, where a1 = gain).
   const double log_w = std::log(w);
   auto f = [&](double u) {
     // log|j w + e^u| without overflow for any u.
@@ -49,7 +48,14 @@ CorrectorBalance corrector_balance(const CorrectorParams& p, double a_c1, double
                                      : log_w + 0.5 * std::log1p(std::exp(2.0 * (u - log_w)));
     return u - std::log(gain) - (a - 1.0) * (std::log(a0 * a_c1) - log_mag);
   };
-  double lo = std::log(gain), hi = lo;
+  // Start from the limits a1 >> w (f = a u - log(gain) - (a-1) log(a0 A_c1)) and a1 << w: the
+  // larger of their roots is the root with |j w + e^u| replaced by max(w, e^u), which it exceeds
+  // by at most sqrt(2), so the root lies at most (1 - a) log(2) / (2 a) above it.
+  const double log_a0a = std::log(a0 * a_c1);
+  const double u_fast = a > 0.0 ? (std::log(gain) + (a - 1.0) * log_a0a) / a : std::log(gain);
+  const double u_slow = std::log(gain) + (a - 1.0) * (log_a0a - log_w);
+  const double u0 = std::isfinite(u_fast) ? std::max(u_fast, u_slow) : std::log(gain);
+  double lo = u0 - 0.5, hi = u0 + 0.5;
   double step = 1.0;
   for (int k = 0; k < 64 && f(lo) > 0.0; ++k, step *= 2.0) lo -= step;
   step = 1.0;
@@ -58,7 +64,7 @@ CorrectorBalance corrector_balance(const CorrectorParams& p, double a_c1, double
     throw std::domain_error("corrector balance: no finite a1 at this amplitude");
   }
   // Newton in u, f'(u) = 1 + (a - 1) e^(2u) / (w^2 + e^(2u)) >= a, kept inside the bracket.
-  double u = 0.5 * (lo + hi);
+  double u = std::clamp(u0, lo, hi);
   for (int i = 0; i < 200 && hi - lo > 1e-15 * std::max(1.0, std::fabs(hi)); ++i) {
     const double fu = f(u);
     if (fu == 0.0) break;
