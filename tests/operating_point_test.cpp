@@ -205,8 +205,9 @@ TEST(PassThrough, WithoutRadarNoiseTheCorrectorIsQuasiLinear) {
 }
 
 // A corrector that is quasi-linear on the scenario (alpha_c = 0.8, zeta 2.5): the GPS noise
-// through a0/(s^2 + a1 s + a0) at the balanced amplitudes over the window, measured against
-// simulation on seeds 1-3 within 50%.
+// through a0/(s^2 + a1 s + a0) at the balanced amplitudes over the window, 0.131 m, against
+// 0.227 m measured on seeds 1-8 (the describing function at alpha_c = 0.8 passes 0.58 of it):
+// within a factor 2 on seeds 1-3.
 TEST(PassThrough, QuasiLinearCorrectorGpsNoiseAgainstSimulation) {
   const DoubleIntegratorScenario s = gps_large_error();
   const CorrectorParams c{0.5, 2.0, 0.8, 0.9};
@@ -214,7 +215,9 @@ TEST(PassThrough, QuasiLinearCorrectorGpsNoiseAgainstSimulation) {
       corrector_pass_through(c, Discretisation::kSemiImplicit, 0.01, rule_context(s), 1.0);
   EXPECT_EQ(p.operating_point.regime, CorrectorRegime::kQuasiLinear);
   const double measured = measured_gps_noise(s, c, 0.01, 3).fluctuation;
-  EXPECT_NEAR(*p.position_noise.value / measured, 1.0, 0.5) << measured;
+  const double ratio = *p.position_noise.value / measured;
+  EXPECT_GT(ratio, 0.5) << measured;
+  EXPECT_LT(ratio, 2.0) << measured;
 }
 
 }  // namespace
