@@ -688,6 +688,7 @@ std::vector<PresetCommand> preset_commands() {
 std::vector<PresetCommand> scenario_commands() {
   return {
       {"Check", {"check", "--json"}, {}},
+      {"Analyze", {"analyze", "--json"}, {}},
       {"Simulate", {"simulate", "--json", "--out", "@/out"}, {"@/out"}},
       {"Tune", {"tune", "--preset", "@/p.yaml", "--max-evals", "2", "--out", "@/out"}, {"@/out"}},
       {"Plot", {"plot", "--figure", "damping", "--out", "@/out.png"}, {"@/out.png"}},
@@ -785,6 +786,11 @@ std::vector<Row> flag_rows() {
           {"@/out"}),
       row("QuadrotorScenario_Check", {"check", "--scenario", "paper-flight"},
           {"--scenario: expected a double-integrator scenario"}),
+      row("QuadrotorScenario_AnalyzeVerify", {"analyze", "--verify", "--scenario", "paper-flight"},
+          {"--scenario: expected a double-integrator scenario"}),
+      row("UnknownScenarioName_Analyze", {"analyze", "--scenario", "stepp"}, {"stepp"}),
+      row("FolderAsScenario_Analyze", {"analyze", "--scenario", "@/dir"},
+          {"@/dir", "got a directory"}),
       row("QuadrotorScenario_Plot", {"plot", "--scenario", "paper-flight", "--out", "@/out"},
           {"--scenario"}, {"@/out"}),
       row("UnknownChannel_Simulate", {"simulate", "--channel", "w"},

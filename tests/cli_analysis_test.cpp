@@ -39,6 +39,44 @@ TEST(CliDf, BadValuesAreUsageErrors) {
   EXPECT_EQ(cli({"df", "--amplitude", "1"}).code, kExitBadInput);
 }
 
+// analyze --verify --json: every quantity with its prediction and measurement, agreeing for the
+// paper's set; the rules carry where their values come from; without --verify there is no
+// verification and the corrector's operating point is there either way.
+TEST(CliAnalyze, VerifyPutsEveryPredictionBesideItsMeasurement) {
+  const Result r = cli({"analyze", "--preset", "paper", "--verify", "--json"});
+  ASSERT_EQ(r.code, kExitOk) << r.err;
+  const auto doc = nlohmann::json::parse(r.out);
+  const auto& v = doc["verification"];
+  EXPECT_EQ(v["scenario"], "gps-large-error");
+  EXPECT_EQ(v["seeds"], 8);
+  ASSERT_GT(v["quantities"].size(), 15u);
+  for (const auto& q : v["quantities"]) {
+    for (const char* key : {"id", "unit", "predicted", "measured", "tolerance", "agrees", "model",
+                            "measurement"}) {
+      EXPECT_TRUE(q.contains(key)) << key;
+    }
+    ASSERT_TRUE(q["measured"].is_number()) << q["id"];
+    ASSERT_TRUE(q["predicted"].is_number()) << q["id"];
+    EXPECT_TRUE(q["agrees"].get<bool>()) << q.dump();
+  }
+  EXPECT_EQ(doc["corrector"]["operating_point"]["regime"], "pinned");
+  for (const auto& rule : doc["rules"]) {
+    const std::string source = rule["source"];
+    EXPECT_TRUE(source == "closed form" || source == "predicted" || source == "simulated")
+        << rule["id"] << ": " << source;
+  }
+  const Result plain = cli({"analyze", "--preset", "paper", "--json"});
+  ASSERT_EQ(plain.code, kExitOk) << plain.err;
+  const auto p = nlohmann::json::parse(plain.out);
+  EXPECT_FALSE(p.contains("verification"));
+  EXPECT_EQ(p["corrector"]["operating_point"], doc["corrector"]["operating_point"]);
+  // The human-readable form prints the same table.
+  const Result text = cli({"analyze", "--preset", "paper", "--verify"});
+  ASSERT_EQ(text.code, kExitOk) << text.err;
+  EXPECT_NE(text.out.find("corrector.position_noise_rms"), std::string::npos) << text.out;
+  EXPECT_EQ(text.out.find(" NO "), std::string::npos) << text.out;
+}
+
 TEST(CliAnalyze, JsonHasThePinnedFieldsBodeAndMaps) {
   const Result r = cli({"analyze", "--preset", "paper", "--amplitude", "0.5", "--json"});
   ASSERT_EQ(r.code, kExitOk) << r.err;

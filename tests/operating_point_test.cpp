@@ -13,6 +13,7 @@
 #include "decotune/analysis/identification.hpp"
 #include "decotune/analysis/pass_through.hpp"
 #include "decotune/analysis/quasi_linear.hpp"
+#include "decotune/engine/random.hpp"
 #include "decotune/engine/simulator.hpp"
 #include "decotune/presets/presets.hpp"
 
@@ -116,6 +117,38 @@ TEST(DifferenceDensity, IntegratesToOneWithTwiceTheVariance) {
         << to_string(n.kind);
   }
   EXPECT_EQ(difference_density({}, 0.0), 0.0);
+}
+
+// The window's mean square about its mean of a first-order process, against an ensemble of
+// exactly discretised Ornstein-Uhlenbeck paths (1000 paths of 1000 steps: the ensemble's relative
+// standard error is at most 4.5%, a path's window variance having a relative spread of at most
+// sqrt(2), so 15% bounds it), slow, medium and fast against the window, and the random walk.
+TEST(WindowMeanSquare, IsTheEnsembleVarianceAboutTheWindowMean) {
+  const double q = 2.0, window = 10.0;
+  for (double g : {0.0, 0.01, 0.3, 10.0}) {
+    Rng rng(7);
+    const int paths = 1000, steps = 1000;
+    const double dt = window / steps;
+    const double phi = std::exp(-g * dt);
+    const double innovation =
+        g > 0.0 ? std::sqrt(q / (2 * g) * (1 - phi * phi)) : std::sqrt(q * dt);
+    double sum = 0.0;
+    for (int p = 0; p < paths; ++p) {
+      double x = g > 0.0 ? std::sqrt(q / (2 * g)) * rng.normal() : 0.0;  // stationary start
+      double s1 = 0.0, s2 = 0.0;
+      for (int k = 0; k < steps; ++k) {
+        x = phi * x + innovation * rng.normal();
+        s1 += x;
+        s2 += x * x;
+      }
+      sum += s2 / steps - (s1 / steps) * (s1 / steps);
+    }
+    const double expected = window_mean_square(q, g, window);
+    EXPECT_NEAR(sum / paths / expected, 1.0, 0.15) << "g " << g;
+  }
+  EXPECT_DOUBLE_EQ(window_mean_square(q, 0.0, window), q * window / 6);
+  EXPECT_DOUBLE_EQ(window_mean_square(q, 0.5, 0.0), q / (2 * 0.5));
+  EXPECT_EQ(window_mean_square(0.0, 0.0, window), 0.0);
 }
 
 DoubleIntegratorScenario gps_large_error() {

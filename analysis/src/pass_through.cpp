@@ -81,6 +81,16 @@ double difference_density(const NoiseModel& n, double x) {
   return 0.0;
 }
 
+double window_mean_square(double q, double g, double window) {
+  if (!(q > 0.0)) return 0.0;
+  if (!(window > 0.0) || !std::isfinite(window)) {
+    return g > 0.0 ? q / (2.0 * g) : std::numeric_limits<double>::infinity();
+  }
+  const double x = g * window;
+  if (x < 1e-4) return q * window * (1.0 / 6.0 - x / 24.0);
+  return q / (2.0 * g) * (1.0 - 2.0 / x + 2.0 * (-std::expm1(-x)) / (x * x));
+}
+
 std::string_view to_string(CorrectorRegime r) noexcept {
   return r == CorrectorRegime::kPinned ? "pinned" : "quasi-linear";
 }
@@ -148,17 +158,10 @@ DitherShare dither_share(const NoiseModel& noise, double step_std, double c, dou
 
 namespace {
 
-// Mean square about its own mean, over a window of length L, of a stationary first-order
-// process of variance s2 and rate g (1/s): s2 h(g L), h(x) = 1 - 2/x + 2 (1 - e^-x)/x^2, which
-// is x/3 - x^2/12 + ... for a slow process (a random walk of intensity 2 g s2: its window
-// variance 2 g s2 L / 6) and 1 - 2/x for a fast one. L <= 0 gives s2.
-double window_mean_square(double s2, double g, double window) {
-  if (!(window > 0.0) || !std::isfinite(window)) return s2;
-  const double x = g * window;
-  if (!(x > 0.0)) return 0.0;
-  const double h = x < 1e-4 ? x / 3.0 - x * x / 12.0
-                            : 1.0 - 2.0 / x + 2.0 * (-std::expm1(-x)) / (x * x);
-  return s2 * h;
+// The same for a process given by its stationary RMS s and rate g (the intensity 2 g s^2).
+double window_rms(double s, double g, double window) {
+  if (!(s > 0.0)) return 0.0;
+  return std::sqrt(window_mean_square(2.0 * g * s * s, g, window));
 }
 
 // The slowest pole's rate of s^2 + a1 s + a0 (1/s): the real part of the pair, or the slow real
@@ -206,12 +209,10 @@ CorrectorPassThrough corrector_pass_through(const CorrectorParams& p, Discretisa
     op.pull_gain = slowest_rate(m);
     const double s1_stationary = passed_noise_low_pass(m.a0, m.a1, s1, f1);
     const double s2_stationary = passed_noise_scaled(m.a1, m.a0, m.a1, s2, f2);
-    r.position_noise = {std::sqrt(window_mean_square(s1_stationary * s1_stationary,
-                                                     op.pull_gain, window)),
+    r.position_noise = {window_rms(s1_stationary, op.pull_gain, window),
                         "quasi-linear: n1 through a0/(s^2 + a1 s + a0) at the balanced "
                         "amplitudes, over the metric window" + explicit_note};
-    r.velocity_noise = {std::sqrt(window_mean_square(s2_stationary * s2_stationary,
-                                                     op.pull_gain, window)),
+    r.velocity_noise = {window_rms(s2_stationary, op.pull_gain, window),
                         "quasi-linear: n2 through a1/(s^2 + a1 s + a0), over the metric window" +
                             explicit_note};
     return r;
@@ -242,12 +243,11 @@ CorrectorPassThrough corrector_pass_through(const CorrectorParams& p, Discretisa
       hold_moments > 0.0 ? std::pow(increment * std::sqrt(hold_moments), 2) / (steps_per_fix * ts)
                          : 0.0;
   const double q = q_dither + s1 * s1 * slow_manifold * slow_manifold / f1;
-  r.position_noise = {std::sqrt(window_mean_square(q / (2.0 * op.pull_gain), op.pull_gain, window)),
+  r.position_noise = {std::sqrt(window_mean_square(q, op.pull_gain, window)),
                       "pinned: n1 through the share of the position term the velocity term's "
                       "answer to the radar's steps lets through, over the metric window" +
                           explicit_note};
-  r.velocity_noise = {std::sqrt(window_mean_square(s2 * s2 / f2 / (2.0 * op.pull_gain),
-                                                   op.pull_gain, window)),
+  r.velocity_noise = {std::sqrt(window_mean_square(s2 * s2 / f2, op.pull_gain, window)),
                       "pinned: xh1 integrates y2, so n2 walks xh1 over the metric window" +
                           explicit_note};
   return r;
@@ -258,8 +258,7 @@ Prediction observer_pass_through(const ObserverParams& p, double ts, const RuleC
   const SecondOrder m = observer_quasi_linear(p, observer_amplitude);
   const double f2 = std::min(ctx.velocity_rate_hz, 1.0 / ts);
   const double stationary = passed_noise_band_pass(m.a0, m.a1, ctx.velocity_noise_std, f2);
-  return {std::sqrt(window_mean_square(stationary * stationary, slowest_rate(m),
-                                       ctx.window_end_s - ctx.window_start_s)),
+  return {window_rms(stationary, slowest_rate(m), ctx.window_end_s - ctx.window_start_s),
           "quasi-linear: n2 through b0 s/(s^2 + b1 s + b0) at A_o, over the metric window"};
 }
 

@@ -160,6 +160,13 @@ int run_analyze(const AnalyzeArgs& args, std::ostream& out) {
         << fmt("%.3g", op.balance.a_c2) << " m/s against radar steps of "
         << fmt("%.3g", op.velocity_step_std) << " m/s RMS), GPS pull "
         << fmt("%.3g", op.pull_gain) << " 1/s\n"
+        << "    noise passed over the metric window: GPS n1 -> xh1 "
+        << (pass.position_noise.value ? fmt("%.3g", *pass.position_noise.value) : "-")
+        << " m, radar n2 -> xh1 "
+        << (pass.velocity_noise.value ? fmt("%.3g", *pass.velocity_noise.value) : "-")
+        << " m; observer n2 -> xh4 "
+        << (a.observer_pass_through.value ? fmt("%.3g", *a.observer_pass_through.value) : "-")
+        << " m/s^2\n"
         << "  observer (eq. 14) at A_o = " << a.observer_amplitude << ":\n"
         << "    omega_n = " << fmt("%.6g", a.observer.natural_frequency())
         << " rad/s, zeta = " << fmt("%.6g", a.observer.damping())
@@ -359,11 +366,11 @@ int run_check(const CheckArgs& args, std::ostream& out) {
       out << ":\n";
       for (const an::Rule& r : report.rules) {
         if (r.channel != g.front()) continue;
-        char line[256];
-        std::snprintf(line, sizeof line, "    %-4s %-7s %-34s %12.6g %-2s %-12.6g %s\n",
+        char line[160];
+        std::snprintf(line, sizeof line, "    %-4s %-7s %-34s %12.6g %-2s %-12.6g ",
                       r.passed ? "pass" : "FAIL", std::string(an::to_string(r.severity)).c_str(),
-                      r.id.c_str(), r.value, r.relation.c_str(), r.threshold, r.equation.c_str());
-        out << line;
+                      r.id.c_str(), r.value, r.relation.c_str(), r.threshold);
+        out << line << r.equation << "\n";  // the equation whole, however long
         if (!r.passed) out << "         to pass: " << r.hint << "\n";
       }
     }

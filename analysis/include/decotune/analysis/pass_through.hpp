@@ -26,6 +26,14 @@ double random_input_gain(double a, double sigma);
 /// outlier mixture; a numerical convolution for student-t; 0 everywhere for none.
 double difference_density(const NoiseModel& noise, double x);
 
+/// Mean square about its own mean, over a window of length L (s), of a stationary first-order
+/// process of rate g (1/s) driven with intensity q (units^2/s; its variance is q / (2 g)):
+///   q / (2 g) h(g L),   h(x) = 1 - 2/x + 2 (1 - e^-x)/x^2,
+/// which is q L (1/6 - g L/24 + ...) for a slow process (a random walk's window variance q L/6,
+/// also at g = 0) and q / (2 g) (1 - 2/(g L)) for a fast one. No window (L <= 0) gives the
+/// stationary variance, +inf for a walk that nothing holds.
+double window_mean_square(double q, double g, double window);
+
 /// The pinned semi-implicit corrector's answer to the radar: after a fresh reading moves y2 by
 /// u, the velocity error relaxes through steps_per_reading steps, each passing the share r_k of
 /// a constant position term; R is their sum. Its mean and mean square over u, whose density is
