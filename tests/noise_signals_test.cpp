@@ -2,7 +2,10 @@
 // from their definitions, with tolerances of several standard errors of the estimate.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <limits>
 #include <numbers>
 #include <vector>
 
@@ -128,6 +131,53 @@ TEST(Signals, RandomComponentHasItsRmsAndABoundedDerivative) {
   EXPECT_NEAR(std::sqrt(sum_sq / n), 0.3, 0.03);
   EXPECT_LE(max_slope, s.derivative_bound());
   EXPECT_LE(s.derivative_bound(), 0.3 * std::sqrt(2.0 * 32) * 2 * std::numbers::pi * 0.5 + 1e-12);
+}
+
+// value_bound is the supremum of |signal(t)|: attained by a single term (a sine at its crest, a
+// ramp held at its end, a step after its jump), never exceeded by a sum, and approached by a sum
+// of sines of incommensurate frequencies over a long run, as their phases come near alignment.
+TEST(Signals, ValueBoundIsTheSupremumOfTheSignal) {
+  using K = SignalComponent::Kind;
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  // Single terms: the bound in closed form, and the signal reaching it.
+  const SignalSpec sine{{{.kind = K::kSine, .amplitude = -2.0, .frequency_hz = 0.25}}};
+  EXPECT_EQ(value_bound(sine), 2.0);
+  const Signal s(sine, Rng(0));
+  EXPECT_NEAR(std::fabs(s(1.0)), 2.0, 1e-15) << "the crest at t = 1/(4 f)";
+  const SignalSpec ramp{{{.kind = K::kRamp, .start_s = 1.0, .end_s = 3.5, .slope = -0.4}}};
+  EXPECT_NEAR(value_bound(ramp), 1.0, 1e-15);
+  EXPECT_NEAR(std::fabs(Signal(ramp, Rng(0))(100.0)), 1.0, 1e-15) << "held at its end value";
+  const SignalSpec backwards{{{.kind = K::kRamp, .start_s = 2.0, .end_s = 1.0, .slope = 3.0}}};
+  EXPECT_EQ(value_bound(backwards), 3.0);
+  EXPECT_EQ(std::fabs(Signal(backwards, Rng(0))(5.0)), 3.0) << "an end before the start holds";
+  EXPECT_EQ(value_bound({{{.kind = K::kRamp, .end_s = kInf, .slope = 0.1}}}), kInf);
+  EXPECT_EQ(value_bound({{{.kind = K::kRamp, .end_s = kInf, .slope = 0.0}}}), 0.0);
+  EXPECT_EQ(value_bound({{{.kind = K::kStep, .value = -0.7, .time_s = 2.0}}}), 0.7);
+  EXPECT_EQ(value_bound({{{.kind = K::kConstant, .value = -0.3}}}), 0.3);
+  EXPECT_EQ(value_bound({}), 0.0);
+  // A random term is `count` sines of amplitude rms sqrt(2 / count): rms sqrt(2 count) in all.
+  EXPECT_NEAR(value_bound({{{.kind = K::kRandom, .rms = 0.05, .bandwidth_hz = 0.5, .count = 16}}}),
+              0.05 * std::sqrt(32.0), 1e-15);
+
+  // A sum: a constant, two sines at f and sqrt(2) f, a random term of two sines; bound
+  // 0.1 + 0.5 + 0.3 + 2 * 0.2 = 1.3.
+  const SignalSpec sum{
+      {{.kind = K::kConstant, .value = 0.1},
+       {.kind = K::kSine, .amplitude = 0.5, .frequency_hz = 0.1},
+       {.kind = K::kSine, .amplitude = 0.3, .frequency_hz = 0.1 * std::numbers::sqrt2},
+       {.kind = K::kRandom, .rms = 0.2, .bandwidth_hz = 0.3, .count = 2}}};
+  const double bound = value_bound(sum);
+  EXPECT_NEAR(bound, 1.3, 1e-12);
+  // 2e5 s sampled every 0.02 s (frequencies <= 0.3 Hz: a crest is missed by at most
+  // (2 pi 0.3 0.01)^2 / 2 = 2e-4 of its amplitude). Measured peaks: 0.9997, 0.9950, 0.9992 of the
+  // bound for seeds 1-3 (0.980, 0.924, 0.980 after 2000 s: the alignment takes long).
+  for (std::uint64_t seed : {1u, 2u, 3u}) {
+    const Signal x(sum, Rng(seed));
+    double peak = 0.0;
+    for (int i = 0; i < 10'000'000; ++i) peak = std::max(peak, std::fabs(x(i * 0.02)));
+    EXPECT_LE(peak, bound) << "seed " << seed;
+    EXPECT_GT(peak, 0.98 * bound) << "seed " << seed;
+  }
 }
 
 TEST(MeasurementError, IsClampedToItsBound) {

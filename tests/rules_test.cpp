@@ -6,12 +6,14 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <optional>
 #include <string>
 #include <variant>
 
 #include "decotune/analysis/discrete.hpp"
 #include "decotune/analysis/quasi_linear.hpp"
+#include "decotune/engine/signals.hpp"
 #include "decotune/engine/simulator.hpp"
 #include "decotune/presets/presets.hpp"
 
@@ -102,6 +104,33 @@ TEST(Rules, SensingErrorIsEquation62) {
   EXPECT_FALSE(
       find(rules_of(e, Discretisation::kSemiImplicit, 0.01, tight), "corrector.sensing_error")
           .passed);
+}
+
+// L_p of eq. (62) bounds the acceleration x2' = h + sigma (the appendix's e2' = xh2' - x2'). On
+// gps-large-error h is 0.2 sin, sigma two sines of 0.3/2.01 and 0.2/2.01 plus a random term of 16
+// sines of amplitude 0.05 sqrt(2/16): L_p = 0.2 + 0.1493 + 0.0995 + 0.05 sqrt(32) = 0.7316 m/s^2,
+// and the section 6 set (k1 = 1, rho = 0.1/1.9) gives delta_c = 2^(1-rho) 20^rho + L_p = 2.989.
+// The acceleration of the scenario's runs never exceeds L_p, whatever the seed.
+TEST(Rules, SensingErrorOnGpsLargeErrorIsTheClosedForm) {
+  const presets::Preset paper = presets::load_preset("paper");
+  const auto s = std::get<DoubleIntegratorScenario>(presets::load_scenario("gps-large-error"));
+  const RuleContext ctx = rule_context(s);
+  const double l_p = 0.2 + 0.3 / 2.01 + 0.2 / 2.01 + 0.05 * std::sqrt(32.0);
+  EXPECT_NEAR(ctx.l_p, l_p, 1e-12);
+  const double rho = 0.1 / 1.9;
+  const double delta_c = std::pow(2.0, 1.0 - rho) * std::pow(20.0, rho) + l_p;
+  const Rule r = find(check_channel(paper.estimators[Channel::kX], Channel::kX,
+                                    paper.estimators.discretisation,
+                                    paper.estimators.sample_period_s, paper.tolerances, ctx),
+                      "corrector.sensing_error");
+  EXPECT_NEAR(r.value, delta_c, 1e-12);
+  EXPECT_NEAR(r.value, 2.989, 5e-4);
+  for (std::uint64_t seed : {1u, 2u, 3u}) {
+    const Signal h(s.known_input, Rng(seed)), sigma(s.uncertainty, Rng(seed + 100));
+    double peak = 0.0;
+    for (double t = 0.0; t <= s.duration_s; t += 0.001) peak = std::max(peak, std::fabs(h(t) + sigma(t)));
+    EXPECT_LE(peak, ctx.l_p) << "seed " << seed;
+  }
 }
 
 TEST(Rules, FilteringFailsWhenTheBandIsTooWide) {

@@ -19,7 +19,9 @@ std::string_view to_string(Severity s) noexcept {
 RuleContext rule_context(const DoubleIntegratorScenario& s) {
   RuleContext c;
   c.l_d = s.measurement_error.bound_m;
-  c.l_p = derivative_bound(s.known_input) + derivative_bound(s.uncertainty);
+  // L_p bounds the acceleration x2' = h + sigma: the appendix's e2' = xh2' - x2' (its x2'' is a
+  // typo; the paper says the acceleration is bounded).
+  c.l_p = value_bound(s.known_input) + value_bound(s.uncertainty);
   c.position_noise_std = s.position_sensor.noise.standard_deviation();
   c.position_rate_hz = s.position_sensor.rate_hz;
   c.velocity_noise_std = s.velocity_sensor.noise.standard_deviation();

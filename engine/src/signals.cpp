@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
 
 namespace decotune {
@@ -71,6 +72,35 @@ double derivative_bound(const SignalSpec& spec) noexcept {
         break;
       case K::kConstant:
       case K::kStep:
+        break;
+    }
+  }
+  return b;
+}
+
+double value_bound(const SignalSpec& spec) noexcept {
+  using K = SignalComponent::Kind;
+  double b = 0.0;
+  for (const auto& c : spec.components) {
+    switch (c.kind) {
+      case K::kConstant:
+      case K::kStep:
+        b += std::fabs(c.value);
+        break;
+      case K::kSine:
+        b += std::fabs(c.amplitude);
+        break;
+      case K::kRandom:
+        // As the constructor draws it: max(count, 1) sines of amplitude rms sqrt(2 / count).
+        b += std::fabs(c.rms) * std::sqrt(2.0 * std::max(c.count, 1));
+        break;
+      case K::kRamp:
+        // slope (min(t, end_s) - start_s) for t > start_s, 0 before: at most |slope| |end - start|
+        // (a ramp that ends before it starts holds slope (end_s - start_s) for t > start_s).
+        if (c.slope != 0.0) {
+          b += std::isfinite(c.end_s) ? std::fabs(c.slope) * std::fabs(c.end_s - c.start_s)
+                                      : std::numeric_limits<double>::infinity();
+        }
         break;
     }
   }

@@ -262,7 +262,7 @@ Evaluator::Evaluator(Scenario scenario, Candidate base, DesignTolerances toleran
     m.contexts.fill(analysis::rule_context(*m.open));
   } else {
     // A flight's rules see its sensors: GPS and radar for the positions, IMU and gyro for the
-    // angles. L_p, the bound of |x2''|, is 0: in closed loop x2'' depends on the controller and
+    // angles. L_p, the bound of |x2'|, is 0: in closed loop x2' depends on the controller and
     // has no a priori bound the scenario states (so the sensing-error rule counts L_d alone).
     const FlightSensors& s = m.flight->sensors;
     for (Channel c : kAllChannels) {

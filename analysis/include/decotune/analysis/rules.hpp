@@ -36,7 +36,7 @@ struct Rule {
 /// What the rules need from a scenario: the bounds of eq. (62) and the sensors' noise.
 struct RuleContext {
   double l_d{0.0};                 ///< L_d, bound of the large measurement error (m)
-  double l_p{0.0};                 ///< L_p, bound of |x2''| = |d/dt (h + sigma)| (m/s^3)
+  double l_p{0.0};                 ///< L_p, bound of the acceleration |x2'| = |h + sigma| (m/s^2)
   double position_noise_std{0.0};  ///< of n1 (m)
   double position_rate_hz{1.0};    ///< of the position sensor
   double velocity_noise_std{0.0};  ///< of n2 (m/s)

@@ -53,6 +53,14 @@ struct SignalSpec {
 /// count as 0 away from their jump.
 double derivative_bound(const SignalSpec& spec) noexcept;
 
+/// An upper bound of |signal(t)| over all t of every signal the spec can produce, whatever the
+/// seed: the sum of its components' bounds. Constants |value|, sines |amplitude|, steps |value|,
+/// random terms rms sqrt(2 count) (the sum of their `count` sine amplitudes rms sqrt(2 / count)),
+/// ramps |slope| |end_s - start_s| (their held end value) and +inf for a ramp without a finite
+/// end. For a single component the bound is attained (a sine at its crest, a ramp at its end);
+/// for a sum of sines it is the supremum, approached as their phases align.
+double value_bound(const SignalSpec& spec) noexcept;
+
 /// A signal ready to evaluate at any time: random components are drawn once at construction, so
 /// evaluation is a pure function of t (the plant integrator may evaluate it at any stage time).
 class Signal {

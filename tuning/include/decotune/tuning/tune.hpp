@@ -97,7 +97,7 @@ double aggregate(std::span<const double> costs, const Objective& objective);
 /// or a non-finite margin counts 1e6 (violated). A rule with a strict relation (">") is met at
 /// g = 0 only in the limit. Open loop uses analysis::rule_context(scenario); a flight, its
 /// sensors (L_d the GPS or IMU error bound, noise and rates of GPS and radar for x, y, z, of IMU
-/// and gyro for the angles) with L_p = 0 (no a priori bound of x2'' in closed loop).
+/// and gyro for the angles) with L_p = 0 (no a priori bound of x2' in closed loop).
 /// The most threads an evaluation runs its seeds on; a larger request is capped.
 inline constexpr int kMaxThreads = 256;
 
