@@ -738,7 +738,11 @@ std::vector<Row> file_rows() {
 // absurd sizes, unwritable and full output locations.
 std::vector<Row> flag_rows() {
   const std::vector<std::pair<std::string, std::string>> preset{
-      {"p.yaml", kGoodPreset}, {"s.yaml", good_scenario()}, {"dir/", ""}, {"file.txt", "a file\n"}};
+      {"p.yaml", kGoodPreset},
+      {"s.yaml", good_scenario()},
+      {"psi.yaml", with(good_scenario(), "channel: x", "channel: psi")},
+      {"dir/", ""},
+      {"file.txt", "a file\n"}};
   auto row = [&](std::string name, std::vector<std::string> args, std::vector<std::string> expected,
                  std::vector<std::string> absent = {}) {
     return Row{std::move(name), preset, std::move(args), std::move(expected), std::move(absent)};
@@ -791,6 +795,31 @@ std::vector<Row> flag_rows() {
           {"--channel: expected x, y, z, psi, theta or phi, got 'w'"}),
       row("ChannelOnAFlight_Simulate", {"simulate", "--scenario", "paper-flight", "--channel", "x"},
           {"--channel: expected no --channel with the quadrotor scenario"}),
+      // A double-integrator scenario's bound, noise and trajectory are in its channel's unit:
+      // an attitude channel on a scenario in m, or a position channel on one in rad, is refused.
+      row("AttitudeChannelOnMetres_Simulate", {"simulate", "--channel", "psi"},
+          {"decotune: --channel: expected x, y or z with the scenario 'gps-large-error' (its "
+           "channel is x: its error bound, noise and trajectory are in m), got 'psi', an attitude "
+           "channel in rad; for psi give --scenario a file whose channel: is psi, theta or phi, or "
+           "fly the quadrotor scenario paper-flight"}),
+      row("AttitudeChannelOnMetres_SimulateOut",
+          {"simulate", "--scenario", "@/s.yaml", "--channel", "theta", "--out", "@/out"},
+          {"--channel: expected x, y or z with the scenario 'step'", "got 'theta'"}, {"@/out"}),
+      row("PositionChannelOnRadians_Simulate",
+          {"simulate", "--scenario", "@/psi.yaml", "--channel", "z", "--json"},
+          {"--channel: expected psi, theta or phi with the scenario 'step' (its channel is psi: "
+           "its error bound, noise and trajectory are in rad), got 'z', a position channel in m; "
+           "for z give --scenario a file whose channel: is x, y or z, or fly the quadrotor "
+           "scenario paper-flight"}),
+      // analyze reads the scenario's operating point and noise for the channel it analyses.
+      row("AttitudeChannelOnMetres_Analyze", {"analyze", "--channel", "theta", "--json"},
+          {"decotune: --channel: expected x, y or z with the scenario 'gps-large-error' (its "
+           "channel is x: its error bound, noise and trajectory are in m), got 'theta', an "
+           "attitude channel in rad; for theta give --scenario a file whose channel: is psi, "
+           "theta or phi\n"}),
+      row("PositionChannelOnRadians_Analyze",
+          {"analyze", "--scenario", "@/psi.yaml", "--channel", "y", "--verify"},
+          {"--channel: expected psi, theta or phi with the scenario 'step'", "got 'y'"}),
       row("UnknownChannel_Analyze", {"analyze", "--channel", "w"},
           {"--channel: expected x, y, z, psi, theta or phi, got 'w'"}),
       row("UnknownAlgorithm_Tune", {"tune", "--preset", "@/p.yaml", "--algorithm", "sbplex"},

@@ -106,6 +106,76 @@ TEST(CliCheck, JsonHasThePinnedFieldsAndRuleIds) {
   }
 }
 
+// The paper preset's scenario (gps-large-error) is channel x, in m: its three scenario rules are
+// evaluated on x, y, z only; psi, theta, phi are listed under scenario_rules_left_out with the
+// reason, the text prints one line saying so, and the rule list loses 3 rules on each of them.
+TEST(CliCheck, ScenarioRulesAreLeftOutOnChannelsOfTheOtherKind) {
+  const Result r = cli({"check", "--preset", "paper", "--json"});
+  ASSERT_EQ(r.code, kExitOk) << r.err;
+  const auto doc = nlohmann::json::parse(r.out);
+  EXPECT_EQ(doc["rules"].size(), 6u * 21u - 3u * 3u);
+  for (const auto& rule : doc["rules"]) {
+    if (rule["id"] == "corrector.sensing_error" || rule["id"] == "corrector.filtering" ||
+        rule["id"] == "observer.filtering") {
+      EXPECT_TRUE(rule["channel"] == "x" || rule["channel"] == "y" || rule["channel"] == "z")
+          << rule.dump();
+    }
+  }
+  const auto& left = doc["scenario_rules_left_out"];
+  ASSERT_EQ(left.size(), 3u);
+  const char* angles[] = {"psi", "theta", "phi"};
+  for (std::size_t i = 0; i < 3; ++i) {
+    EXPECT_EQ(left[i]["channel"], angles[i]);
+    EXPECT_EQ(left[i]["rules"], nlohmann::json::array({"corrector.sensing_error",
+                                                       "corrector.filtering",
+                                                       "observer.filtering"}));
+    EXPECT_EQ(left[i]["reason"], "the scenario's channel x is in m, channel " +
+                                     std::string(angles[i]) + " in rad");
+  }
+  const Result text = cli({"check", "--preset", "paper"});
+  EXPECT_NE(text.out.find("  channel x y z:\n"), std::string::npos) << text.out;
+  EXPECT_NE(text.out.find("  channel psi theta phi:\n"), std::string::npos) << text.out;
+  EXPECT_NE(text.out.find("  not evaluated on channel psi theta phi: corrector.sensing_error, "
+                          "corrector.filtering, observer.filtering (scenario 'gps-large-error' "
+                          "is channel x, in m; these channels are in rad; for them run decotune "
+                          "check --scenario FILE whose channel: is psi, theta or phi)\n"),
+            std::string::npos)
+      << text.out;
+  // A scenario on an attitude channel: check evaluates its rules on psi, theta, phi and leaves
+  // x, y, z out; analyze analyses its channel by default, with its rules.
+  const fs::path theta = fs::temp_directory_path() / "decotune-check-theta-scenario.yaml";
+  {
+    std::ifstream in(fs::path(DECOTUNE_SOURCE_DIR) / "presets/scenarios/gps-large-error.yaml");
+    std::stringstream ss;
+    ss << in.rdbuf();
+    std::string yaml = ss.str();
+    const std::size_t at = yaml.find("channel: x");
+    ASSERT_NE(at, std::string::npos);
+    std::ofstream(theta) << yaml.replace(at, 10, "channel: theta");
+  }
+  const Result on_theta =
+      cli({"check", "--preset", "paper", "--scenario", theta.string(), "--json"});
+  const Result analyzed =
+      cli({"analyze", "--preset", "paper", "--scenario", theta.string(), "--json"});
+  fs::remove(theta);
+  ASSERT_EQ(on_theta.code, kExitOk) << on_theta.err;
+  const auto tdoc = nlohmann::json::parse(on_theta.out);
+  ASSERT_EQ(tdoc["scenario_rules_left_out"].size(), 3u);
+  EXPECT_EQ(tdoc["scenario_rules_left_out"][0]["channel"], "x");
+  EXPECT_EQ(tdoc["scenario_rules_left_out"][0]["reason"],
+            "the scenario's channel theta is in rad, channel x in m");
+  ASSERT_EQ(analyzed.code, kExitOk) << analyzed.err;
+  const auto adoc = nlohmann::json::parse(analyzed.out);
+  EXPECT_EQ(adoc["channel"], "theta");
+  bool sensing = false;
+  for (const auto& rule : adoc["rules"]) {
+    sensing = sensing || (rule["id"] == "corrector.sensing_error" && rule["channel"] == "theta");
+  }
+  EXPECT_TRUE(sensing) << analyzed.out;
+  // analyze on a channel of the other kind than the scenario's is refused (bad_input_test too).
+  EXPECT_EQ(cli({"analyze", "--preset", "paper", "--channel", "theta"}).code, kExitBadInput);
+}
+
 TEST(CliCheck, StrictFailsOnWarningsAndErrorsFailAlways) {
   // The paper's observer violates k4^2 >= 4 k3 (a warning).
   EXPECT_EQ(cli({"check", "--preset", "paper", "--strict"}).code, kExitNegative);

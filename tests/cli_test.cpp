@@ -4,9 +4,11 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
@@ -87,15 +89,39 @@ TEST(Cli, SimulateOutWritesTraceWithUnitsAndMetrics) {
   EXPECT_TRUE(metrics["metrics"]["position_error_rms"].is_number());
 }
 
+// A scenario on an attitude channel is in rad: its trace says so, with its own channel or another
+// attitude channel's parameters. An attitude channel on a scenario in m is refused (exit 2, one
+// line naming --channel), never run on metres relabelled rad.
 TEST(Cli, AttitudeChannelTraceIsInRadians) {
   TempDir dir;
-  const CliRun r = run_cli({"simulate", "--scenario", "step", "--duration", "1.1", "--channel",
-                            "theta", "--out", dir.path().string()});
-  ASSERT_EQ(r.code, kExitOk) << r.err;
-  std::ifstream csv(dir.path() / "trace.csv");
-  std::string header;
-  std::getline(csv, header);
-  EXPECT_EQ(header.rfind("t_s,x1_rad,x2_rad_per_s", 0), 0u) << header;
+  std::ifstream step_file(fs::path(DECOTUNE_SOURCE_DIR) / "presets/scenarios/step.yaml");
+  std::string step((std::istreambuf_iterator<char>(step_file)), std::istreambuf_iterator<char>());
+  const std::size_t at = step.find("channel: x");
+  ASSERT_NE(at, std::string::npos);
+  const fs::path theta = dir.write("theta.yaml", step.replace(at, 10, "channel: theta"));
+  for (const std::vector<std::string>& channel :
+       {std::vector<std::string>{}, std::vector<std::string>{"--channel", "phi"}}) {
+    const fs::path out = dir.path() / ("out" + std::to_string(channel.size()));
+    std::vector<std::string> args{"simulate", "--scenario", theta.string(), "--duration", "1.1",
+                                  "--out",    out.string()};
+    args.insert(args.end(), channel.begin(), channel.end());
+    const CliRun r = run_cli(args);
+    ASSERT_EQ(r.code, kExitOk) << r.err;
+    EXPECT_NE(r.out.find(channel.empty() ? "channel theta" : "channel phi"), std::string::npos)
+        << r.out;
+    std::ifstream csv(out / "trace.csv");
+    std::string header;
+    std::getline(csv, header);
+    EXPECT_EQ(header.rfind("t_s,x1_rad,x2_rad_per_s", 0), 0u) << header;
+  }
+  const CliRun refused = run_cli({"simulate", "--scenario", "step", "--duration", "1.1",
+                                  "--channel", "theta", "--out", (dir.path() / "m").string()});
+  EXPECT_EQ(refused.code, kExitBadInput);
+  EXPECT_EQ(refused.err.rfind("decotune: --channel: expected x, y or z with the scenario 'step'", 0),
+            0u)
+      << refused.err;
+  EXPECT_EQ(std::count(refused.err.begin(), refused.err.end(), '\n'), 1) << refused.err;
+  EXPECT_FALSE(fs::exists(dir.path() / "m"));
 }
 
 TEST(Cli, MissingPresetFileIsBadInputNamingTheFile) {

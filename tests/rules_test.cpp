@@ -133,6 +133,49 @@ TEST(Rules, SensingErrorOnGpsLargeErrorIsTheClosedForm) {
   }
 }
 
+// A scenario's L_d, L_p and noise are in its channel's unit: on gps-large-error (channel x, m)
+// the three scenario rules are evaluated on x, y, z and left out on psi, theta, phi, and the
+// report says so; a scenario on theta (rad) the other way round; a context built by hand (no
+// scenario channel) keeps them everywhere.
+TEST(Rules, ScenarioRulesOnlyOnChannelsOfTheScenariosKind) {
+  const presets::Preset paper = presets::load_preset("paper");
+  auto s = std::get<DoubleIntegratorScenario>(presets::load_scenario("gps-large-error"));
+  const auto count = [](const CheckReport& r, Channel c, std::string_view id) {
+    return std::count_if(r.rules.begin(), r.rules.end(),
+                         [&](const Rule& x) { return x.channel == c && x.id == id; });
+  };
+  for (Channel scenario_channel : {Channel::kX, Channel::kTheta}) {
+    s.channel = scenario_channel;
+    const RuleContext ctx = rule_context(s);
+    ASSERT_EQ(ctx.scenario_channel, scenario_channel);
+    const CheckReport report = check(paper.estimators, paper.tolerances, ctx);
+    std::vector<Channel> left;
+    for (const LeftOutRules& l : report.left_out) {
+      left.push_back(l.channel);
+      EXPECT_EQ(l.rule_ids, (std::vector<std::string>(kScenarioRuleIds.begin(),
+                                                        kScenarioRuleIds.end())));
+      const bool angle = is_angular(scenario_channel);
+      EXPECT_EQ(l.reason, "the scenario's channel " + std::string(to_string(scenario_channel)) +
+                              " is in " + (angle ? "rad" : "m") + ", channel " +
+                              std::string(to_string(l.channel)) + " in " +
+                              (angle ? "m" : "rad"));
+    }
+    for (Channel c : kAllChannels) {
+      const bool same = is_angular(c) == is_angular(scenario_channel);
+      for (std::string_view id : kScenarioRuleIds) {
+        EXPECT_EQ(count(report, c, id), same ? 1 : 0) << to_string(c) << " " << id;
+      }
+      EXPECT_EQ(count(report, c, "corrector.hurwitz"), 1) << to_string(c);
+      EXPECT_EQ(std::count(left.begin(), left.end(), c), same ? 0 : 1) << to_string(c);
+      EXPECT_EQ(scenario_rules_apply(c, ctx), same);
+    }
+    EXPECT_EQ(report.rules.size(), 6u * 21u - 3u * 3u);
+  }
+  const CheckReport any = check(paper.estimators, paper.tolerances, quiet());
+  EXPECT_TRUE(any.left_out.empty());
+  for (Channel c : kAllChannels) EXPECT_EQ(count(any, c, "corrector.sensing_error"), 1);
+}
+
 TEST(Rules, FilteringFailsWhenTheBandIsTooWide) {
   ChannelEstimators e = good();
   e.observer.eps_o = 0.05;  // w_o grows as 1/eps_o: far more radar noise reaches xh4

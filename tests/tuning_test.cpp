@@ -508,6 +508,24 @@ TEST(TuningEvaluator, ChatterIsAPropertyOfTheParametersAddedToEveryRun) {
   EXPECT_DOUBLE_EQ(o.seed_costs[0], 0.1 * o.runs[0].uncertainty_rms);
 }
 
+// Open loop tunes the scenario's own channel (a parameter of another channel is refused), so
+// its scenario rules always apply: a scenario on theta (in rad) keeps them as theta's
+// constraints, exactly the rules check_channel gives theta on it.
+TEST(TuningEvaluator, AnAttitudeScenarioKeepsItsScenarioRulesAsConstraints) {
+  DoubleIntegratorScenario s = short_gps();
+  s.channel = Channel::kTheta;
+  const Evaluator ev(s, paper(), DesignTolerances{}, small_spec(1, 0), 1);
+  const std::vector<std::string> ids = ev.constraint_ids(Part::kAll);
+  const auto rules = analysis::check_channel(
+      paper().estimators[Channel::kTheta], Channel::kTheta, Discretisation::kSemiImplicit, 0.01,
+      DesignTolerances{}, analysis::rule_context(s));
+  ASSERT_EQ(ids.size(), rules.size());
+  for (std::size_t i = 0; i < ids.size(); ++i) EXPECT_EQ(ids[i], "theta:" + rules[i].id);
+  for (std::string_view id : analysis::kScenarioRuleIds) {
+    EXPECT_NE(std::find(ids.begin(), ids.end(), "theta:" + std::string(id)), ids.end()) << id;
+  }
+}
+
 TEST(TuningEvaluator, ConstraintsAreTheRulesOfTheTouchedChannelsScaled) {
   TuningSpec spec = small_spec(1, 0);
   const Evaluator ev(short_gps(), paper(), DesignTolerances{}, spec, 1);

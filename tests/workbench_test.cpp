@@ -167,6 +167,12 @@ TEST(Workbench, RuleCacheGivesTheRulesOfCheck) {
       EXPECT_EQ(a.rules[i].hint, b.rules[i].hint);
     }
     ASSERT_EQ(a.exponents.size(), b.exponents.size());
+    ASSERT_EQ(a.left_out.size(), b.left_out.size());
+    for (std::size_t i = 0; i < a.left_out.size(); ++i) {
+      EXPECT_EQ(a.left_out[i].channel, b.left_out[i].channel);
+      EXPECT_EQ(a.left_out[i].rule_ids, b.left_out[i].rule_ids);
+      EXPECT_EQ(a.left_out[i].reason, b.left_out[i].reason);
+    }
   };
   const analysis::RuleContext ctx = analysis::rule_context(r.scenario);
   RuleCache cache;
@@ -176,6 +182,16 @@ TEST(Workbench, RuleCacheGivesTheRulesOfCheck) {
   expect_same(compute_live(r, &cache).check, analysis::check(r.estimators, r.tolerances, ctx));
   // x, z and the angles unchanged: at least 4 of the 6 channels came from the cache.
   EXPECT_GE(cache.hits() - hits, 4);
+  // The paper's channels share their parameters, but the scenario's rules hold on the
+  // scenario's kind of channel only (x: positions): the angles are left out of them, and an
+  // entry of one kind never serves the other, from the same cache or with the scenario moved to
+  // an attitude channel.
+  EXPECT_EQ(analysis::check(r.estimators, r.tolerances, ctx).left_out.size(), 3u);
+  r.scenario.channel = Channel::kTheta;
+  const analysis::RuleContext on_theta = analysis::rule_context(r.scenario);
+  expect_same(compute_live(r, &cache).check,
+              analysis::check(r.estimators, r.tolerances, on_theta));
+  EXPECT_EQ(compute_live(r, &cache).check.left_out.front().channel, Channel::kX);
 }
 
 // Forward Euler's period-2 band is 2 lambda with lambda = (Ts c / 2)^(1/(1 - a)): on the sweep

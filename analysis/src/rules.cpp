@@ -18,6 +18,7 @@ std::string_view to_string(Severity s) noexcept {
 
 RuleContext rule_context(const DoubleIntegratorScenario& s) {
   RuleContext c;
+  c.scenario_channel = s.channel;
   c.l_d = s.measurement_error.bound_m;
   // L_p bounds the acceleration x2' = h + sigma: the appendix's e2' = xh2' - x2' (its x2'' is a
   // typo; the paper says the acceleration is bounded).
@@ -56,6 +57,20 @@ RuleContext rule_context(const DoubleIntegratorScenario& s) {
   const double n1 = c.position_noise_std;
   c.position_error_std = std::sqrt(d2 + (std::isfinite(n1) ? n1 * n1 : 0.0));
   return c;
+}
+
+bool scenario_rules_apply(Channel channel, const RuleContext& ctx) noexcept {
+  return !ctx.scenario_channel || is_angular(*ctx.scenario_channel) == is_angular(channel);
+}
+
+std::optional<LeftOutRules> left_out_rules(Channel channel, const RuleContext& ctx) {
+  if (scenario_rules_apply(channel, ctx)) return std::nullopt;
+  LeftOutRules l{channel, {}, {}};
+  for (std::string_view id : kScenarioRuleIds) l.rule_ids.emplace_back(id);
+  l.reason = "the scenario's channel " + std::string(to_string(*ctx.scenario_channel)) +
+             " is in " + std::string(position_unit(*ctx.scenario_channel)) + ", channel " +
+             std::string(to_string(channel)) + " in " + std::string(position_unit(channel));
+  return l;
 }
 
 double passed_noise_low_pass(double a0, double a1, double std, double rate_hz) {
@@ -136,15 +151,19 @@ std::vector<Rule> check_channel(const ChannelEstimators& e, Channel channel, Dis
         "section 4.3: k4^2 >= 4 k3, as k4 >= 2 sqrt(k3)", Severity::kWarning,
         "raise k4 or lower k3");
 
+  // The scenario's rules: its L_d, L_p and noise are in its channel's unit (m or rad).
+  const bool scenario_applies = scenario_rules_apply(channel, ctx);
   const double rho = c.rho();
   const double delta_c = std::pow(2.0, 1.0 - rho) * c.k1 * std::pow(ctx.l_d, rho) + ctx.l_p;
-  r.add("corrector.sensing_error", delta_c, "<=", tol.sensing_error_max,
-        "eq. (62): delta_c = 2^(1-rho) k1 L_d^rho + L_p", Severity::kWarning,
-        "lower k1 or alpha_c (or raise tolerances.sensing_error_max)");
+  if (scenario_applies) {
+    r.add("corrector.sensing_error", delta_c, "<=", tol.sensing_error_max,
+          "eq. (62): delta_c = 2^(1-rho) k1 L_d^rho + L_p", Severity::kWarning,
+          "lower k1 or alpha_c (or raise tolerances.sensing_error_max)");
+  }
 
   // Filtering: the sensors' noise in the estimates, predicted at the operating point the
   // scenario sets (pass_through.hpp; docs/theory.md 7a).
-  if (c.k1 > 0 && c.k2 > 0 && c.eps_c > 0) {
+  if (scenario_applies && c.k1 > 0 && c.k2 > 0 && c.eps_c > 0) {
     const CorrectorPassThrough pass =
         corrector_pass_through(c, scheme, ts, ctx, tol.corrector_amplitude);
     r.add("corrector.filtering", pass.position_noise.value.value_or(kNaN), "<=",
@@ -156,7 +175,7 @@ std::vector<Rule> check_channel(const ChannelEstimators& e, Channel channel, Dis
           "raise eps_c or alpha_c, or lower k1, to narrow the band (section 4.3, filtering)");
     r.rules.back().source = "predicted";
   }
-  if (o.k3 > 0 && o.k4 > 0 && o.eps_o > 0) {
+  if (scenario_applies && o.k3 > 0 && o.k4 > 0 && o.eps_o > 0) {
     const Prediction pass = observer_pass_through(o, ts, ctx, tol.observer_amplitude);
     r.add("observer.filtering", pass.value.value_or(kNaN), "<=", tol.uncertainty_noise_max,
           "section 4.2: noise n2 through b0 s/(s^2+b1 s+b0) at A_o", Severity::kWarning,
@@ -243,6 +262,7 @@ CheckReport check(const EstimatorSet& set, const DesignTolerances& tol, const Ru
     auto rules = check_channel(set[ch], ch, set.discretisation, set.sample_period_s, tol, ctx);
     report.rules.insert(report.rules.end(), rules.begin(), rules.end());
     report.exponents.push_back(existence_exponents(set[ch], ch));
+    if (auto l = left_out_rules(ch, ctx)) report.left_out.push_back(std::move(*l));
   }
   if (target_or_none == nullptr) return report;
   // The set's own rule: the flight code must finish a step of all six channels within Ts.

@@ -48,7 +48,8 @@ int run(int argc, const char* const* argv, std::ostream& out, std::ostream& err)
                            "Override the estimators' sample period Ts (s)");
   simulate_cmd->add_option("--channel", sim.channel,
                            "Override the channel whose parameters run: x, y, z, psi, theta, phi "
-                           "(double-integrator scenarios only)");
+                           "(double-integrator scenarios only, of the scenario channel's kind: "
+                           "x, y, z for a scenario in m, psi, theta, phi for one in rad)");
   simulate_cmd->add_flag("--json", sim.json, "Print one JSON document on stdout");
 
   DfArgs df;
@@ -68,8 +69,9 @@ int run(int argc, const char* const* argv, std::ostream& out, std::ostream& err)
   analyze_cmd->add_option("--amplitude", analyze.amplitude,
                           "Error amplitude: A_c1 (m) for the corrector, A_o (m/s) for the "
                           "observer; default: the preset's tolerances");
-  analyze_cmd->add_option("--channel", analyze.channel, "x, y, z, psi, theta or phi")
-      ->capture_default_str();
+  analyze_cmd->add_option("--channel", analyze.channel,
+                          "x, y, z, psi, theta or phi, of the scenario channel's kind (default: "
+                          "the scenario's channel)");
   analyze_cmd->add_option("--scenario", analyze.scenario,
                           "Double-integrator scenario (built-in name or file) whose sensors and "
                           "errors the rules and --verify use; default: the preset's");

@@ -47,6 +47,33 @@ const DoubleIntegratorScenario& rule_scenario(const presets::Scenario& s, const 
                    "'");
 }
 
+/// {"channel", "rules", "reason"} per channel whose scenario rules were not evaluated.
+json left_out_json(const std::vector<an::LeftOutRules>& left_out) {
+  json a = json::array();
+  for (const an::LeftOutRules& l : left_out) {
+    a.push_back({{"channel", to_string(l.channel)}, {"rules", l.rule_ids}, {"reason", l.reason}});
+  }
+  return a;
+}
+
+/// One line: which channels' scenario rules were not evaluated, and why (empty when none).
+std::string left_out_line(const std::vector<an::LeftOutRules>& left_out,
+                          const DoubleIntegratorScenario& scenario) {
+  if (left_out.empty()) return {};
+  const bool angle = is_angular(scenario.channel);
+  std::string line = "  not evaluated on channel";
+  for (const an::LeftOutRules& l : left_out) line.append(" ").append(to_string(l.channel));
+  line.append(":");
+  const std::vector<std::string>& ids = left_out.front().rule_ids;
+  for (std::size_t i = 0; i < ids.size(); ++i) line.append(i == 0 ? " " : ", ").append(ids[i]);
+  line.append(" (scenario '").append(scenario.name).append("' is channel ");
+  line.append(to_string(scenario.channel)).append(", in ").append(position_unit(scenario.channel));
+  line.append("; these channels are in ").append(angle ? "m" : "rad");
+  line.append("; for them run decotune check --scenario FILE whose channel: is ");
+  line.append(angle ? "x, y or z" : "psi, theta or phi").append(")\n");
+  return line;
+}
+
 }  // namespace
 
 int run_df(const DfArgs& args, std::ostream& out) {
@@ -98,15 +125,27 @@ json rule_json(const an::Rule& r) {
 
 int run_analyze(const AnalyzeArgs& args, std::ostream& out) {
   require_positive(args.amplitude, "--amplitude", "a finite amplitude > 0");
-  const Channel channel = parse_channel_flag(args.channel, "--channel");
+  if (!args.channel.empty()) (void)parse_channel_flag(args.channel, "--channel");
   const presets::Preset preset = presets::load_preset(args.preset);
+  const presets::Scenario loaded =
+      args.scenario.empty() ? preset.scenario : presets::load_scenario(args.scenario);
+  const DoubleIntegratorScenario& scenario =
+      args.scenario.empty()
+          ? rule_scenario(loaded, "--preset", "a preset whose scenario is a double-integrator one")
+          : rule_scenario(loaded, "--scenario", "a double-integrator scenario");
+  // The scenario's error bound, noise and operating point are in its channel's unit (m or rad):
+  // the channel analysed is the scenario's own by default, and one of its kind when given.
+  const Channel channel = args.channel.empty()
+                              ? scenario.channel
+                              : scenario_channel_flag(args.channel, "--channel", scenario, false);
+  const std::string channel_name(to_string(channel));
   const ChannelEstimators& e = preset.estimators[channel];
   for (const auto& [name, v] : {std::pair{"k1", e.corrector.k1},
                                 {"k2", e.corrector.k2},
                                 {"k3", e.observer.k3},
                                 {"k4", e.observer.k4}}) {
     if (!(v > 0.0)) {
-      throw UsageError(args.preset + ": estimators." + name + " of channel " + args.channel +
+      throw UsageError(args.preset + ": estimators." + name + " of channel " + channel_name +
                        ": expected > 0 for a quasi-linear model, got " + text(v) +
                        " (decotune check lists every rule)");
     }
@@ -127,16 +166,10 @@ int run_analyze(const AnalyzeArgs& args, std::ostream& out) {
       throw UsageError(
           "--amplitude: expected an amplitude at which the quasi-linear gains of "
           "channel " +
-          args.channel + " are finite numbers, got " + text(a_c1) +
+          channel_name + " are finite numbers, got " + text(a_c1) +
           (a_c1 == a_o ? "" : " / " + text(a_o)));
     }
   }
-  const presets::Scenario loaded =
-      args.scenario.empty() ? preset.scenario : presets::load_scenario(args.scenario);
-  const DoubleIntegratorScenario& scenario =
-      args.scenario.empty()
-          ? rule_scenario(loaded, "--preset", "a preset whose scenario is a double-integrator one")
-          : rule_scenario(loaded, "--scenario", "a double-integrator scenario");
   const an::ChannelAnalysis a = an::analyze_channel(e, channel, scheme, ts, preset.tolerances,
                                                     an::rule_context(scenario), a_c1, a_o);
   std::optional<an::Verification> verification;
@@ -148,7 +181,7 @@ int run_analyze(const AnalyzeArgs& args, std::ostream& out) {
   const an::CorrectorOperatingPoint& op = pass.operating_point;
 
   if (!args.json) {
-    out << "decotune analyze: preset '" << preset.name << "', channel " << args.channel
+    out << "decotune analyze: preset '" << preset.name << "', channel " << channel_name
         << ", scenario '" << scenario.name << "'\n"
         << "  corrector (eq. 13) at A_c1 = " << a.corrector_amplitude
         << " (A_c2 = " << fmt("%.6g", a.corrector_velocity_amplitude)
@@ -217,7 +250,7 @@ int run_analyze(const AnalyzeArgs& args, std::ostream& out) {
   for (const an::Rule& r : rule_list) rules.push_back(rule_json(r));
   json doc = {
       {"preset", preset.name},
-      {"channel", args.channel},
+      {"channel", channel_name},
       {"scenario", scenario.name},
       {"corrector",
        {{"amplitude", a.corrector_amplitude},
@@ -334,16 +367,21 @@ int run_check(const CheckArgs& args, std::ostream& out) {
     }
     out << json{{"preset", preset.name}, {"scenario", scenario.name},
                 {"strict", args.strict}, {"passed", passed},
-                {"rules", rules},        {"existence_exponents", exponents}}
+                {"rules", rules},        {"existence_exponents", exponents},
+                {"scenario_rules_left_out", left_out_json(report.left_out)}}
                .dump(2)
         << '\n';
   } else {
-    // Channels with the same parameters give the same verdicts: print them once.
+    // Channels with the same parameters, of the same kind as to the scenario's rules, give the
+    // same verdicts: print them once.
+    const an::RuleContext context = an::rule_context(scenario);
     std::vector<std::vector<Channel>> groups;
     for (Channel ch : kAllChannels) {
       bool placed = false;
       for (auto& g : groups) {
-        if (preset.estimators[g.front()] == preset.estimators[ch]) {
+        if (preset.estimators[g.front()] == preset.estimators[ch] &&
+            an::scenario_rules_apply(g.front(), context) ==
+                an::scenario_rules_apply(ch, context)) {
           g.push_back(ch);
           placed = true;
           break;
@@ -367,6 +405,7 @@ int run_check(const CheckArgs& args, std::ostream& out) {
         if (!r.passed) out << "         to pass: " << r.hint << "\n";
       }
     }
+    out << left_out_line(report.left_out, scenario);
     const an::ExistenceExponents& x = report.exponents.front();
     out << "  informational (Theorem 4.1, channel " << to_string(x.channel)
         << "): errors O(eps_c^(rho gamma_c - 1)) for some gamma_c > "

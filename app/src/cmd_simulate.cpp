@@ -62,6 +62,22 @@ Channel parse_channel_flag(const std::string& name, const char* flag) {
   return *c;
 }
 
+Channel scenario_channel_flag(const std::string& name, const char* flag,
+                              const DoubleIntegratorScenario& scenario, bool flight_too) {
+  const Channel c = parse_channel_flag(name, flag);
+  if (is_angular(c) == is_angular(scenario.channel)) return c;
+  const bool angle = is_angular(scenario.channel);
+  throw UsageError(std::string(flag) + ": expected " + (angle ? "psi, theta or phi" : "x, y or z") +
+                   " with the scenario '" + scenario.name + "' (its channel is " +
+                   std::string(to_string(scenario.channel)) +
+                   ": its error bound, noise and trajectory are in " +
+                   std::string(position_unit(scenario.channel)) + "), got '" + name + "', " +
+                   (angle ? "a position channel in m" : "an attitude channel in rad") +
+                   "; for " + name + " give --scenario a file whose channel: is " +
+                   (angle ? "x, y or z" : "psi, theta or phi") +
+                   (flight_too ? ", or fly the quadrotor scenario paper-flight" : ""));
+}
+
 namespace {
 std::string format(const char* fmt, double a, double b) {
   char buffer[128];
@@ -89,7 +105,9 @@ int simulate_double_integrator(const Run& run, DoubleIntegratorScenario scenario
                                std::ostream& err) {
   const SimulateArgs& args = run.args;
   const EstimatorSet& estimators = run.preset.estimators;
-  if (!args.channel.empty()) scenario.channel = parse_channel_flag(args.channel, "--channel");
+  if (!args.channel.empty()) {
+    scenario.channel = scenario_channel_flag(args.channel, "--channel", scenario, true);
+  }
   const double duration = run.duration_s;
 
   SimulationOptions options;
@@ -534,8 +552,9 @@ int run_simulate(const SimulateArgs& args, std::ostream& out, std::ostream& err)
     estimators.discretisation = *d;
   }
   if (args.sample_period_s) estimators.sample_period_s = *args.sample_period_s;
-  if (!args.channel.empty() && std::holds_alternative<DoubleIntegratorScenario>(scenario)) {
-    (void)parse_channel_flag(args.channel, "--channel");
+  if (const auto* di = std::get_if<DoubleIntegratorScenario>(&scenario);
+      di != nullptr && !args.channel.empty()) {
+    (void)scenario_channel_flag(args.channel, "--channel", *di, true);
   }
 
   // Either plant: a run that ends before the metrics window opens would report no error at all.

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "decotune/engine/parameters.hpp"
+#include "decotune/engine/scenario.hpp"
 #include "decotune/tuning/tune.hpp"
 
 namespace decotune::cli {
@@ -33,6 +34,12 @@ void require_positive(const std::optional<double>& v, const char* flag, const ch
 std::uint64_t parse_seed(const std::string& text, const char* flag);
 /// The channel named `name`; throws UsageError naming `flag` for anything else.
 Channel parse_channel_flag(const std::string& name, const char* flag);
+/// The channel named `name` for a run on `scenario`: of the scenario's own kind (is_angular),
+/// since its error bound, noise and trajectory are in its channel's unit (m or rad); throws
+/// UsageError naming `flag` otherwise, saying what to give instead (a scenario file of the
+/// channel's kind, and the quadrotor flight when `flight_too`).
+Channel scenario_channel_flag(const std::string& name, const char* flag,
+                              const DoubleIntegratorScenario& scenario, bool flight_too);
 
 struct SimulateArgs {
   std::string preset{"paper"};
@@ -59,7 +66,7 @@ int run_df(const DfArgs& args, std::ostream& out);
 struct AnalyzeArgs {
   std::string preset{"paper"};
   std::optional<double> amplitude;  ///< A_c1 for the corrector and A_o for the observer
-  std::string channel{"x"};
+  std::string channel;  ///< empty: the scenario's own channel
   std::string scenario;  ///< default: the preset's
   bool verify{false};    ///< measure every prediction on the nonlinear discrete estimator
   bool json{false};

@@ -44,7 +44,7 @@ std::string short_number(double v) {
 }
 
 bool same_context(const analysis::RuleContext& a, const analysis::RuleContext& b) {
-  return a.l_d == b.l_d && a.l_p == b.l_p && a.position_noise_std == b.position_noise_std &&
+  return a.scenario_channel == b.scenario_channel && a.l_d == b.l_d && a.l_p == b.l_p && a.position_noise_std == b.position_noise_std &&
          a.position_rate_hz == b.position_rate_hz && a.velocity_noise_std == b.velocity_noise_std &&
          a.velocity_rate_hz == b.velocity_rate_hz;
 }
@@ -57,11 +57,14 @@ struct RuleCache::Entry {
   double ts;
   DesignTolerances tolerances;
   analysis::RuleContext context;
+  bool scenario_rules{true};  // analysis::scenario_rules_apply for the channel they came from
   std::vector<analysis::Rule> rules;
-  [[nodiscard]] bool matches(const ChannelEstimators& e, Discretisation s, double t,
-                             const DesignTolerances& tol, const analysis::RuleContext& ctx) const {
+  [[nodiscard]] bool matches(const ChannelEstimators& e, Channel channel, Discretisation s,
+                             double t, const DesignTolerances& tol,
+                             const analysis::RuleContext& ctx) const {
     return estimators == e && scheme == s && ts == t && tolerances == tol &&
-           same_context(context, ctx);
+           same_context(context, ctx) &&
+           scenario_rules == analysis::scenario_rules_apply(channel, ctx);
   }
 };
 
@@ -73,26 +76,28 @@ std::vector<analysis::Rule> RuleCache::rules(const ChannelEstimators& e, Channel
                                              const DesignTolerances& tol,
                                              const analysis::RuleContext& ctx) {
   auto it = std::find_if(entries_.begin(), entries_.end(),
-                         [&](const Entry& x) { return x.matches(e, scheme, ts, tol, ctx); });
+                         [&](const Entry& x) { return x.matches(e, channel, scheme, ts, tol, ctx); });
   std::vector<analysis::Rule> rules;
   if (it != entries_.end()) {
     ++hits_;
     rules = it->rules;
   } else {
     rules = analysis::check_channel(e, channel, scheme, ts, tol, ctx);
-    store(e, scheme, ts, tol, ctx, rules);
+    store(e, channel, scheme, ts, tol, ctx, rules);
   }
   for (analysis::Rule& r : rules) r.channel = channel;  // the rules differ in this label only
   return rules;
 }
 
-void RuleCache::store(const ChannelEstimators& e, Discretisation scheme, double ts,
-                      const DesignTolerances& tol, const analysis::RuleContext& ctx,
+void RuleCache::store(const ChannelEstimators& e, Channel channel, Discretisation scheme,
+                      double ts, const DesignTolerances& tol, const analysis::RuleContext& ctx,
                       const std::vector<analysis::Rule>& rules) {
-  std::erase_if(entries_, [&](const Entry& x) { return x.matches(e, scheme, ts, tol, ctx); });
+  std::erase_if(entries_,
+                [&](const Entry& x) { return x.matches(e, channel, scheme, ts, tol, ctx); });
   constexpr std::size_t kMaxEntries = 12;
   if (entries_.size() == kMaxEntries) entries_.erase(entries_.begin());
-  entries_.push_back({e, scheme, ts, tol, ctx, rules});
+  entries_.push_back(
+      {e, scheme, ts, tol, ctx, analysis::scenario_rules_apply(channel, ctx), rules});
 }
 
 LiveResult compute_live(const Request& request, RuleCache* cache) {
@@ -167,13 +172,14 @@ LiveResult compute_live(const Request& request, RuleCache* cache) {
   RuleCache local;
   RuleCache& rc = cache ? *cache : local;
   const EstimatorSet& set = request.estimators;
-  rc.store(e, set.discretisation, set.sample_period_s, request.tolerances, context,
-           live.analysis.rules);
+  rc.store(e, request.scenario.channel, set.discretisation, set.sample_period_s,
+           request.tolerances, context, live.analysis.rules);
   for (Channel ch : kAllChannels) {
     const auto rules =
         rc.rules(set[ch], ch, set.discretisation, set.sample_period_s, request.tolerances, context);
     live.check.rules.insert(live.check.rules.end(), rules.begin(), rules.end());
     live.check.exponents.push_back(analysis::existence_exponents(set[ch], ch));
+    if (auto l = analysis::left_out_rules(ch, context)) live.check.left_out.push_back(std::move(*l));
   }
   return live;
 }

@@ -3,7 +3,10 @@
 // product adds. Every rule reports its value, its threshold, how the two compare, the equation
 // it comes from, its severity, and what to change to pass it.
 
+#include <array>
+#include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "decotune/engine/parameters.hpp"
@@ -35,6 +38,11 @@ struct Rule {
 
 /// What the rules need from a scenario: the bounds of eq. (62) and the sensors' noise.
 struct RuleContext {
+  /// The channel of the double-integrator scenario the figures come from (rule_context sets
+  /// it): its bounds and noise are in m for x, y, z and in rad for psi, theta, phi, so the
+  /// scenario's rules hold only on channels of the same kind. Empty for a context that is no
+  /// one scenario's (built per channel, as a flight's): then they hold on every channel.
+  std::optional<Channel> scenario_channel;
   double l_d{0.0};                 ///< L_d, bound of the large measurement error (m)
   double l_p{0.0};                 ///< L_p, bound of the acceleration |x2'| = |h + sigma| (m/s^2)
   double position_noise_std{0.0};  ///< of n1 (m)
@@ -49,6 +57,24 @@ struct RuleContext {
   double window_end_s{0.0};
 };
 RuleContext rule_context(const DoubleIntegratorScenario& scenario);
+
+/// The rules whose figures come from the scenario: corrector.sensing_error (L_d, L_p),
+/// corrector.filtering and observer.filtering (the sensors' noise).
+inline constexpr std::array<std::string_view, 3> kScenarioRuleIds{
+    "corrector.sensing_error", "corrector.filtering", "observer.filtering"};
+
+/// Whether the scenario's rules hold on `channel`: when the context names no scenario channel,
+/// or names one of the same kind (both angular, or both positions; is_angular).
+bool scenario_rules_apply(Channel channel, const RuleContext& context) noexcept;
+
+/// The scenario's rules that check_channel leaves out on a channel, and why.
+struct LeftOutRules {
+  Channel channel;
+  std::vector<std::string> rule_ids;  ///< kScenarioRuleIds
+  std::string reason;  ///< e.g. "the scenario's channel x is in m, channel psi in rad"
+};
+/// What check_channel leaves out on `channel` in `context`; empty when the rules apply.
+std::optional<LeftOutRules> left_out_rules(Channel channel, const RuleContext& context);
 
 /// RMS of white measurement noise of standard deviation `std`, sampled at `rate_hz` and held,
 /// after the low-pass a0/(s^2 + a1 s + a0): std sqrt(w_n / (4 zeta rate_hz)) (its one-sided
@@ -70,6 +96,7 @@ struct DiscreteFigures {
 };
 
 /// Every rule for one channel. `discrete`, when given, saves recomputing the chatter bands.
+/// The scenario's rules (kScenarioRuleIds) are left out where scenario_rules_apply is false.
 std::vector<Rule> check_channel(const ChannelEstimators& estimators, Channel channel,
                                 Discretisation scheme, double ts, const DesignTolerances& tol,
                                 const RuleContext& context,
@@ -94,6 +121,8 @@ ExistenceExponents existence_exponents(const ChannelEstimators& e, Channel chann
 struct CheckReport {
   std::vector<Rule> rules;
   std::vector<ExistenceExponents> exponents;  ///< one per channel, informational
+  /// One per channel whose scenario rules were not evaluated (left_out_rules), channel order.
+  std::vector<LeftOutRules> left_out;
   /// No rule of severity error failed.
   [[nodiscard]] bool passed() const;
   /// No rule failed at all.

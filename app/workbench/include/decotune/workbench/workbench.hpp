@@ -101,8 +101,9 @@ struct ExtendedResult {
   ChatterSweep chatter;
 };
 
-/// The rules of a channel depend on its estimators, the scheme, Ts, the tolerances and the
-/// scenario's rule context alone, so a channel nobody edited keeps its rules from the last
+/// The rules of a channel depend on its estimators, the scheme, Ts, the tolerances, the
+/// scenario's rule context and whether the scenario's rules apply to the channel (its kind,
+/// angular or position, against the scenario's channel) alone, so a channel nobody edited keeps its rules from the last
 /// computation. Holds the latest entry per distinct key (at most 12). Not thread-safe: one per
 /// worker.
 class RuleCache {
@@ -117,8 +118,8 @@ class RuleCache {
                                     Discretisation scheme, double ts,
                                     const DesignTolerances& tolerances,
                                     const analysis::RuleContext& context);
-  /// Records rules computed elsewhere (analyze_channel's) for the same key.
-  void store(const ChannelEstimators& estimators, Discretisation scheme, double ts,
+  /// Records rules computed elsewhere (analyze_channel's, for `channel`) for the same key.
+  void store(const ChannelEstimators& estimators, Channel channel, Discretisation scheme, double ts,
              const DesignTolerances& tolerances, const analysis::RuleContext& context,
              const std::vector<analysis::Rule>& rules);
   [[nodiscard]] int hits() const noexcept { return hits_; }
