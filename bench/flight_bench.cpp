@@ -48,7 +48,7 @@ void BM_PaperUncertainty1000s(benchmark::State& state) {
 }
 BENCHMARK(BM_PaperUncertainty1000s)->Unit(benchmark::kMillisecond);
 
-// One plant step (RK4, four evaluations of eqs. 19-20).
+// One plant step (RK4, four evaluations of eqs. 20-21).
 void BM_QuadrotorRk4Step(benchmark::State& state) {
   const Quadrotor model{QuadrotorParams{}};
   QuadrotorState s{};

@@ -21,7 +21,7 @@ double relative_error(std::complex<double> measured, std::complex<double> predic
 // fundamental agrees with the self-consistent quasi-linear model within the worst errors
 // measured (docs/theory.md table): 18.9% at alpha_c = 0.3, 7.5% at 0.5, 0.9% at 0.8, and
 // 7e-7 at alpha_c = 1, where the describing function is exact (the control case: it shows the
-// measurement itself is clean). With the exponent eq. (15) prints, every point
+// measurement itself is clean). With the exponent eq. (16) prints, every point
 // with eps_c <= 0.6 is at least 2.2 times worse, and the gap grows as eps_c falls: the
 // simulation follows rho - 3, not -(6 - 3 alpha_c)/(2 - alpha_c).
 TEST(Identification, CorrectorFollowsTheQuasiLinearModelAndTheDerivedEpsExponent) {

@@ -1,4 +1,4 @@
-// The quadrotor of section 5 (eqs. 19-20, Table I), its set-points and mixer, and the section 6
+// The quadrotor of section 5 (eqs. 20-21, Table I), its set-points and mixer, and the section 6
 // trajectory. Tolerances: values here are at most ~100 in magnitude (N, m, m/s^2), so the
 // rounding of a handful of operations is below 1e-13; 1e-12 is "exact" for them. Finite
 // difference and continuity tolerances are derived from the step and stated where used.
@@ -85,7 +85,7 @@ TEST(QuadrotorParams, RefuseWhatCannotBeSimulatedAndNameTheField) {
 }
 
 // ---------------------------------------------------------------------------------------------
-// Eqs. (19)-(20)
+// Eqs. (20)-(21)
 
 TEST(Quadrotor, HoverEquilibriumIsExact) {
   const Quadrotor q{QuadrotorParams{}};
@@ -107,7 +107,7 @@ TEST(Quadrotor, HoverEquilibriumIsExact) {
   }
 }
 
-TEST(Eq20, PositionMapOnHandComputedCases) {
+TEST(Eq21, PositionMapOnHandComputedCases) {
   // Pure thrust at level attitude: straight up, whatever the yaw.
   for (double psi : {0.0, 0.7, -3.0}) {
     const PositionControl u = position_control(12.0, psi, 0.0, 0.0);
@@ -134,7 +134,7 @@ TEST(Eq20, PositionMapOnHandComputedCases) {
   EXPECT_NEAR(std::hypot(u.ux, u.uy, u.uz), 7.0, kExact);
 }
 
-TEST(Eq20, TorqueMapOnHandComputedCases) {
+TEST(Eq21, TorqueMapOnHandComputedCases) {
   const Quadrotor q{QuadrotorParams{}};
   // Pure roll torque: u_phi = (F2 - F4) l = (4 - 2) 0.2 = 0.4 N m.
   AttitudeControl u = q.attitude_control({3.0, 4.0, 3.0, 2.0});
@@ -153,7 +153,7 @@ TEST(Eq20, TorqueMapOnHandComputedCases) {
   EXPECT_NEAR(u.u_phi, 0.0, kExact);
 }
 
-TEST(Quadrotor, DerivativeIsEq19WithDragAndDeltaInSigma) {
+TEST(Quadrotor, DerivativeIsEq20WithDragAndDeltaInSigma) {
   QuadrotorParams p;
   p.k_x = 0.01;
   p.k_y = 0.02;
@@ -179,7 +179,7 @@ TEST(Quadrotor, DerivativeIsEq19WithDragAndDeltaInSigma) {
   const RotorForces f{5.0, 4.0, 6.0, 5.5};
   const QuadrotorDelta delta{0.3, -0.2, 0.4, 0.05, -0.07, 0.09};
 
-  // h_i of eq. (19) written out from eq. (20), independently of the model's code.
+  // h_i of eq. (20) written out from eq. (21), independently of the model's code.
   const double F = 20.5;
   const double cps = std::cos(s.psi), sps = std::sin(s.psi);
   const double cth = std::cos(s.theta), sth = std::sin(s.theta);
@@ -190,7 +190,7 @@ TEST(Quadrotor, DerivativeIsEq19WithDragAndDeltaInSigma) {
   const double h4 = (p.k / p.b) * (5.0 - 4.0 + 6.0 - 5.5) / p.j_psi;
   const double h5 = (6.0 - 5.0) * p.l / p.j_theta;
   const double h6 = (4.0 - 5.5) * p.l / p.j_phi;
-  // sigma_i of eq. (19); sigma_5 and sigma_6 carry l k_theta, l k_phi.
+  // sigma_i of eq. (20); sigma_5 and sigma_6 carry l k_theta, l k_phi.
   const double sigma1 = (-p.k_x * s.vx + delta.x) / p.m;
   const double sigma2 = (-p.k_y * s.vy + delta.y) / p.m;
   const double sigma3 = (-p.k_z * s.vz + delta.z) / p.m;
@@ -282,7 +282,7 @@ TEST(Quadrotor, Rk4ConvergesAtFourthOrder) {
 // ---------------------------------------------------------------------------------------------
 // Mixer and set-points
 
-TEST(Mixer, InvertsEq20ExactlyAndReportsSaturation) {
+TEST(Mixer, InvertsEq21ExactlyAndReportsSaturation) {
   const Quadrotor q{QuadrotorParams{}};
   const QuadrotorParams& p = q.params();
   const double k_over_b = p.k / p.b;
@@ -295,7 +295,7 @@ TEST(Mixer, InvertsEq20ExactlyAndReportsSaturation) {
                             uniform(rng, -1.0, 1.0) * p.l * p.f_max,
                             uniform(rng, -1.0, 1.0) * p.l * p.f_max};
     const MixerResult r = q.mix(thrust, u);
-    // The unclamped forces solve eq. (20) exactly, whether or not they are feasible.
+    // The unclamped forces solve eq. (21) exactly, whether or not they are feasible.
     const RotorForces& x = r.unclamped;
     const AttitudeControl back = q.attitude_control(x);
     EXPECT_NEAR(x.f1 + x.f2 + x.f3 + x.f4, thrust, kExact);
@@ -332,7 +332,7 @@ TEST(Mixer, InvertsEq20ExactlyAndReportsSaturation) {
   EXPECT_NEAR(h.forces.f4, q.hover_force(), kExact);
 }
 
-TEST(Setpoint, RoundTripThroughEq20) {
+TEST(Setpoint, RoundTripThroughEq21) {
   Rng rng(7);
   for (int i = 0; i < 2000; ++i) {
     const PositionControl u{uniform(rng, -30.0, 30.0), uniform(rng, -30.0, 30.0),

@@ -1,4 +1,4 @@
-// Quasi-linear models (section 4.2) against their closed forms: eqs. (17) and (18), the
+// Quasi-linear models (section 4.2) against their closed forms: eqs. (18) and (19), the
 // observer's amplitude-free damping, the complementary corrector, bandwidth and noise formulas.
 #include "decotune/analysis/quasi_linear.hpp"
 
@@ -14,32 +14,32 @@
 namespace decotune::analysis {
 namespace {
 
-// Eq. (17): w_c = sqrt(Omega(rho) k1) / (eps_c^((3 - 2 alpha)/(2 - alpha)) A_c1^((1 - alpha)/(2 -
+// Eq. (18): w_c = sqrt(Omega(rho) k1) / (eps_c^((3 - 2 alpha)/(2 - alpha)) A_c1^((1 - alpha)/(2 -
 // alpha))).
-TEST(QuasiLinear, CorrectorNaturalFrequencyIsEquation17) {
+TEST(QuasiLinear, CorrectorNaturalFrequencyIsEquation18) {
   for (double alpha : {0.1, 0.4, 0.8}) {
     for (double eps : {0.3, 0.8333}) {
       for (double amplitude : {1e-3, 0.5, 20.0}) {
         const CorrectorParams p{1.7, 30.0, alpha, eps};
         const double rho = alpha / (2 - alpha);
-        const double eq17 =
+        const double eq18 =
             std::sqrt(omega(rho) * p.k1) / (std::pow(eps, (3 - 2 * alpha) / (2 - alpha)) *
                                             std::pow(amplitude, (1 - alpha) / (2 - alpha)));
         const double w = corrector_quasi_linear(p, amplitude, 1.0).natural_frequency();
-        EXPECT_NEAR(w, eq17, 1e-12 * eq17);
+        EXPECT_NEAR(w, eq18, 1e-12 * eq18);
       }
     }
   }
 }
 
-// Eq. (18): w_o = sqrt(Omega(alpha_o) k3) / (eps_o A_o^((1 - alpha_o)/2)).
-TEST(QuasiLinear, ObserverNaturalFrequencyIsEquation18) {
+// Eq. (19): w_o = sqrt(Omega(alpha_o) k3) / (eps_o A_o^((1 - alpha_o)/2)).
+TEST(QuasiLinear, ObserverNaturalFrequencyIsEquation19) {
   for (double alpha : {0.1, 0.6, 0.95}) {
     for (double amplitude : {1e-4, 0.1, 3.0}) {
       const ObserverParams p{20.0, 4.0, alpha, 1 / 1.1};
-      const double eq18 =
+      const double eq19 =
           std::sqrt(omega(alpha) * p.k3) / (p.eps_o * std::pow(amplitude, (1 - alpha) / 2));
-      EXPECT_NEAR(observer_quasi_linear(p, amplitude).natural_frequency(), eq18, 1e-12 * eq18);
+      EXPECT_NEAR(observer_quasi_linear(p, amplitude).natural_frequency(), eq19, 1e-12 * eq19);
     }
   }
 }

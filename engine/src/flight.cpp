@@ -264,7 +264,7 @@ FlightResult simulate_flight(const QuadrotorScenario& scenario, const EstimatorS
     // attitude, per unit of mass or inertia.
     const std::array<double, 6> h = model.known_acceleration(forces, c[3].x1, c[4].x1, c[5].x1);
 
-    // The true delta of eq. (19) at t: Delta minus the drag, in force (N) and torque (N m).
+    // The true delta of eq. (20) at t: Delta minus the drag, in force (N) and torque (N m).
     delta_now = delta_at(t);
     const QuadrotorDelta u = model.uncertainty(x, delta_now);
     const std::array<double, 6> delta_true{u.x, u.y, u.z, u.psi, u.theta, u.phi};

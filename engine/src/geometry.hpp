@@ -1,5 +1,5 @@
 #pragma once
-// Eq. (20)'s force map and its inverse for the set-points, written once for plain numbers and for
+// Eq. (21)'s force map and its inverse for the set-points, written once for plain numbers and for
 // jets (jet.hpp), so the controller differentiates exactly the functions the model evaluates.
 
 #include <array>
@@ -9,7 +9,7 @@
 
 namespace decotune::detail {
 
-/// (u_x, u_y, u_z) of eq. (20): the inertial force of total thrust F at (psi, theta, phi).
+/// (u_x, u_y, u_z) of eq. (21): the inertial force of total thrust F at (psi, theta, phi).
 template <class T>
 std::array<T, 3> thrust_vector(const T& thrust, const T& psi, const T& theta, const T& phi) {
   using std::cos;

@@ -1,5 +1,5 @@
 # decotune scenario: the flight experiment of section 6 of the paper, in closed loop. The
-# quadrotor of eqs. (19)-(20) with the parameters of Table I takes off, climbs to 3 m and flies
+# quadrotor of eqs. (20)-(21) with the parameters of Table I takes off, climbs to 3 m and flies
 # a circle of radius 5 m at 1 m/s, under the position law (27) and the attitude law (29) run on
 # the estimates of one signal corrector (eq. 13) and one uncertainty observer (eq. 14) per
 # channel. No drag and no Delta: what the estimators must reject here is the sensing. A
@@ -46,7 +46,7 @@ trajectory:                 # take-off, climb, circle (section 6)
   hover_s: 2                # at rest at altitude before the circle (s)
   spin_up_s: 10             # speed-up onto the circle (s)
   clockwise: false          # seen from above
-delta:                      # Delta of eq. (19): x, y, z (N); psi, theta, phi (N m): none
+delta:                      # Delta of eq. (20): x, y, z (N); psi, theta, phi (N m): none
   x: []
   y: []
   z: []

@@ -357,14 +357,14 @@ void write_scenario_fields(Writer& w, const QuadrotorScenario& s) {
   w.number("position_tolerance_m", s.position_tolerance_m,
            "band of |p_hat - p| for the settling time (m)");
   w.string("estimator_start", std::string(to_string(s.estimator_start)), "zero | measurement");
-  w.begin_map("vehicle", "the quadrotor of eqs. (19)-(20): Table I, rotor limit and drag");
+  w.begin_map("vehicle", "the quadrotor of eqs. (20)-(21): Table I, rotor limit and drag");
   write_noted(w, kVehicleFields, s.vehicle);
   w.end_map();
   w.begin_map("trajectory", "take-off, climb to altitude, circle");
   write_noted(w, kTrajectoryFields, s.trajectory);
   w.string(kClockwiseKey, s.trajectory.clockwise ? "true" : "false", "seen from above");
   w.end_map();
-  w.begin_map("delta", "Delta of eq. (19): x, y, z (N); psi, theta, phi (N m)");
+  w.begin_map("delta", "Delta of eq. (20): x, y, z (N); psi, theta, phi (N m)");
   for (Channel c : kAllChannels) {
     write_signal(w, to_string(c), {}, s.delta[static_cast<std::size_t>(c)]);
   }
@@ -435,7 +435,7 @@ std::string to_yaml(const DoubleIntegratorScenario& scenario) {
 std::string to_yaml(const QuadrotorScenario& scenario) {
   Writer w;
   w.comment(
-      "decotune scenario, written by decotune: the quadrotor flight of section 6 (eqs. 19-20).\n"
+      "decotune scenario, written by decotune: the quadrotor flight of section 6 (eqs. 20-21).\n"
       "Units: positions in m, angles in rad, forces in N, torques in N m, time in s.");
   w.begin_document_map();
   write_scenario_fields(w, scenario);

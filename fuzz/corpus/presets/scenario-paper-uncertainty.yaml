@@ -44,7 +44,7 @@ trajectory:                 # take-off, climb, circle (section 6)
   hover_s: 2                # at rest at altitude before the circle (s)
   spin_up_s: 10             # speed-up onto the circle (s)
   clockwise: false          # seen from above
-delta:                      # Delta of eq. (19): x, y, z (N); psi, theta, phi (N m)
+delta:                      # Delta of eq. (20): x, y, z (N); psi, theta, phi (N m)
   x:                        # 0.3 sin t + 0.2 cos 0.5t (N)
     - {type: sine, amplitude: 0.3, frequency_hz: 0.159154943091895}
     - {type: sine, amplitude: 0.2, frequency_hz: 0.0795774715459477, phase_rad: 1.5707963267949}

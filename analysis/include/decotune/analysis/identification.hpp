@@ -39,7 +39,7 @@ SineResponse identify_observer(const ObserverParams& p, double amplitude, double
                                Discretisation scheme, int settle_periods = 30, int periods = 10);
 
 /// Predicted by the quasi-linear model with self-consistent amplitudes. `eps_exponent_shift`
-/// adds to the exponent of eps_c in a0 (0 for the derivation, rho - 3; the misprinted eq. (15)
+/// adds to the exponent of eps_c in a0 (0 for the derivation, rho - 3; the misprinted eq. (16)
 /// exponent -(6 - 3 alpha_c)/(2 - alpha_c) differs from it by -alpha_c/(2 - alpha_c)), so tests
 /// can show which exponent the simulation follows.
 SineResponse predict_corrector(const CorrectorParams& p, double amplitude, double w,

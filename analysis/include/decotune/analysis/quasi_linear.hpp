@@ -8,9 +8,9 @@
 //   xh2' = -a0 (xh1 - y1) - a1 (xh2 - y2),
 //   a0 = k1 Omega(rho) eps_c^(rho - 3) A_c1^(rho - 1),   a1 = k2 Omega(alpha_c) eps_c^-3
 //   A_c2^(alpha_c - 1).
-// (eq. 15 prints the eps exponent of a0 as -(6 - 3 alpha_c)/(2 - alpha_c); dividing
+// (eq. 16 prints the eps exponent of a0 as -(6 - 3 alpha_c)/(2 - alpha_c); dividing
 // k1 |eps e|^rho by eps^3 gives rho - 3 = -(6 - 4 alpha_c)/(2 - alpha_c), the exponent that
-// eq. (17) also implies. docs/theory.md section 7.)
+// eq. (18) also implies. docs/theory.md section 7.)
 // Observer (eq. 14), with A_o the amplitude of xh3 - y2:
 //   b1 = k4 Omega((1 + alpha_o)/2) / (eps_o A_o^((1 - alpha_o)/2)),
 //   b0 = k3 Omega(alpha_o) / (eps_o^2 A_o^(1 - alpha_o)).

@@ -1,5 +1,5 @@
 #pragma once
-// The section 6 experiment: the quadrotor of eqs. (19)-(20) flown around its trajectory in closed
+// The section 6 experiment: the quadrotor of eqs. (20)-(21) flown around its trajectory in closed
 // loop, with one signal corrector (eq. 13) and one uncertainty observer (eq. 14) per channel fed
 // by the flight's sensors, the position law (27) and the attitude law (29) on their estimates,
 // and a GPS/radar Kalman baseline per axis on the same readings for comparison.
@@ -35,7 +35,7 @@
 
 namespace decotune {
 
-/// The sensors of eq. (21) and section 6. Each spec applies to every axis it covers: noise and
+/// The sensors of eq. (22) and section 6. Each spec applies to every axis it covers: noise and
 /// large errors are drawn independently per axis (each its own stream), while each unit (GPS,
 /// radar, IMU, gyro) is one device whose axes drop out together.
 struct FlightSensors {
@@ -73,7 +73,7 @@ struct QuadrotorScenario {
   double position_tolerance_m{0.1};  ///< band of |p_hat - p| for the settling time (m)
   QuadrotorParams vehicle;           ///< Table I, drag and f_max
   TakeoffCircleParams trajectory;
-  /// Delta of eq. (19), order x, y, z (N), psi, theta, phi (N m).
+  /// Delta of eq. (20), order x, y, z (N), psi, theta, phi (N m).
   std::array<SignalSpec, 6> delta;
   FlightSensors sensors;
   EstimatorStart estimator_start{EstimatorStart::kZero};

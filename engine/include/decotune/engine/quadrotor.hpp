@@ -1,11 +1,11 @@
 #pragma once
-// The quadrotor of section 5: the motion equations (19), the force and torque map (20) with the
+// The quadrotor of section 5: the motion equations (20), the force and torque map (21) with the
 // parameters of Table I, the thrust and attitude set-points that follow from a position control
-// vector u_p, and the mixer that inverts eq. (20) for the four rotor forces.
+// vector u_p, and the mixer that inverts eq. (21) for the four rotor forces.
 //
 // Frames and signs are the paper's: x, y, z inertial with z up (h_3 = u_z/m - g); psi, theta,
 // phi the yaw, pitch and roll angles. The paper's model treats each angle as a double integrator
-// of its torque (eq. 19, h_4..h_6 = u/J): no gyroscopic coupling and no Euler-rate kinematics,
+// of its torque (eq. 20, h_4..h_6 = u/J): no gyroscopic coupling and no Euler-rate kinematics,
 // and that is what is implemented here.
 //
 // A Quadrotor is an immutable description built from its parameters; the flight state lives apart
@@ -33,14 +33,14 @@ struct QuadrotorParams {
   /// rotor (thrust-to-weight 2.5, usual for a small quadrotor). It is a fixed number: it does not
   /// follow m or g when those are changed.
   double f_max{2.5 * 2.01 * 9.81 / 4.0};
-  double k_x{0.0};  ///< translational drag along x (N s/m), sigma_1 of eq. (19)
+  double k_x{0.0};  ///< translational drag along x (N s/m), sigma_1 of eq. (20)
   double k_y{0.0};  ///< translational drag along y (N s/m), sigma_2
   double k_z{0.0};  ///< translational drag along z (N s/m), sigma_3
-  /// Yaw drag, sigma_4 (N m s/rad: eq. (19) multiplies psi' by it without l; section 6 prints
+  /// Yaw drag, sigma_4 (N m s/rad: eq. (20) multiplies psi' by it without l; section 6 prints
   /// its value in N s/rad, like k_theta and k_phi).
   double k_psi{0.0};
-  double k_theta{0.0};  ///< pitch drag (N s/rad: eq. (19) multiplies it by l), sigma_5
-  double k_phi{0.0};    ///< roll drag (N s/rad: eq. (19) multiplies it by l), sigma_6
+  double k_theta{0.0};  ///< pitch drag (N s/rad: eq. (20) multiplies it by l), sigma_5
+  double k_phi{0.0};    ///< roll drag (N s/rad: eq. (20) multiplies it by l), sigma_6
 
   /// Whether the model can be simulated with these values: every value finite; m, g, l, the
   /// three inertias, b and f_max > 0; k and the six drag coefficients >= 0 (g > 0: a multirotor
@@ -52,7 +52,7 @@ struct QuadrotorParams {
   friend bool operator==(const QuadrotorParams&, const QuadrotorParams&) = default;
 };
 
-/// The flight state: the six coordinates x_1..x_6 of eq. (19) and their rates.
+/// The flight state: the six coordinates x_1..x_6 of eq. (20) and their rates.
 struct QuadrotorState {
   double x{0.0};          ///< position (m)
   double y{0.0};          ///< position (m)
@@ -69,7 +69,7 @@ struct QuadrotorState {
   friend bool operator==(const QuadrotorState&, const QuadrotorState&) = default;
 };
 
-/// The four rotor forces F_i = b w_i^2 (N), numbered as in eq. (20).
+/// The four rotor forces F_i = b w_i^2 (N), numbered as in eq. (21).
 struct RotorForces {
   double f1{0.0};
   double f2{0.0};
@@ -78,7 +78,7 @@ struct RotorForces {
   friend bool operator==(const RotorForces&, const RotorForces&) = default;
 };
 
-/// The unmodelled uncertainties Delta of eq. (19): forces on the position dynamics (N) and torques
+/// The unmodelled uncertainties Delta of eq. (20): forces on the position dynamics (N) and torques
 /// on the attitude dynamics (N m). They enter sigma_i beside the drag terms.
 struct QuadrotorDelta {
   double x{0.0};      ///< Delta_x (N)
@@ -90,7 +90,7 @@ struct QuadrotorDelta {
   friend bool operator==(const QuadrotorDelta&, const QuadrotorDelta&) = default;
 };
 
-/// The position control vector u_p = (u_x, u_y, u_z) of eqs. (20) and (25) (N, inertial frame).
+/// The position control vector u_p = (u_x, u_y, u_z) of eqs. (21) and (25) (N, inertial frame).
 struct PositionControl {
   double ux{0.0};
   double uy{0.0};
@@ -98,7 +98,7 @@ struct PositionControl {
   friend bool operator==(const PositionControl&, const PositionControl&) = default;
 };
 
-/// The attitude control vector u_a = (u_psi, u_theta, u_phi) of eqs. (20) and (26) (N m).
+/// The attitude control vector u_a = (u_psi, u_theta, u_phi) of eqs. (21) and (26) (N m).
 struct AttitudeControl {
   double u_psi{0.0};
   double u_theta{0.0};
@@ -117,12 +117,12 @@ struct AttitudeSetpoint {
 
 /// Rotor forces from the mixer.
 struct MixerResult {
-  RotorForces forces;     ///< the exact solution of eq. (20), each clamped to [0, f_max] (N)
+  RotorForces forces;     ///< the exact solution of eq. (21), each clamped to [0, f_max] (N)
   RotorForces unclamped;  ///< the exact solution before clamping (N)
-  bool saturated{false};  ///< whether any force was clamped: then eq. (20) is not met exactly
+  bool saturated{false};  ///< whether any force was clamped: then eq. (21) is not met exactly
 };
 
-/// Eq. (20), first line: the inertial force of total thrust F (N) at attitude (psi, theta, phi)
+/// Eq. (21), first line: the inertial force of total thrust F (N) at attitude (psi, theta, phi)
 /// (rad):
 ///   u_x = (c_psi s_theta c_phi + s_psi s_phi) F
 ///   u_y = (s_psi s_theta c_phi - c_psi s_phi) F
@@ -130,8 +130,8 @@ struct MixerResult {
 [[nodiscard]] PositionControl position_control(double thrust, double psi, double theta,
                                                double phi) noexcept;
 
-/// The set-points that make eq. (20) give u_p at yaw psi (rad). Not printed in the paper; with
-/// a = c_psi u_x + s_psi u_y and c = s_psi u_x - c_psi u_y, eq. (20) gives
+/// The set-points that make eq. (21) give u_p at yaw psi (rad). Not printed in the paper; with
+/// a = c_psi u_x + s_psi u_y and c = s_psi u_x - c_psi u_y, eq. (21) gives
 ///   c = (s_psi^2 + c_psi^2) s_phi F = s_phi F,
 ///   a = (c_psi^2 + s_psi^2) s_theta c_phi F = s_theta c_phi F,   u_z = c_theta c_phi F,
 /// and u_x^2 + u_y^2 + u_z^2 = a^2 + c^2 + u_z^2 = F^2 (u_p / F is the third column of a
@@ -148,7 +148,7 @@ struct MixerResult {
 ///     phi_d = +-pi/2): theta_d = atan2(0, 0) = 0; any theta_d realises u_p there.
 [[nodiscard]] AttitudeSetpoint attitude_setpoint(const PositionControl& u_p, double psi) noexcept;
 
-/// The quadrotor of eqs. (19)-(20):
+/// The quadrotor of eqs. (20)-(21):
 ///   x'' = u_x/m + sigma_1,        sigma_1 = (-k_x x' + Delta_x)/m
 ///   y'' = u_y/m + sigma_2,        sigma_2 = (-k_y y' + Delta_y)/m
 ///   z'' = u_z/m - g + sigma_3,    sigma_3 = (-k_z z' + Delta_z)/m
@@ -173,30 +173,30 @@ class Quadrotor {
   /// Each force clamped to [0, f_max].
   [[nodiscard]] RotorForces clamp(const RotorForces& forces) const noexcept;
 
-  /// Eq. (20), second line, on the forces as given (not clamped).
+  /// Eq. (21), second line, on the forces as given (not clamped).
   [[nodiscard]] AttitudeControl attitude_control(const RotorForces& forces) const noexcept;
 
-  /// Inverts eq. (20) for the rotor forces that give total thrust F (N) and torques u_a (N m):
+  /// Inverts eq. (21) for the rotor forces that give total thrust F (N) and torques u_a (N m):
   /// with Y = (b/k) u_psi,
   ///   F_1 = ((F + Y)/2 - u_theta/l)/2,   F_3 = ((F + Y)/2 + u_theta/l)/2,
   ///   F_2 = ((F - Y)/2 + u_phi/l)/2,     F_4 = ((F - Y)/2 - u_phi/l)/2,
   /// the unique solution of the 4x4 system; then each is clamped to [0, f_max].
   [[nodiscard]] MixerResult mix(double thrust, const AttitudeControl& u_a) const noexcept;
 
-  /// delta_p and delta_a of eqs. (19) and (25), the uncertainty forces and torques: Delta minus
+  /// delta_p and delta_a of eqs. (20) and (25), the uncertainty forces and torques: Delta minus
   /// the drag, (Delta_x - k_x x', Delta_y - k_y y', Delta_z - k_z z' (N), Delta_psi - k_psi psi',
   /// Delta_theta - l k_theta theta', Delta_phi - l k_phi phi' (N m)); sigma_i is this over m or J.
   [[nodiscard]] QuadrotorDelta uncertainty(const QuadrotorState& s,
                                            const QuadrotorDelta& delta) const noexcept;
 
-  /// The known part h of each channel's acceleration in eq. (19), order x, y, z, psi, theta, phi:
+  /// The known part h of each channel's acceleration in eq. (20), order x, y, z, psi, theta, phi:
   /// u_x/m, u_y/m, u_z/m - g (m/s^2) and u_psi/J_psi, u_theta/J_theta, u_phi/J_phi (rad/s^2), for
   /// the rotor forces (clamped here) at the attitude (psi, theta, phi). With the true attitude it
   /// is the plant's; with an estimated one it is what a flight computer knows.
   [[nodiscard]] std::array<double, 6> known_acceleration(const RotorForces& forces, double psi,
                                                          double theta, double phi) const noexcept;
 
-  /// The right-hand side of eqs. (19)-(20) at state s, rotor forces `forces` (clamped here) and
+  /// The right-hand side of eqs. (20)-(21) at state s, rotor forces `forces` (clamped here) and
   /// uncertainties `delta`. The result's fields are the time derivatives of the fields of s
   /// (x' = vx, ..., vx' = x'', ..., psi_dot' = psi'', ...).
   [[nodiscard]] QuadrotorState derivative(const QuadrotorState& s, const RotorForces& forces,
