@@ -6,12 +6,14 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <optional>
 #include <string>
 #include <variant>
 
 #include "decotune/analysis/discrete.hpp"
 #include "decotune/analysis/quasi_linear.hpp"
+#include "decotune/engine/signals.hpp"
 #include "decotune/engine/simulator.hpp"
 #include "decotune/presets/presets.hpp"
 
@@ -102,6 +104,76 @@ TEST(Rules, SensingErrorIsEquation62) {
   EXPECT_FALSE(
       find(rules_of(e, Discretisation::kSemiImplicit, 0.01, tight), "corrector.sensing_error")
           .passed);
+}
+
+// L_p of eq. (62) bounds the acceleration x2' = h + sigma (the appendix's e2' = xh2' - x2'). On
+// gps-large-error h is 0.2 sin, sigma two sines of 0.3/2.01 and 0.2/2.01 plus a random term of 16
+// sines of amplitude 0.05 sqrt(2/16): L_p = 0.2 + 0.1493 + 0.0995 + 0.05 sqrt(32) = 0.7316 m/s^2,
+// and the section 6 set (k1 = 1, rho = 0.1/1.9) gives delta_c = 2^(1-rho) 20^rho + L_p = 2.989.
+// The acceleration of the scenario's runs never exceeds L_p, whatever the seed.
+TEST(Rules, SensingErrorOnGpsLargeErrorIsTheClosedForm) {
+  const presets::Preset paper = presets::load_preset("paper");
+  const auto s = std::get<DoubleIntegratorScenario>(presets::load_scenario("gps-large-error"));
+  const RuleContext ctx = rule_context(s);
+  const double l_p = 0.2 + 0.3 / 2.01 + 0.2 / 2.01 + 0.05 * std::sqrt(32.0);
+  EXPECT_NEAR(ctx.l_p, l_p, 1e-12);
+  const double rho = 0.1 / 1.9;
+  const double delta_c = std::pow(2.0, 1.0 - rho) * std::pow(20.0, rho) + l_p;
+  const Rule r = find(check_channel(paper.estimators[Channel::kX], Channel::kX,
+                                    paper.estimators.discretisation,
+                                    paper.estimators.sample_period_s, paper.tolerances, ctx),
+                      "corrector.sensing_error");
+  EXPECT_NEAR(r.value, delta_c, 1e-12);
+  EXPECT_NEAR(r.value, 2.989, 5e-4);
+  for (std::uint64_t seed : {1u, 2u, 3u}) {
+    const Signal h(s.known_input, Rng(seed)), sigma(s.uncertainty, Rng(seed + 100));
+    double peak = 0.0;
+    for (double t = 0.0; t <= s.duration_s; t += 0.001) peak = std::max(peak, std::fabs(h(t) + sigma(t)));
+    EXPECT_LE(peak, ctx.l_p) << "seed " << seed;
+  }
+}
+
+// A scenario's L_d, L_p and noise are in its channel's unit: on gps-large-error (channel x, m)
+// the three scenario rules are evaluated on x, y, z and left out on psi, theta, phi, and the
+// report says so; a scenario on theta (rad) the other way round; a context built by hand (no
+// scenario channel) keeps them everywhere.
+TEST(Rules, ScenarioRulesOnlyOnChannelsOfTheScenariosKind) {
+  const presets::Preset paper = presets::load_preset("paper");
+  auto s = std::get<DoubleIntegratorScenario>(presets::load_scenario("gps-large-error"));
+  const auto count = [](const CheckReport& r, Channel c, std::string_view id) {
+    return std::count_if(r.rules.begin(), r.rules.end(),
+                         [&](const Rule& x) { return x.channel == c && x.id == id; });
+  };
+  for (Channel scenario_channel : {Channel::kX, Channel::kTheta}) {
+    s.channel = scenario_channel;
+    const RuleContext ctx = rule_context(s);
+    ASSERT_EQ(ctx.scenario_channel, scenario_channel);
+    const CheckReport report = check(paper.estimators, paper.tolerances, ctx);
+    std::vector<Channel> left;
+    for (const LeftOutRules& l : report.left_out) {
+      left.push_back(l.channel);
+      EXPECT_EQ(l.rule_ids, (std::vector<std::string>(kScenarioRuleIds.begin(),
+                                                        kScenarioRuleIds.end())));
+      const bool angle = is_angular(scenario_channel);
+      EXPECT_EQ(l.reason, "the scenario's channel " + std::string(to_string(scenario_channel)) +
+                              " is in " + (angle ? "rad" : "m") + ", channel " +
+                              std::string(to_string(l.channel)) + " in " +
+                              (angle ? "m" : "rad"));
+    }
+    for (Channel c : kAllChannels) {
+      const bool same = is_angular(c) == is_angular(scenario_channel);
+      for (std::string_view id : kScenarioRuleIds) {
+        EXPECT_EQ(count(report, c, id), same ? 1 : 0) << to_string(c) << " " << id;
+      }
+      EXPECT_EQ(count(report, c, "corrector.hurwitz"), 1) << to_string(c);
+      EXPECT_EQ(std::count(left.begin(), left.end(), c), same ? 0 : 1) << to_string(c);
+      EXPECT_EQ(scenario_rules_apply(c, ctx), same);
+    }
+    EXPECT_EQ(report.rules.size(), 6u * 21u - 3u * 3u);
+  }
+  const CheckReport any = check(paper.estimators, paper.tolerances, quiet());
+  EXPECT_TRUE(any.left_out.empty());
+  for (Channel c : kAllChannels) EXPECT_EQ(count(any, c, "corrector.sensing_error"), 1);
 }
 
 TEST(Rules, FilteringFailsWhenTheBandIsTooWide) {
