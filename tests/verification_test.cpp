@@ -18,7 +18,8 @@ namespace {
 const ChannelEstimators kPaper{{1.0, 30.0, 0.1, 1 / 1.2}, {20.0, 4.0, 0.6, 1 / 1.1}};
 // The main job's result (`tune --preset paper --scenario gps-large-error`, README).
 const ChannelEstimators kTuned{{0.01, 1.5286307108301647, 0.05, 0.8355777667520687},
-                               {10.101705953360673, 6.357924326219101, 0.656666108624812, 0.99}};
+                               {8.691925665144376, 5.912536135557326, 0.610207967507912,
+                                0.9879674853338094}};
 
 DoubleIntegratorScenario gps_large_error() {
   return std::get<DoubleIntegratorScenario>(presets::load_scenario("gps-large-error"));
@@ -78,12 +79,12 @@ INSTANTIATE_TEST_SUITE_P(
     ::testing::Combine(::testing::Values(Discretisation::kSemiImplicit, Discretisation::kRk4,
                                          Discretisation::kForwardEuler),
                        ::testing::Values(0.001, 0.01)),
-    [](const auto& info) {
-      std::string name(decotune::to_string(std::get<0>(info.param)));
-      for (char& c : name) {
+    [](const auto& param_info) {
+      std::string label(decotune::to_string(std::get<0>(param_info.param)));
+      for (char& c : label) {
         if (c == '-') c = '_';
       }
-      return name + (std::get<1>(info.param) < 0.005 ? "_1ms" : "_10ms");
+      return label + (std::get<1>(param_info.param) < 0.005 ? "_1ms" : "_10ms");
     });
 
 TEST(Verification, TheMainJobsTunedSetAgreesEverywhere) {
