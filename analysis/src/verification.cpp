@@ -178,18 +178,19 @@ Verification verify_channel(const ChannelEstimators& e, Channel channel, Discret
                                                          tol.corrector_amplitude);
   const Prediction op = observer_pass_through(e.observer, ts, ctx, tol.observer_amplitude);
   {
-    VerifiedQuantity q{"corrector.position_noise_rms", "m", std::nullopt, noise.position_in_xh1,
-                       kGpsNoiseFactor, 1e-12, std::nullopt,
-                       implicit ? cp.position_noise.model : explicit_why, noise.note};
-    if (implicit) q.predicted = cp.position_noise.value;
-    settle(q);
-    v.quantities.push_back(q);
-    VerifiedQuantity r{"corrector.velocity_noise_rms", "m", std::nullopt, noise.velocity_in_xh1,
-                       kRadarNoiseFactor, 1e-12, std::nullopt,
-                       implicit ? cp.velocity_noise.model : explicit_why, noise.note};
-    if (implicit) r.predicted = cp.velocity_noise.value;
-    settle(r);
-    v.quantities.push_back(r);
+    // The corrector's: predicted only where its step is a contraction (semi-implicit).
+    auto corrector_noise = [&](const char* id, std::optional<double> measured, double factor,
+                               const Prediction& p) {
+      VerifiedQuantity q{id, "m", std::nullopt, measured, factor, 1e-12, std::nullopt,
+                         implicit ? p.model : explicit_why, noise.note};
+      if (implicit) q.predicted = p.value;
+      settle(q);
+      v.quantities.push_back(std::move(q));
+    };
+    corrector_noise("corrector.position_noise_rms", noise.position_in_xh1, kGpsNoiseFactor,
+                    cp.position_noise);
+    corrector_noise("corrector.velocity_noise_rms", noise.velocity_in_xh1, kRadarNoiseFactor,
+                    cp.velocity_noise);
     VerifiedQuantity o{"observer.velocity_noise_rms", "m/s^2", op.value, noise.velocity_in_xh4,
                        kObserverNoiseFactor, 1e-12, std::nullopt, op.model, noise.note};
     settle(o);

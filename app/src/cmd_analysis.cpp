@@ -74,6 +74,15 @@ std::string left_out_line(const std::vector<an::LeftOutRules>& left_out,
   return line;
 }
 
+/// The scenario the rules read: the --scenario file or name when given, else the preset's own.
+DoubleIntegratorScenario rules_scenario(const presets::Preset& preset, const std::string& flag) {
+  if (flag.empty()) {
+    return rule_scenario(preset.scenario, "--preset",
+                         "a preset whose scenario is a double-integrator one");
+  }
+  return rule_scenario(presets::load_scenario(flag), "--scenario", "a double-integrator scenario");
+}
+
 }  // namespace
 
 int run_df(const DfArgs& args, std::ostream& out) {
@@ -127,12 +136,7 @@ int run_analyze(const AnalyzeArgs& args, std::ostream& out) {
   require_positive(args.amplitude, "--amplitude", "a finite amplitude > 0");
   if (!args.channel.empty()) (void)parse_channel_flag(args.channel, "--channel");
   const presets::Preset preset = presets::load_preset(args.preset);
-  const presets::Scenario loaded =
-      args.scenario.empty() ? preset.scenario : presets::load_scenario(args.scenario);
-  const DoubleIntegratorScenario& scenario =
-      args.scenario.empty()
-          ? rule_scenario(loaded, "--preset", "a preset whose scenario is a double-integrator one")
-          : rule_scenario(loaded, "--scenario", "a double-integrator scenario");
+  const DoubleIntegratorScenario scenario = rules_scenario(preset, args.scenario);
   // The scenario's error bound, noise and operating point are in its channel's unit (m or rad):
   // the channel analysed is the scenario's own by default, and one of its kind when given.
   const Channel channel = args.channel.empty()
@@ -346,12 +350,7 @@ int run_analyze(const AnalyzeArgs& args, std::ostream& out) {
 
 int run_check(const CheckArgs& args, std::ostream& out) {
   const presets::Preset preset = presets::load_preset(args.preset);
-  const presets::Scenario loaded =
-      args.scenario.empty() ? preset.scenario : presets::load_scenario(args.scenario);
-  const DoubleIntegratorScenario& scenario =
-      args.scenario.empty()
-          ? rule_scenario(loaded, "--preset", "a preset whose scenario is a double-integrator one")
-          : rule_scenario(loaded, "--scenario", "a double-integrator scenario");
+  const DoubleIntegratorScenario scenario = rules_scenario(preset, args.scenario);
   if (!args.target.empty() && args.target != "atmega2560") {
     throw UsageError("--target: expected atmega2560, got '" + args.target + "'");
   }
