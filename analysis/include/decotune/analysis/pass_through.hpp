@@ -66,9 +66,9 @@ struct CorrectorOperatingPoint {
   double pull_gain;
 };
 
-/// A predicted RMS, or none with the reason.
-/// Noise is what varies within the scenario's metric window: its RMS about its mean there (an
-/// offset the noise left before the window, at the start for instance, is not counted).
+/// A predicted RMS, or none with the reason. Noise passed is what varies within the scenario's
+/// metric window: its RMS about its mean there (an offset the noise left before the window, at
+/// the start for instance, is not counted).
 struct Prediction {
   std::optional<double> value;
   std::string model;  ///< which model gave the value, or why there is none
@@ -83,12 +83,14 @@ struct CorrectorPassThrough {
 /// The corrector on the scenario of `context` at Ts by `scheme`. Precondition: the corrector's
 /// gains are > 0 (throws std::domain_error otherwise). The explicit schemes get the
 /// semi-implicit step's prediction, marked so in `model`: their response to the radar's steps
-/// (their discrete orbits, docs/theory.md section 4) is not modelled.
+/// (their discrete orbits, docs/theory.md section 4) is not modelled. `design_amplitude` (A_c1,
+/// m) stands in for the GPS error's amplitude where the context gives none.
 CorrectorPassThrough corrector_pass_through(const CorrectorParams& p, Discretisation scheme,
                                             double ts, const RuleContext& context,
                                             double design_amplitude);
 
-/// RMS of the velocity sensor's noise in xh4 (m/s^2) through b0 s/(s^2 + b1 s + b0) at A_o.
+/// RMS of the velocity sensor's noise in xh4 (m/s^2) through b0 s/(s^2 + b1 s + b0) at A_o, over
+/// the metric window.
 Prediction observer_pass_through(const ObserverParams& p, double ts, const RuleContext& context,
                                  double observer_amplitude);
 
