@@ -110,6 +110,24 @@ TEST(Verification, PaperCorrectorFilteringAgreesWithTheMeasuredPassThrough) {
   EXPECT_LT(std::max(r.value / measured, measured / r.value), 10.0) << r.value;
 }
 
+// An underdamped corrector (alpha_c = 0.9, zeta = 0.18 balanced) is quasi-linear on the scenario:
+// its natural frequency and damping are measured at the -90 degree crossing of y1 -> xh1 and
+// agree with the balanced model (measured 1.143 rad/s and 0.183 against 1.142 and 0.182), as do
+// its gains and its noise.
+TEST(Verification, AnUnderdampedCorrectorsModeIsMeasured) {
+  const ChannelEstimators e{{1.0, 0.3, 0.9, 0.9}, kPaper.observer};
+  const Verification v = verify_channel(e, Channel::kX, Discretisation::kSemiImplicit, 0.001,
+                                        DesignTolerances{}, gps_large_error());
+  for (const char* id : {"corrector.omega_n", "corrector.zeta"}) {
+    const VerifiedQuantity& q = quantity(v, id);
+    ASSERT_TRUE(q.predicted && q.measured) << id << ": " << q.measurement;
+    EXPECT_NEAR(*q.measured / *q.predicted, 1.0, 0.02) << id;
+  }
+  for (const VerifiedQuantity& q : v.quantities) {
+    EXPECT_TRUE(q.agrees.value_or(false)) << q.id << ": " << q.model;
+  }
+}
+
 // A measured value replaces a prediction and the verdict follows it.
 TEST(Verification, UseMeasuredRetakesTheVerdict) {
   Rule r{"corrector.filtering", Channel::kX, true, 1e-4, "<=", 0.1, "model", Severity::kWarning,

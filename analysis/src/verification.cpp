@@ -31,7 +31,7 @@ constexpr double kRadarNoiseFactor = 3.0;   // a random walk over a few seeds; t
 constexpr double kObserverNoiseFactor = 1.25;
 constexpr double kGainFactor = 1.25;        // describing functions at alpha_c >= 0.05
 constexpr double kPhaseDegrees = 10.0;
-constexpr double kObserverModeFactor = 1.15;
+constexpr double kModeFactor = 1.15;
 constexpr double kBandFactor = 1.2;  // the position term moves the orbit: Euler 1-3%, RK4 to 18%
 
 void settle(VerifiedQuantity& q, bool absolute = false) {
@@ -152,6 +152,38 @@ cd observer_sigma_gain(const ObserverParams& o, double a_o, double w, double ts,
   return identify_observer(o, a_y, w, ts, scheme, 20, 5).gain / s;
 }
 
+// The -90 degree crossing of `gain(w)` (bisection in log w over w_n/3 .. 3 w_n, 14 halvings) and
+// the gain there, as the estimator's measured natural frequency and damping, beside the model's.
+template <class Gain>
+void add_mode(std::vector<VerifiedQuantity>& out, const std::string& estimator,
+              const SecondOrder& model, double ts, const std::string& wn_model,
+              const std::string& path, Gain gain) {
+  VerifiedQuantity wn{estimator + ".omega_n", "rad/s", model.natural_frequency(), std::nullopt,
+                      kModeFactor, 0.0, std::nullopt, wn_model, ""};
+  VerifiedQuantity zeta{estimator + ".zeta", "1", model.damping(), std::nullopt, kModeFactor, 0.0,
+                        std::nullopt, "the quasi-linear " + estimator + "'s damping", ""};
+  const double target = -0.5 * std::numbers::pi;
+  double lo = reachable(model.natural_frequency() / 3.0, ts);
+  double hi = reachable(model.natural_frequency() * 3.0, ts);
+  if (std::arg(gain(lo)) > target && std::arg(gain(hi)) < target) {
+    for (int i = 0; i < 14; ++i) {
+      const double mid = std::sqrt(lo * hi);
+      (std::arg(gain(mid)) > target ? lo : hi) = mid;
+    }
+    const double w = std::sqrt(lo * hi);
+    wn.measured = w;
+    zeta.measured = 1.0 / (2.0 * std::abs(gain(w)));
+    wn.measurement = zeta.measurement = "the -90 degree crossing of " + path + " and its gain there";
+  } else {
+    wn.measurement = zeta.measurement =
+        "no -90 degree crossing of " + path + " between w_n/3 and 3 w_n";
+  }
+  settle(wn);
+  settle(zeta);
+  out.push_back(std::move(wn));
+  out.push_back(std::move(zeta));
+}
+
 }  // namespace
 
 Verification verify_channel(const ChannelEstimators& e, Channel channel, Discretisation scheme,
@@ -224,43 +256,28 @@ Verification verify_channel(const ChannelEstimators& e, Channel channel, Discret
              "y2 = " + num(a_y) + " sin(w t) (sigma its derivative), h = 0: fundamental of xh4");
   }
 
-  // Natural frequency and damping where the observer oscillates (zeta < 1): b0/(s^2+b1 s+b0)
-  // has phase -90 degrees at w_o and gain 1/(2 zeta) there. A_y = 2 zeta A_o puts the error
-  // amplitude at A_o there.
-  if (om.damping() < 1.0) {
-    auto phase = [&](double w) {
-      double a_y = 0.0;
-      return std::arg(observer_sigma_gain(e.observer, tol.observer_amplitude, w, ts, scheme, &a_y));
-    };
-    double lo = om.natural_frequency() / 3.0, hi = om.natural_frequency() * 3.0;
-    lo = reachable(lo, ts);
-    hi = reachable(hi, ts);
-    const double target = -0.5 * std::numbers::pi;
-    VerifiedQuantity wn{"observer.omega_n", "rad/s", om.natural_frequency(), std::nullopt,
-                        kObserverModeFactor, 0.0, std::nullopt,
-                        "eq. (19) at A_o = " + num(tol.observer_amplitude), ""};
-    VerifiedQuantity zeta{"observer.zeta", "1", om.damping(), std::nullopt, kObserverModeFactor,
-                          0.0, std::nullopt, "zeta_o of the quasi-linear observer", ""};
-    if (phase(lo) > target && phase(hi) < target) {
-      for (int i = 0; i < 14; ++i) {
-        const double mid = std::sqrt(lo * hi);
-        (phase(mid) > target ? lo : hi) = mid;
-      }
-      const double w = std::sqrt(lo * hi);
-      double a_y = 0.0;
-      const cd g = observer_sigma_gain(e.observer, tol.observer_amplitude, w, ts, scheme, &a_y);
-      wn.measured = w;
-      zeta.measured = 1.0 / (2.0 * std::abs(g));
-      wn.measurement = zeta.measurement =
-          "the -90 degree crossing of the discrete observer's sigma -> xh4 and its gain there";
-    } else {
-      wn.measurement = zeta.measurement =
-          "no -90 degree crossing of sigma -> xh4 between w_o/3 and 3 w_o";
+  // Natural frequency and damping where an estimator oscillates (zeta < 1): both low-passes,
+  // a0/(s^2 + a1 s + a0) (y1 -> xh1) and b0/(s^2 + b1 s + b0) (sigma -> xh4), have phase -90
+  // degrees at w_n and gain 1/(2 zeta) there. The corrector's only where its step contracts.
+  if (implicit) {
+    const SecondOrder cm = corrector_at_amplitude(e.corrector, a_c);
+    if (cm.damping() < 1.0) {
+      // y1 = A sin(w t) leaves e1 = |s (s + a1) / D| A, sqrt(1 + 1/(4 zeta^2)) A at w_n.
+      const double a_y =
+          a_c / std::sqrt(1.0 + 1.0 / (4.0 * cm.damping() * cm.damping()));
+      add_mode(v.quantities, "corrector", cm, ts, "eq. (18) at A_c1 = " + num(a_c),
+               "y1 -> xh1 of the discrete corrector (y1 = " + num(a_y) + " sin(w t), y2 = 0)",
+               [&](double w) {
+                 return identify_corrector(e.corrector, a_y, w, ts, scheme, 5, 3).gain;
+               });
     }
-    settle(wn);
-    settle(zeta);
-    v.quantities.push_back(wn);
-    v.quantities.push_back(zeta);
+  }
+  if (om.damping() < 1.0) {
+    add_mode(v.quantities, "observer", om, ts, "eq. (19) at A_o = " + num(tol.observer_amplitude),
+             "sigma -> xh4 of the discrete observer", [&](double w) {
+               double a_y = 0.0;
+               return observer_sigma_gain(e.observer, tol.observer_amplitude, w, ts, scheme, &a_y);
+             });
   }
 
   // Chatter bands at rest.
