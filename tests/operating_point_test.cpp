@@ -151,6 +151,24 @@ TEST(WindowMeanSquare, IsTheEnsembleVarianceAboutTheWindowMean) {
   EXPECT_EQ(window_mean_square(0.0, 0.0, window), 0.0);
 }
 
+// The spectral form of the window's mean square: a first-order process (spectrum
+// 2 s2 g/(g^2 + w^2)) through no filter is the closed form above, to the quadrature's 1e-4;
+// white noise of intensity q through g/(s + g) is the same first-order process.
+TEST(WindowMeanSquare, SpectralFormAgreesWithTheClosedForm) {
+  const double window = 50.0;
+  for (double g : {1e-6, 0.02, 1.0, 30.0}) {
+    const double s2 = 4.0;
+    const double spectral = window_mean_square(
+        [&](double w) { return 2.0 * s2 * g / (g * g + w * w); }, [](double) { return 1.0; },
+        window);
+    const double closed = window_mean_square(2.0 * g * s2, g, window);
+    EXPECT_NEAR(spectral / closed, 1.0, 1e-4) << "g " << g;
+    const double filtered = window_mean_square(
+        [](double) { return 3.0; }, [&](double w) { return g * g / (g * g + w * w); }, window);
+    EXPECT_NEAR(filtered / window_mean_square(3.0 * g * g, g, window), 1.0, 1e-4) << "g " << g;
+  }
+}
+
 DoubleIntegratorScenario gps_large_error() {
   return std::get<DoubleIntegratorScenario>(presets::load_scenario("gps-large-error"));
 }

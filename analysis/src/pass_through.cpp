@@ -91,6 +91,59 @@ double window_mean_square(double q, double g, double window) {
   return q / (2.0 * g) * (1.0 - 2.0 / x + 2.0 * (-std::expm1(-x)) / (x * x));
 }
 
+double window_mean_square(const std::function<double(double)>& spectrum,
+                          const std::function<double(double)>& gain2, double window) {
+  if (!(window > 0.0) || !std::isfinite(window)) return 0.0;
+  const int n = 2400;  // 100 points a decade
+  const double lo = std::log(1e-12), hi = std::log(1e12);
+  double sum = 0.0, previous = 0.0;
+  for (int i = 0; i <= n; ++i) {
+    const double w = std::exp(lo + (hi - lo) * i / n);
+    const double x = 0.5 * w * window;
+    // 1 - sinc^2 without cancellation for small x: x^2/3 - 2 x^4/45.
+    const double not_mean = x < 1e-3 ? x * x / 3.0 - 2.0 * x * x * x * x / 45.0
+                                     : 1.0 - (std::sin(x) / x) * (std::sin(x) / x);
+    const double f = spectrum(w) * gain2(w) * not_mean * w;  // d w = w d(log w)
+    if (i > 0) sum += 0.5 * (f + previous) * (hi - lo) / n;
+    previous = f;
+  }
+  return sum / std::numbers::pi;
+}
+
+namespace {
+
+// The large error's components as stationary processes: Gauss-Markov and jumps (Poisson times,
+// a new level uniform on +-A: correlation e^(-rate |t|), variance A^2/3) are first-order, a
+// sine a line. Its mean square within the window through |H|^2; constants, steps and drifts
+// pass as offsets or ramps that the model leaves out (docs/theory.md 7a).
+double large_error_window_mean_square(const MeasurementErrorSpec& d,
+                                      const std::function<double(double)>& gain2, double window) {
+  using K = ErrorComponent::Kind;
+  double total = 0.0;
+  for (const ErrorComponent& c : d.components) {
+    double variance = 0.0, rate = 0.0;
+    if (c.kind == K::kGaussMarkov && c.tau_s > 0.0) {
+      variance = c.std * c.std;
+      rate = 1.0 / c.tau_s;
+    } else if (c.kind == K::kJumps && c.rate_hz > 0.0) {
+      variance = c.amplitude * c.amplitude / 3.0;
+      rate = c.rate_hz;
+    } else if (c.kind == K::kSine) {
+      const double w = 2.0 * std::numbers::pi * std::fabs(c.frequency_hz);
+      const double x = 0.5 * w * window;
+      const double sinc = x > 0.0 ? std::sin(x) / x : 1.0;
+      total += 0.5 * c.amplitude * c.amplitude * gain2(w) * (1.0 - sinc * sinc);
+      continue;
+    }
+    if (!(variance > 0.0)) continue;
+    total += window_mean_square(
+        [&](double w) { return 2.0 * variance * rate / (rate * rate + w * w); }, gain2, window);
+  }
+  return total;
+}
+
+}  // namespace
+
 std::string_view to_string(CorrectorRegime r) noexcept {
   return r == CorrectorRegime::kPinned ? "pinned" : "quasi-linear";
 }
@@ -215,6 +268,12 @@ CorrectorPassThrough corrector_pass_through(const CorrectorParams& p, Discretisa
     r.velocity_noise = {window_rms(s2_stationary, op.pull_gain, window),
                         "quasi-linear: n2 through a1/(s^2 + a1 s + a0), over the metric window" +
                             explicit_note};
+    const auto low_pass2 = [&](double w) {
+      return std::norm(position_to_estimate(m).at(w));
+    };
+    r.large_error = {std::sqrt(large_error_window_mean_square(ctx.position_error, low_pass2, window)),
+                     "quasi-linear: d through a0/(s^2 + a1 s + a0), its components' spectra, "
+                     "over the metric window" + explicit_note};
     return r;
   }
   // Pinned: a fresh radar reading moves y2 by u, the velocity term answers with the chain z_k
@@ -250,6 +309,21 @@ CorrectorPassThrough corrector_pass_through(const CorrectorParams& p, Discretisa
   r.velocity_noise = {std::sqrt(window_mean_square(s2 * s2 / f2, op.pull_gain, window)),
                       "pinned: xh1 integrates y2, so n2 walks xh1 over the metric window" +
                           explicit_note};
+  // The large error, slow beside the radar: the mean pull g/(s + g) of its spectra, plus the
+  // bursts' spread about that mean (each radar chain moves xh1 by Ts^2 c1 N R d, R random).
+  const double g = op.pull_gain;
+  const auto pull2 = [&](double w) { return g * g / (g * g + w * w); };
+  const double d2 = std::max(
+      op.position_error_std * op.position_error_std - s1 * s1, 0.0);  // mean square of d
+  const double burst = ts * ts * corrector.c1() * n_rho;
+  const double spread = std::max(d.mean_square - d.mean * d.mean, 0.0);
+  const double q_bursts =
+      spread > 0.0 ? std::pow(burst * std::sqrt(d2 * spread), 2) / (chain * ts) : 0.0;
+  r.large_error = {
+      std::sqrt(large_error_window_mean_square(ctx.position_error, pull2, window) +
+                window_mean_square(q_bursts, g, window)),
+      "pinned: d through the mean pull g/(s + g), plus the spread of the radar's bursts, over "
+      "the metric window" + explicit_note};
   return r;
 }
 

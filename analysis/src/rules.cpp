@@ -28,6 +28,7 @@ RuleContext rule_context(const DoubleIntegratorScenario& s) {
   c.velocity_noise_std = s.velocity_sensor.noise.standard_deviation();
   c.velocity_rate_hz = s.velocity_sensor.rate_hz;
   c.velocity_noise = s.velocity_sensor.noise;
+  c.position_error = s.measurement_error;
   c.window_start_s = std::min(s.settle_after_s, s.duration_s);
   c.window_end_s = s.duration_s;
   // RMS of d: each component's mean square (a drift's over the clamp), at most L_d.

@@ -27,6 +27,7 @@ std::string num(double v) {
 
 // The tolerances of docs/theory.md 7b, with the reason for each there.
 constexpr double kGpsNoiseFactor = 10.0;    // heavy-tailed: a few radar steps make the pull
+constexpr double kLargeErrorFactor = 3.0;   // the radar bursts part is heavy-tailed too (7b)
 constexpr double kRadarNoiseFactor = 3.0;   // a random walk over a few seeds; the DF at alpha_c 0.5
 constexpr double kObserverNoiseFactor = 1.25;
 constexpr double kGainFactor = 1.25;        // describing functions at alpha_c >= 0.05
@@ -83,20 +84,23 @@ double mean_square_difference(const std::vector<double>& a, const std::vector<do
 // The noise passed from each sensor: RMS over the seeds of the change when its noise is off.
 struct MeasuredNoise {
   std::optional<double> position_in_xh1, velocity_in_xh1, velocity_in_xh4;
+  std::optional<double> error_in_xh1, error_in_xh4;  ///< the large error d
   std::string note;
 };
 
 MeasuredNoise measure_noise(const DoubleIntegratorScenario& s, const EstimatorSet& set,
                             const VerifyOptions& opt) {
-  DoubleIntegratorScenario no_n1 = s, no_n2 = s;
+  DoubleIntegratorScenario no_n1 = s, no_n2 = s, no_d = s;
   no_n1.position_sensor.noise = NoiseModel{};
   no_n2.velocity_sensor.noise = NoiseModel{};
-  double p1 = 0.0, v1 = 0.0, v4 = 0.0;
+  no_d.measurement_error.components.clear();
+  double p1 = 0.0, v1 = 0.0, v4 = 0.0, d1 = 0.0, d4 = 0.0;
   MeasuredNoise m;
   for (int k = 0; k < opt.seeds; ++k) {
     const std::uint64_t seed = opt.first_seed + static_cast<std::uint64_t>(k);
-    const Run base = run(s, set, seed), a = run(no_n1, set, seed), b = run(no_n2, set, seed);
-    for (const Run* r : {&base, &a, &b}) {
+    const Run base = run(s, set, seed), a = run(no_n1, set, seed), b = run(no_n2, set, seed),
+              c = run(no_d, set, seed);
+    for (const Run* r : {&base, &a, &b, &c}) {
       if (!r->completed) {
         m.note = "the run of seed " + std::to_string(seed) + " did not complete: " + r->message;
         return m;
@@ -105,13 +109,17 @@ MeasuredNoise measure_noise(const DoubleIntegratorScenario& s, const EstimatorSe
     p1 += mean_square_difference(base.xh1, a.xh1);
     v1 += mean_square_difference(base.xh1, b.xh1);
     v4 += mean_square_difference(base.xh4, b.xh4);
+    d1 += mean_square_difference(base.xh1, c.xh1);
+    d4 += mean_square_difference(base.xh4, c.xh4);
   }
   const double n = opt.seeds;
   m.position_in_xh1 = std::sqrt(p1 / n);
   m.velocity_in_xh1 = std::sqrt(v1 / n);
   m.velocity_in_xh4 = std::sqrt(v4 / n);
+  m.error_in_xh1 = std::sqrt(d1 / n);
+  m.error_in_xh4 = std::sqrt(d4 / n);
   m.note = "RMS about its mean over t >= " + num(s.settle_after_s) +
-           " s of the change with that noise off, " +
+           " s of the change with that noise (or the large error d) off, " +
            std::to_string(opt.seeds) + " seeds from " + std::to_string(opt.first_seed) +
            " of '" + s.name + "'";
   return m;
@@ -223,6 +231,15 @@ Verification verify_channel(const ChannelEstimators& e, Channel channel, Discret
                     cp.position_noise);
     corrector_noise("corrector.velocity_noise_rms", noise.velocity_in_xh1, kRadarNoiseFactor,
                     cp.velocity_noise);
+    corrector_noise("corrector.large_error_rms", noise.error_in_xh1, kLargeErrorFactor,
+                    cp.large_error);
+    // The observer reads no position: the GPS reaches it not at all (the paper's decoupling).
+    VerifiedQuantity decoupled{"observer.large_error_rms", "m/s^2", 0.0, noise.error_in_xh4,
+                               1.0, 1e-12, std::nullopt,
+                               "eq. (14) has no y1: the observer is decoupled from the GPS",
+                               noise.note};
+    settle(decoupled);
+    v.quantities.push_back(std::move(decoupled));
     VerifiedQuantity o{"observer.velocity_noise_rms", "m/s^2", op.value, noise.velocity_in_xh4,
                        kObserverNoiseFactor, 1e-12, std::nullopt, op.model, noise.note};
     settle(o);

@@ -7,6 +7,7 @@
 // xh1 integrates y2, and the GPS enters only through what the velocity term lets through of the
 // position term (the pull).
 
+#include <functional>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -33,6 +34,14 @@ double difference_density(const NoiseModel& noise, double x);
 /// also at g = 0) and q / (2 g) (1 - 2/(g L)) for a fast one. No window (L <= 0) gives the
 /// stationary variance, +inf for a walk that nothing holds.
 double window_mean_square(double q, double g, double window);
+
+/// The same for a stationary process of two-sided spectral density `spectrum(w)` (units^2 s/rad,
+/// so that its variance is the integral over w of spectrum / (2 pi)) passed through a filter of
+/// squared gain `gain2(w)`: the integral over w > 0 of spectrum gain2 (1 - sinc^2(w L / 2)) / pi,
+/// by the trapezoid rule in log w, 100 points a decade from 1e-12 to 1e12 rad/s (the integrand
+/// falls off as w^2 below the window's and the process's rates and as 1/w^2 above them).
+double window_mean_square(const std::function<double(double)>& spectrum,
+                          const std::function<double(double)>& gain2, double window);
 
 /// The pinned semi-implicit corrector's answer to the radar: after a fresh reading moves y2 by
 /// u, the velocity error relaxes through steps_per_reading steps, each passing the share r_k of
@@ -78,6 +87,8 @@ struct CorrectorPassThrough {
   CorrectorOperatingPoint operating_point;
   Prediction position_noise;  ///< RMS of the position sensor's noise n1 in xh1 (m)
   Prediction velocity_noise;  ///< RMS of the velocity sensor's noise n2 in xh1 (m)
+  /// RMS of the large error d in xh1 (m): what the corrector fails to reject of it.
+  Prediction large_error;
 };
 
 /// The corrector on the scenario of `context` at Ts by `scheme`. Precondition: the corrector's

@@ -53,6 +53,7 @@ struct RuleContext {
   /// (0: none given, the design amplitude is used).
   double position_error_std{0.0};
   NoiseModel velocity_noise;    ///< n2's model: its steps set the pinned corrector's pull
+  MeasurementErrorSpec position_error;  ///< the large error d's components (their spectra)
   double window_start_s{0.0};   ///< the scenario's metric window (s): a random walk's length
   double window_end_s{0.0};
 };
