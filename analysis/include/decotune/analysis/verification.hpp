@@ -2,9 +2,9 @@
 // Every prediction of a channel's analysis beside its measurement on the nonlinear discrete
 // estimator (`decotune analyze --verify`, the workbench's slower stage; docs/theory.md 7b).
 //
-// Measured: the sensors' noise in the estimates on the scenario (the RMS over the metric window
-// of the change of xh1 or xh4 when that sensor's noise is switched off, same seed, the root mean
-// square over the seeds), the signal paths' gains by sine-input identification at the set's
+// Measured: the sensors' noise and the large GPS error in the estimates on the scenario (the RMS
+// about its mean over the metric window of the change of xh1 or xh4 when that noise or error is
+// switched off, same seed, the root mean square over the seeds), the signal paths' gains by sine-input identification at the set's
 // scheme and Ts, the observer's natural frequency and damping (where it oscillates: the -90
 // degree crossing of sigma -> xh4 and its gain 1/(2 zeta) there), and the chatter bands. A
 // quantity the models cannot predict at this scheme and Ts has no prediction and says why. A rule
