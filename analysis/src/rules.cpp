@@ -6,6 +6,7 @@
 #include <sstream>
 #include <string>
 
+#include "decotune/engine/number_format.hpp"
 #include "decotune/analysis/discrete.hpp"
 #include "decotune/analysis/pass_through.hpp"
 #include "decotune/analysis/quasi_linear.hpp"
@@ -271,7 +272,7 @@ CheckReport check(const EstimatorSet& set, const DesignTolerances& tol, const Ru
   RuleList r{Channel::kX, {}};
   const double step = six_channel_step_s(target, set.discretisation);
   char hint[200];
-  std::snprintf(hint, sizeof hint,
+  decotune::c_snprintf(hint, sizeof hint,
                 "lengthen Ts to at least %.3g s, use forward Euler (%.3g s a step), or a faster "
                 "flight computer",
                 step, six_channel_step_s(target, Discretisation::kForwardEuler));

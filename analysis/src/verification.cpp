@@ -7,6 +7,7 @@
 #include <numbers>
 #include <stdexcept>
 
+#include "decotune/engine/number_format.hpp"
 #include "decotune/analysis/discrete.hpp"
 #include "decotune/analysis/identification.hpp"
 #include "decotune/analysis/pass_through.hpp"
@@ -21,7 +22,7 @@ using cd = std::complex<double>;
 
 std::string num(double v) {
   char b[32];
-  std::snprintf(b, sizeof b, "%.4g", v);
+  decotune::c_snprintf(b, sizeof b, "%.4g", v);
   return b;
 }
 

@@ -8,6 +8,7 @@
 #include <variant>
 #include <vector>
 
+#include "decotune/engine/number_format.hpp"
 #include "cli.hpp"
 #include "commands.hpp"
 #include "decotune/analysis/channel_analysis.hpp"
@@ -27,7 +28,7 @@ namespace an = decotune::analysis;
 
 std::string fmt(const char* format, double v) {
   char buffer[64];
-  std::snprintf(buffer, sizeof buffer, format, v);
+  decotune::c_snprintf(buffer, sizeof buffer, format, v);
   return buffer;
 }
 
@@ -223,7 +224,7 @@ int run_analyze(const AnalyzeArgs& args, std::ostream& out) {
       out << "\n  quantity                                   predicted     measured      agree\n";
       for (const an::VerifiedQuantity& q : verification->quantities) {
         char line[200];
-        std::snprintf(line, sizeof line, "  %-40s %-13s %-13s %s %s\n", q.id.c_str(),
+        decotune::c_snprintf(line, sizeof line, "  %-40s %-13s %-13s %s %s\n", q.id.c_str(),
                       q.predicted ? fmt("%.4g", *q.predicted).c_str() : "-",
                       q.measured ? fmt("%.4g", *q.measured).c_str() : "-",
                       !q.agrees ? "-  " : *q.agrees ? "yes" : "NO ", q.unit.c_str());
@@ -244,7 +245,7 @@ int run_analyze(const AnalyzeArgs& args, std::ostream& out) {
       const an::SecondOrder ca = an::corrector_at_amplitude(e.corrector, amplitude);
       const an::SecondOrder oa = an::observer_quasi_linear(e.observer, amplitude);
       char line[160];
-      std::snprintf(line, sizeof line, "  %-10g   %-17.6g  %-10.4g  %-16.6g  %-10.4g\n", amplitude,
+      decotune::c_snprintf(line, sizeof line, "  %-10g   %-17.6g  %-10.4g  %-16.6g  %-10.4g\n", amplitude,
                     ca.natural_frequency(), ca.damping(), oa.natural_frequency(), oa.damping());
       out << line;
     }
@@ -404,7 +405,7 @@ int run_check(const CheckArgs& args, std::ostream& out) {
       for (const an::Rule& r : report.rules) {
         if (r.channel != g.front()) continue;
         char line[160];
-        std::snprintf(line, sizeof line, "    %-4s %-7s %-34s %12.6g %-2s %-12.6g ",
+        decotune::c_snprintf(line, sizeof line, "    %-4s %-7s %-34s %12.6g %-2s %-12.6g ",
                       r.passed ? "pass" : "FAIL", std::string(an::to_string(r.severity)).c_str(),
                       r.id.c_str(), r.value, r.relation.c_str(), r.threshold);
         out << line << r.equation << "\n";  // the equation whole, however long

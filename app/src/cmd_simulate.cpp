@@ -15,6 +15,7 @@
 #include <variant>
 #include <vector>
 
+#include "decotune/engine/number_format.hpp"
 #include "cli.hpp"
 #include "commands.hpp"
 #include "csv_trace.hpp"
@@ -32,7 +33,7 @@ namespace fs = std::filesystem;
 
 std::string text(double v) {
   char buffer[32];
-  std::snprintf(buffer, sizeof buffer, "%g", v);
+  decotune::c_snprintf(buffer, sizeof buffer, "%g", v);
   return buffer;
 }
 
@@ -81,7 +82,7 @@ Channel scenario_channel_flag(const std::string& name, const char* flag,
 namespace {
 std::string format(const char* fmt, double a, double b) {
   char buffer[128];
-  std::snprintf(buffer, sizeof buffer, fmt, a, b);
+  decotune::c_snprintf(buffer, sizeof buffer, fmt, a, b);
   return buffer;
 }
 
@@ -169,12 +170,12 @@ int simulate_double_integrator(const Run& run, DoubleIntegratorScenario scenario
                   static_cast<double>(m.position_error.count()));
     auto row = [&](const char* name, const ErrorStats& s, const std::string& unit) {
       char buffer[160];
-      std::snprintf(buffer, sizeof buffer, "  %-34s %12.6g %12.6g  %s\n", name, s.rms(),
+      decotune::c_snprintf(buffer, sizeof buffer, "  %-34s %12.6g %12.6g  %s\n", name, s.rms(),
                     s.max_abs(), unit.c_str());
       out << buffer;
     };
     char header[160];
-    std::snprintf(header, sizeof header, "  %-34s %12s %12s\n", "", "RMS", "max");
+    decotune::c_snprintf(header, sizeof header, "  %-34s %12s %12s\n", "", "RMS", "max");
     out << header;
     row("position error  xh1 - x1", m.position_error, p);
     row("velocity error  xh2 - x2", m.velocity_error, p + "/s");
@@ -190,10 +191,10 @@ int simulate_double_integrator(const Run& run, DoubleIntegratorScenario scenario
                       const std::string& unit) {
       char buffer[160];
       if (t) {
-        std::snprintf(buffer, sizeof buffer, "  %-34s %12.6g s (band %g %s)\n", name, *t, tol,
+        decotune::c_snprintf(buffer, sizeof buffer, "  %-34s %12.6g s (band %g %s)\n", name, *t, tol,
                       unit.c_str());
       } else {
-        std::snprintf(buffer, sizeof buffer, "  %-34s %12s   (band %g %s)\n", name, "not settled",
+        decotune::c_snprintf(buffer, sizeof buffer, "  %-34s %12s   (band %g %s)\n", name, "not settled",
                       tol, unit.c_str());
       }
       out << buffer;
@@ -366,21 +367,21 @@ void print_flight(std::ostream& out, const Run& run, const QuadrotorScenario& sc
   char line[200];
   out << "  per channel, err = estimate or reading - truth (x, y, z: m and N; psi, theta, phi: "
          "rad and N m):\n";
-  std::snprintf(line, sizeof line, "  %-7s %16s %16s %16s %18s\n", "channel", "xh1 err RMS",
+  decotune::c_snprintf(line, sizeof line, "  %-7s %16s %16s %16s %18s\n", "channel", "xh1 err RMS",
                 "xh1 err max", "y1 err RMS", "delta_hat err RMS");
   out << line;
   for (Channel c : kAllChannels) {
     const auto i = static_cast<std::size_t>(c);
-    std::snprintf(line, sizeof line, "  %-7s %16.6g %16.6g %16.6g %18.6g\n",
+    decotune::c_snprintf(line, sizeof line, "  %-7s %16.6g %16.6g %16.6g %18.6g\n",
                   std::string(to_string(c)).c_str(), m.estimate_error[i].rms(),
                   m.estimate_error[i].max_abs(), m.measurement_error[i].rms(),
                   m.uncertainty_error[i].rms());
     out << line;
   }
-  std::snprintf(line, sizeof line, "  %-42s %12s %12s\n", "", "RMS", "max");
+  decotune::c_snprintf(line, sizeof line, "  %-42s %12s %12s\n", "", "RMS", "max");
   out << line;
   auto row = [&](const char* name, const ErrorStats& s, const char* unit) {
-    std::snprintf(line, sizeof line, "  %-42s %12.6g %12.6g  %s\n", name, s.rms(), s.max_abs(),
+    decotune::c_snprintf(line, sizeof line, "  %-42s %12.6g %12.6g  %s\n", name, s.rms(), s.max_abs(),
                   unit);
     out << line;
   };
@@ -389,15 +390,15 @@ void print_flight(std::ostream& out, const Run& run, const QuadrotorScenario& sc
   if (scenario.baseline) row("Kalman baseline error |p_kf - p|", m.baseline_position_error, "m");
   row("tracking error |p - p_d|", m.tracking_error, "m");
   row("uncertainty error |delta_hat_p - delta_p|", m.uncertainty_norm_error, "N");
-  std::snprintf(line, sizeof line, "  %-42s %12lld of the %lld control steps measured\n",
+  decotune::c_snprintf(line, sizeof line, "  %-42s %12lld of the %lld control steps measured\n",
                 "steps with a rotor force clamped", static_cast<long long>(m.saturated_steps),
                 static_cast<long long>(m.position_error.count()));
   out << line;
   if (m.position_settling_time_s) {
-    std::snprintf(line, sizeof line, "  %-42s %12.6g s (band %g m)\n", "position settling time",
+    decotune::c_snprintf(line, sizeof line, "  %-42s %12.6g s (band %g m)\n", "position settling time",
                   *m.position_settling_time_s, scenario.position_tolerance_m);
   } else {
-    std::snprintf(line, sizeof line, "  %-42s %12s   (band %g m)\n", "position settling time",
+    decotune::c_snprintf(line, sizeof line, "  %-42s %12s   (band %g m)\n", "position settling time",
                   "not settled", scenario.position_tolerance_m);
   }
   out << line;

@@ -4,6 +4,8 @@
 #include <cstdio>
 #include <string>
 
+#include "decotune/engine/number_format.hpp"
+
 namespace decotune::cli {
 
 void write_trace_header(std::ostream& out, Channel channel) {
@@ -21,7 +23,7 @@ template <std::size_t N>
 void write_row(std::ostream& out, const std::array<double, N>& values) {
   char buffer[32];
   for (std::size_t i = 0; i < N; ++i) {
-    const int n = std::snprintf(buffer, sizeof buffer, "%.10g", values[i]);
+    const int n = decotune::c_snprintf(buffer, sizeof buffer, "%.10g", values[i]);
     if (i) out.put(',');
     out.write(buffer, n);
   }

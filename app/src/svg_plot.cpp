@@ -10,6 +10,8 @@
 #include <tuple>
 #include <utility>
 
+#include "decotune/engine/number_format.hpp"
+
 namespace decotune::cli {
 namespace {
 
@@ -61,7 +63,7 @@ struct Axis {
 
 std::string format_g(double v, int precision) {
   char buffer[40];
-  const int n = std::snprintf(buffer, sizeof buffer, "%.*g", precision, v);
+  const int n = decotune::c_snprintf(buffer, sizeof buffer, "%.*g", precision, v);
   return std::string(buffer, static_cast<std::size_t>(std::max(n, 0)));
 }
 
@@ -148,7 +150,7 @@ void put_text(std::string& out, const std::string& text) {
 void put_num(std::string& out, double v) {
   v = std::clamp(v, -1e6, 1e6);
   char buffer[32];
-  int n = std::snprintf(buffer, sizeof buffer, "%.2f", v);
+  int n = decotune::c_snprintf(buffer, sizeof buffer, "%.2f", v);
   while (n > 0 && buffer[n - 1] == '0') --n;
   if (n > 0 && buffer[n - 1] == '.') --n;
   std::string s(buffer, static_cast<std::size_t>(std::max(n, 0)));

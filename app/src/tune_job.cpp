@@ -14,6 +14,7 @@
 #include <utility>
 
 #include "commands.hpp"
+#include "decotune/engine/number_format.hpp"
 #include "json_output.hpp"
 #include "svg_plot.hpp"
 
@@ -190,9 +191,9 @@ StopOnSignals::~StopOnSignals() {
 std::string format_seconds(double s) {
   char buffer[32];
   if (s < 60.0) {
-    std::snprintf(buffer, sizeof buffer, "%.1f s", s);
+    decotune::c_snprintf(buffer, sizeof buffer, "%.1f s", s);
   } else {
-    std::snprintf(buffer, sizeof buffer, "%d min %02d s", static_cast<int>(s / 60.0),
+    decotune::c_snprintf(buffer, sizeof buffer, "%d min %02d s", static_cast<int>(s / 60.0),
                   static_cast<int>(std::fmod(s, 60.0)));
   }
   return buffer;
@@ -235,13 +236,13 @@ void ProgressReporter::print(const tuning::Progress& p) {
   if (terminal_) {
     const int width = 24;
     const int filled = budget_ > 0 ? std::min(width, p.evaluations * width / budget_) : width;
-    std::snprintf(line, sizeof line, "\r%-9s [%s%s] %d/%d evals  best %.6g  %s  ETA %s   ",
+    decotune::c_snprintf(line, sizeof line, "\r%-9s [%s%s] %d/%d evals  best %.6g  %s  ETA %s   ",
                   std::string(to_string(part_)).c_str(), std::string(filled, '#').c_str(),
                   std::string(width - filled, '.').c_str(), p.evaluations, budget_, p.best_cost,
                   format_seconds(p.elapsed_s).c_str(), format_seconds(eta).c_str());
     drawn_ = true;
   } else {
-    std::snprintf(line, sizeof line,
+    decotune::c_snprintf(line, sizeof line,
                   "%s: %s: %d/%d evaluations, best cost %.6g, %s elapsed, ETA %s\n", label_.c_str(),
                   std::string(to_string(part_)).c_str(), p.evaluations, budget_, p.best_cost,
                   format_seconds(p.elapsed_s).c_str(), format_seconds(eta).c_str());

@@ -11,6 +11,7 @@
 #include <stdexcept>
 #include <utility>
 
+#include "decotune/engine/number_format.hpp"
 #include "decotune/engine/random.hpp"
 
 namespace decotune::tuning {
@@ -49,7 +50,7 @@ const AlgorithmInfo* find_info(Algorithm a) noexcept {
 
 std::string format_double(double v) {
   char buf[32];
-  std::snprintf(buf, sizeof buf, "%.3g", v);
+  decotune::c_snprintf(buf, sizeof buf, "%.3g", v);
   return buf;
 }
 
@@ -462,7 +463,7 @@ std::string Summary::brief_report() const {
       break;
   }
   char buf[160];
-  std::snprintf(buf, sizeof buf, " after %d evaluations, cost %s -> %s%s (%s s)", evaluations,
+  decotune::c_snprintf(buf, sizeof buf, " after %d evaluations, cost %s -> %s%s (%s s)", evaluations,
                 format_double(initial_cost).c_str(), format_double(final_cost).c_str(),
                 feasible ? "" : ", infeasible",
                 elapsed_s >= 100.0 ? std::to_string(std::lround(elapsed_s)).c_str()

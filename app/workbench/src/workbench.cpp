@@ -8,6 +8,7 @@
 #include <numbers>
 #include <stdexcept>
 
+#include "decotune/engine/number_format.hpp"
 #include "decotune/analysis/discrete.hpp"
 #include "decotune/analysis/identification.hpp"
 #include "decotune/analysis/quasi_linear.hpp"
@@ -39,7 +40,7 @@ const ChannelEstimators& channel_of(const Request& r) { return r.estimators[r.sc
 /// 6 significant digits, shortest form ("1", "0.05", "1e-05").
 std::string short_number(double v) {
   char buf[32];
-  std::snprintf(buf, sizeof buf, "%g", v);
+  decotune::c_snprintf(buf, sizeof buf, "%g", v);
   return buf;
 }
 
