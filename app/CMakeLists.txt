@@ -19,7 +19,8 @@ set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${FIRMWARE_H_FILE
 add_library(decotune_cli STATIC src/cli.cpp src/cmd_simulate.cpp src/cmd_analysis.cpp
                                src/csv_trace.cpp src/json_output.cpp src/svg_plot.cpp
                                src/cmd_tune.cpp src/tune_job.cpp src/cmd_batch.cpp
-                               src/cmd_export.cpp src/export.cpp qt/src/cmd_plot.cpp
+                               src/cmd_export.cpp src/export.cpp src/export_flight_stacks.cpp
+                               qt/src/cmd_plot.cpp
                                ${FIRMWARE_CPP})
 target_include_directories(decotune_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 # `plot` draws with the QCustomPlot renderer (decotune::qt) and starts a QApplication.

@@ -39,6 +39,10 @@ QString default_file_name(ExportFormat f) {
       return "decotune.params";
     case ExportFormat::kArduPilotParam:
       return "decotune.param";
+    case ExportFormat::kPx4Module:  // folder formats: decotune export only, not in kFormats
+      return "decotune_px4";
+    case ExportFormat::kArduPilotLibrary:
+      return "AP_Decotune";
   }
   return "decotune_params.h";
 }
@@ -53,6 +57,9 @@ QString file_filter(ExportFormat f) {
       return "QGroundControl parameters (*.params)";
     case ExportFormat::kArduPilotParam:
       return "ArduPilot parameters (*.param)";
+    case ExportFormat::kPx4Module:
+    case ExportFormat::kArduPilotLibrary:
+      return {};
   }
   return {};
 }
@@ -68,6 +75,10 @@ QString format_description(ExportFormat f) {
       return "a PX4 parameter file for QGroundControl";
     case ExportFormat::kArduPilotParam:
       return "an ArduPilot parameter file";
+    case ExportFormat::kPx4Module:
+      return "a PX4 module declaring the parameters";
+    case ExportFormat::kArduPilotLibrary:
+      return "an ArduPilot library declaring the parameters";
   }
   return {};
 }

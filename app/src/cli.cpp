@@ -157,12 +157,21 @@ int run(int argc, const char* const* argv, std::ostream& out, std::ostream& err)
       "export",
       "Export a preset's estimators for flight code: a C header (with the reference C99 "
       "implementation decotune_estimators.h/.c beside it), JSON, a PX4 .params or an ArduPilot "
-      ".param file; see docs/firmware.md");
+      ".param file, a PX4 module or an ArduPilot library declaring the parameters; see "
+      "docs/firmware.md");
   export_cmd->add_option("--preset", exp.preset, "Built-in preset name or preset file")
       ->capture_default_str();
-  export_cmd->add_option("--format", exp.format, "c-header, json, px4-params or ardupilot-param")
+  export_cmd
+      ->add_option("--format", exp.format,
+                   "c-header, json, px4-params, ardupilot-param, px4-module or ardupilot-library")
       ->required();
-  export_cmd->add_option("--out", exp.out, "The file to write (written atomically)")->required();
+  export_cmd
+      ->add_option("--out", exp.out,
+                   "The file to write (written atomically); the folder for px4-module and "
+                   "ardupilot-library")
+      ->required();
+  export_cmd->add_option("--vehicle-id", exp.vehicle_id,
+                         "px4-params: the MAVLink system id of the vehicle, 1..255 (default 1)");
   export_cmd->add_flag("--force", exp.force,
                        "Export a set that fails error-severity rules of check, recording them "
                        "in the file");

@@ -1,5 +1,6 @@
 // decotune export: a preset's estimators as a C header (with the reference C implementation
-// beside it), JSON, a PX4 .params file or an ArduPilot .param file (docs/firmware.md). The
+// beside it), JSON, a PX4 .params file, an ArduPilot .param file, a PX4 module or an ArduPilot
+// library declaring the parameters (docs/firmware.md). The
 // export itself is export_set (export.hpp), which the workbench's export dialog runs too.
 #include <filesystem>
 #include <string>
@@ -17,8 +18,27 @@ namespace fs = std::filesystem;
 int run_export(const ExportArgs& args, std::ostream& out, std::ostream& err) {
   const std::optional<ExportFormat> format = parse_export_format(args.format);
   if (!format) {
-    throw UsageError("--format: expected c-header, json, px4-params or ardupilot-param, got '" +
-                     args.format + "'");
+    throw UsageError(
+        "--format: expected c-header, json, px4-params, ardupilot-param, px4-module or "
+        "ardupilot-library, got '" +
+        args.format + "'");
+  }
+  ExportOptions options;
+  if (args.vehicle_id) {
+    const std::string& v = *args.vehicle_id;
+    if (*format != ExportFormat::kPx4Params) {
+      throw UsageError("--vehicle-id: expected no --vehicle-id with --format " + args.format +
+                       " (only a px4-params file names the vehicle), got '" + v + "'");
+    }
+    int id = 0;
+    const bool digits = !v.empty() && v.size() <= 3 &&
+                        v.find_first_not_of("0123456789") == std::string::npos;
+    if (digits) id = std::stoi(v);
+    if (!digits || id < kMinVehicleId || id > kMaxVehicleId) {
+      throw UsageError("--vehicle-id: expected a MAVLink system id, an integer in [1, 255], got '" +
+                       v + "'");
+    }
+    options.vehicle_id = id;
   }
   const fs::path target(args.out);
   if (const std::string problem = export_target_problem(*format, target); !problem.empty()) {
@@ -38,7 +58,8 @@ int run_export(const ExportArgs& args, std::ostream& out, std::ostream& err) {
     err << "decotune: warning: exporting with --force a set that fails "
         << provenance.failed_rules.size() << " error-severity rule(s)\n";
   }
-  for (const fs::path& p : export_set(preset.estimators, provenance, *format, target, args.force)) {
+  for (const fs::path& p :
+       export_set(preset.estimators, provenance, *format, target, args.force, options)) {
     out << "wrote " << p.string() << '\n';
   }
   return kExitOk;

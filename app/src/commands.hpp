@@ -117,6 +117,7 @@ struct ExportArgs {
   std::string format;  ///< c-header, json, px4-params or ardupilot-param
   std::string out;     ///< the file; c-header writes decotune_estimators.h and .c beside it
   bool force{false};   ///< export a set that fails error-severity rules (recorded in the file)
+  std::optional<std::string> vehicle_id;  ///< --vehicle-id as given: px4-params only, 1..255
 };
 int run_export(const ExportArgs& args, std::ostream& out, std::ostream& err);
 

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <locale>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -9,6 +10,7 @@
 #include <system_error>
 #include <utility>
 
+#include "decotune/engine/number_format.hpp"
 #include "commands.hpp"
 #include "decotune/analysis/rules.hpp"
 #include "decotune/presets/atomic_file.hpp"
@@ -86,10 +88,15 @@ CorrectorConstants corrector_constants(const CorrectorParams& p, double ts) {
   return k;
 }
 
-std::string g9(double v) {
-  char buffer[64];
-  std::snprintf(buffer, sizeof buffer, "%.9g", static_cast<double>(static_cast<float>(v)));
-  return buffer;
+/// The value rounded to float, as %.9g writes it in the C locale (reads back as the same float),
+/// whatever the process locale.
+std::string g9(double v) { return format_g(static_cast<double>(static_cast<float>(v)), 9); }
+
+/// A string stream that writes numbers in the C locale whatever the global C++ locale.
+std::ostringstream classic_stream() {
+  std::ostringstream o;
+  o.imbue(std::locale::classic());
+  return o;
 }
 
 void provenance_lines(std::ostream& o, const ExportProvenance& p, const EstimatorSet& set,
@@ -122,13 +129,22 @@ std::string_view to_string(ExportFormat f) noexcept {
       return "px4-params";
     case ExportFormat::kArduPilotParam:
       return "ardupilot-param";
+    case ExportFormat::kPx4Module:
+      return "px4-module";
+    case ExportFormat::kArduPilotLibrary:
+      return "ardupilot-library";
   }
   return "c-header";
 }
 
+bool writes_folder(ExportFormat f) noexcept {
+  return f == ExportFormat::kPx4Module || f == ExportFormat::kArduPilotLibrary;
+}
+
 std::optional<ExportFormat> parse_export_format(std::string_view name) noexcept {
   for (auto f : {ExportFormat::kCHeader, ExportFormat::kJson, ExportFormat::kPx4Params,
-                 ExportFormat::kArduPilotParam}) {
+                 ExportFormat::kArduPilotParam, ExportFormat::kPx4Module,
+                 ExportFormat::kArduPilotLibrary}) {
     if (name == to_string(f)) return f;
   }
   return std::nullopt;
@@ -158,7 +174,7 @@ std::string fnv1a64_hex(std::string_view text) {
     h *= 1099511628211ULL;
   }
   char buffer[17];
-  std::snprintf(buffer, sizeof buffer, "%016llx", static_cast<unsigned long long>(h));
+  decotune::c_snprintf(buffer, sizeof buffer, "%016llx", static_cast<unsigned long long>(h));
   return buffer;
 }
 
@@ -202,7 +218,7 @@ void require_float(double value, Channel ch, const char* estimator, const char* 
 }  // namespace
 
 std::string c_header_text(const EstimatorSet& set, const ExportProvenance& provenance) {
-  std::ostringstream o;
+  std::ostringstream o = classic_stream();
   o << "/* decotune_params.h: estimator parameters exported by decotune (docs/firmware.md).\n"
        " * Use with decotune_estimators.h / .c, written beside this file:\n"
        " *   static const deco_corrector_params_t cx = DECO_X_CORRECTOR;\n"
@@ -286,32 +302,95 @@ std::string json_text(const EstimatorSet& set, const ExportProvenance& provenanc
   return doc.dump(2) + "\n";
 }
 
+namespace {
+/// An open end of a physical range as the closed bound the flight stacks take.
+constexpr double kOpenEnd = 1e-6;
+
+FlightParam gain(std::string name, double value, Channel ch, const char* estimator,
+                 const char* symbol, const char* role) {
+  FlightParam p{std::move(name), value, false};
+  p.display_name = std::string("Channel ") + std::string(to_string(ch)) + " " + estimator +
+                   " gain " + symbol;
+  p.description = std::string("The ") + estimator + "'s " + role + " gain " + symbol +
+                  " of channel " + std::string(to_string(ch)) + " (" +
+                  std::string(position_unit(ch)) + "), > 0.";
+  p.min = kOpenEnd;
+  return p;
+}
+
+FlightParam fraction(std::string name, double value, Channel ch, const char* estimator,
+                     const char* symbol, const char* role) {
+  FlightParam p{std::move(name), value, false};
+  p.display_name = std::string("Channel ") + std::string(to_string(ch)) + " " + estimator +
+                   " " + symbol;
+  p.description = std::string("The ") + estimator + "'s " + role + " " + symbol +
+                  " of channel " + std::string(to_string(ch)) + ", in (0, 1).";
+  p.min = kOpenEnd;
+  p.max = 1.0 - kOpenEnd;
+  return p;
+}
+
+/// Refuses a name the flight stacks cannot store, naming it (none of flight_params' does).
+void require_name_fits(const FlightParam& p) {
+  if (p.name.size() <= kMaxFlightParamName && p.name.starts_with(kArduPilotGroupPrefix)) return;
+  throw std::invalid_argument("parameter " + p.name + ": expected a name of at most " +
+                              std::to_string(kMaxFlightParamName) +
+                              " characters starting with DECO_ (PX4 and ArduPilot store 16), got " +
+                              std::to_string(p.name.size()));
+}
+}  // namespace
+
 std::vector<FlightParam> flight_params(const EstimatorSet& set) {
   std::vector<FlightParam> out;
-  out.push_back({"DECO_TS", set.sample_period_s, false});
-  out.push_back({"DECO_SCHEME", static_cast<double>(scheme_number(set.discretisation)), true});
+  FlightParam ts{"DECO_TS", set.sample_period_s, false};
+  ts.display_name = "Estimator sample period";
+  ts.description =
+      "Ts: the period the estimators are stepped at and the derived constants are computed "
+      "for, > 0. decotune's tuning and checks hold for this period only.";
+  ts.unit = "s";
+  ts.min = kOpenEnd;
+  out.push_back(ts);
+  FlightParam scheme{"DECO_SCHEME", static_cast<double>(scheme_number(set.discretisation)), true};
+  scheme.display_name = "Estimator discretisation";
+  scheme.description =
+      "How the estimators' differential equations are stepped: 0 forward Euler, 1 RK4, 2 "
+      "semi-implicit (backward Euler).";
+  scheme.min = 0.0;
+  scheme.max = 2.0;
+  out.push_back(scheme);
   for (Channel ch : kAllChannels) {
     const ChannelEstimators& e = set[ch];
     const std::string p = std::string("DECO_") + channel_code(ch) + "_";
-    out.push_back({p + "K1", e.corrector.k1, false});
-    out.push_back({p + "K2", e.corrector.k2, false});
-    out.push_back({p + "ALPHA_C", e.corrector.alpha_c, false});
-    out.push_back({p + "EPS_C", e.corrector.eps_c, false});
-    out.push_back({p + "K3", e.observer.k3, false});
-    out.push_back({p + "K4", e.observer.k4, false});
-    out.push_back({p + "ALPHA_O", e.observer.alpha_o, false});
-    out.push_back({p + "EPS_O", e.observer.eps_o, false});
+    out.push_back(gain(p + "K1", e.corrector.k1, ch, "corrector", "k1", "position-error"));
+    out.push_back(gain(p + "K2", e.corrector.k2, ch, "corrector", "k2", "velocity-error"));
+    out.push_back(fraction(p + "ALPHA_C", e.corrector.alpha_c, ch, "corrector", "alpha_c",
+                           "fractional exponent"));
+    out.push_back(fraction(p + "EPS_C", e.corrector.eps_c, ch, "corrector", "eps_c",
+                           "time-scale parameter"));
+    out.push_back(gain(p + "K3", e.observer.k3, ch, "observer", "k3", "velocity-error"));
+    out.push_back(gain(p + "K4", e.observer.k4, ch, "observer", "k4", "uncertainty"));
+    out.push_back(fraction(p + "ALPHA_O", e.observer.alpha_o, ch, "observer", "alpha_o",
+                           "fractional exponent"));
+    out.push_back(fraction(p + "EPS_O", e.observer.eps_o, ch, "observer", "eps_o",
+                           "time-scale parameter"));
   }
+  for (const FlightParam& fp : out) require_name_fits(fp);
   return out;
 }
 
-std::string px4_params_text(const EstimatorSet& set, const ExportProvenance& provenance) {
-  std::ostringstream o;
-  o << "# Onboard parameters for Vehicle 1, exported by decotune (docs/firmware.md)\n";
+std::string px4_params_text(const EstimatorSet& set, const ExportProvenance& provenance,
+                            int vehicle_id) {
+  if (vehicle_id < kMinVehicleId || vehicle_id > kMaxVehicleId) {
+    throw std::invalid_argument("vehicle id: expected a MAVLink system id in [1, 255], got " +
+                                std::to_string(vehicle_id));
+  }
+  std::ostringstream o = classic_stream();
+  o << "# Onboard parameters for Vehicle " << vehicle_id
+    << ", exported by decotune (docs/firmware.md)\n";
   provenance_lines(o, provenance, set, "# ");
   o << "#\n# Vehicle-Id Component-Id Name Value Type\n";
   for (const FlightParam& p : flight_params(set)) {
-    o << "1\t1\t" << p.name << '\t'
+    o << vehicle_id << "\t1\t" << p.name << '\t'
       << (p.integer ? std::to_string(static_cast<int>(p.value)) : g9(p.value)) << '\t'
       << (p.integer ? 6 : 9) << '\n';
   }
@@ -319,7 +398,7 @@ std::string px4_params_text(const EstimatorSet& set, const ExportProvenance& pro
 }
 
 std::string ardupilot_param_text(const EstimatorSet& set, const ExportProvenance& provenance) {
-  std::ostringstream o;
+  std::ostringstream o = classic_stream();
   o << "# ArduPilot parameters exported by decotune (docs/firmware.md)\n";
   provenance_lines(o, provenance, set, "# ");
   for (const FlightParam& p : flight_params(set)) {
@@ -351,8 +430,16 @@ constexpr const char* kImplementationC = "decotune_estimators.c";
 }  // namespace
 
 std::string export_target_problem(ExportFormat format, const fs::path& target) {
-  if (target.empty()) return "expected a file name, got ''";
+  if (target.empty()) {
+    return writes_folder(format) ? "expected a folder, got ''" : "expected a file name, got ''";
+  }
   std::error_code ec;
+  if (writes_folder(format)) {
+    if (fs::exists(target, ec) && !fs::is_directory(target, ec)) {
+      return "expected a folder, got the file '" + target.string() + "'";
+    }
+    return {};
+  }
   if (!target.has_filename() || fs::is_directory(target, ec)) {
     return "expected a file name, got the folder '" + target.string() + "'";
   }
@@ -365,7 +452,13 @@ std::string export_target_problem(ExportFormat format, const fs::path& target) {
 }
 
 std::vector<ExportFile> export_files(const EstimatorSet& set, const ExportProvenance& provenance,
-                                     ExportFormat format, const fs::path& target) {
+                                     ExportFormat format, const fs::path& target,
+                                     const ExportOptions& options) {
+  if (format != ExportFormat::kPx4Params && options.vehicle_id != ExportOptions{}.vehicle_id) {
+    throw std::invalid_argument("vehicle id: expected none with the format " +
+                                std::string(to_string(format)) +
+                                " (only a px4-params file names the vehicle)");
+  }
   std::vector<ExportFile> files;
   switch (format) {
     case ExportFormat::kCHeader:
@@ -377,10 +470,30 @@ std::vector<ExportFile> export_files(const EstimatorSet& set, const ExportProven
       files.push_back({target, json_text(set, provenance)});
       break;
     case ExportFormat::kPx4Params:
-      files.push_back({target, px4_params_text(set, provenance)});
+      files.push_back({target, px4_params_text(set, provenance, options.vehicle_id)});
       break;
     case ExportFormat::kArduPilotParam:
       files.push_back({target, ardupilot_param_text(set, provenance)});
+      break;
+    case ExportFormat::kPx4Module:
+      // The C header's derived constants are what the module's _init calls compute at run
+      // time; the same check refuses a set whose constants overflow float.
+      (void)c_header_text(set, provenance);
+      files.push_back({target / kImplementationH, std::string(estimators_h_text())});
+      files.push_back({target / kImplementationC, std::string(estimators_c_text())});
+      files.push_back({target / "CMakeLists.txt", px4_module_cmake_text()});
+      files.push_back({target / "Kconfig", px4_module_kconfig_text()});
+      files.push_back({target / "decotune_module.cpp", px4_module_cpp_text(set, provenance)});
+      files.push_back({target / "module.yaml", px4_module_yaml_text(set, provenance)});
+      break;
+    case ExportFormat::kArduPilotLibrary:
+      (void)c_header_text(set, provenance);
+      // ArduPilot's build compiles a library's .cpp files only: the C99 source goes in as
+      // C++ (it is written to compile as both).
+      files.push_back({target / kImplementationH, std::string(estimators_h_text())});
+      files.push_back({target / "decotune_estimators.cpp", std::string(estimators_c_text())});
+      files.push_back({target / "AP_Decotune.h", ardupilot_library_h_text(set, provenance)});
+      files.push_back({target / "AP_Decotune.cpp", ardupilot_library_cpp_text(set, provenance)});
       break;
   }
   return files;
@@ -409,17 +522,18 @@ ExportRefused::ExportRefused(std::vector<std::string> failed_rules)
     : std::runtime_error(refusal_text(failed_rules)), failed_rules_(std::move(failed_rules)) {}
 
 std::vector<fs::path> export_set(const EstimatorSet& set, const ExportProvenance& provenance,
-                                 ExportFormat format, const fs::path& target, bool force) {
+                                 ExportFormat format, const fs::path& target, bool force,
+                                 const ExportOptions& options) {
   if (const std::string problem = export_target_problem(format, target); !problem.empty()) {
     throw std::invalid_argument(problem);
   }
   if (export_refused(provenance, force)) throw ExportRefused(provenance.failed_rules);
-  const std::vector<ExportFile> files = export_files(set, provenance, format, target);
+  const std::vector<ExportFile> files = export_files(set, provenance, format, target, options);
 
   // All or nothing: the folder (if this export creates it) goes again on failure, every file is
   // written to a temporary file first, and a file this export created is removed when a later
   // one cannot be committed.
-  const fs::path parent = target.parent_path();
+  const fs::path parent = writes_folder(format) ? target : target.parent_path();
   OutFolder folder(parent.empty() ? std::string(".") : parent.string());
   write_all_or_none(files);
   folder.keep();

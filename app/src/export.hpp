@@ -17,10 +17,30 @@
 
 namespace decotune::cli {
 
-enum class ExportFormat { kCHeader, kJson, kPx4Params, kArduPilotParam };
-/// "c-header", "json", "px4-params", "ardupilot-param".
+enum class ExportFormat {
+  kCHeader,
+  kJson,
+  kPx4Params,
+  kArduPilotParam,
+  kPx4Module,        ///< a folder: a PX4 module declaring the DECO_* parameters
+  kArduPilotLibrary  ///< a folder: an ArduPilot library with the DECO_* AP_Param group
+};
+/// "c-header", "json", "px4-params", "ardupilot-param", "px4-module", "ardupilot-library".
 std::string_view to_string(ExportFormat f) noexcept;
 std::optional<ExportFormat> parse_export_format(std::string_view name) noexcept;
+/// Whether `--out` names the folder the export writes its files into (px4-module,
+/// ardupilot-library) rather than a file.
+[[nodiscard]] bool writes_folder(ExportFormat f) noexcept;
+
+/// What an export writes beyond the set itself.
+struct ExportOptions {
+  /// The MAVLink system id of the vehicle a px4-params file is for (its Vehicle-Id column),
+  /// 1..255.
+  int vehicle_id = 1;
+};
+/// The MAVLink system ids: 1..255 (0 is the broadcast id, no vehicle has it).
+inline constexpr int kMinVehicleId = 1;
+inline constexpr int kMaxVehicleId = 255;
 
 /// Where an exported set comes from, for the comments of the header and the JSON document.
 struct ExportProvenance {
@@ -69,14 +89,43 @@ struct FlightParam {
   std::string name;
   double value;
   bool integer;  ///< DECO_SCHEME; every other one is a REAL32
+  // What the PX4 module.yaml and ArduPilot's parameter docs say of it.
+  std::string display_name = {};  ///< a few words ("Channel x corrector gain k1")
+  std::string description = {};   ///< one or two sentences, with the physical range
+  std::string unit = {};          ///< "s" for DECO_TS; empty for a dimensionless one
+  /// The physical range as closed bounds the flight stacks accept: an open end (k > 0,
+  /// alpha in (0, 1)) is written 1e-6 inside it. No upper bound for k and Ts.
+  double min = 0.0;
+  std::optional<double> max = {};
 };
 std::vector<FlightParam> flight_params(const EstimatorSet& set);
 
+/// The longest parameter name PX4 and ArduPilot store (16 characters, the group prefix
+/// DECO_ included); every name flight_params returns fits (export_files checks it).
+inline constexpr std::size_t kMaxFlightParamName = 16;
+/// The ArduPilot group's key prefix: the names in its var_info table are the rest of the name.
+inline constexpr std::string_view kArduPilotGroupPrefix = "DECO_";
+
 /// QGroundControl's parameter file: a comment header, `# Vehicle-Id Component-Id Name Value
-/// Type`, then `1\t1\tNAME\tVALUE\tTYPE` rows (type 9 REAL32, 6 INT32).
-std::string px4_params_text(const EstimatorSet& set, const ExportProvenance& provenance);
+/// Type`, then `ID\t1\tNAME\tVALUE\tTYPE` rows (ID the vehicle id, type 9 REAL32, 6 INT32).
+std::string px4_params_text(const EstimatorSet& set, const ExportProvenance& provenance,
+                            int vehicle_id = 1);
 /// ArduPilot's parameter file: `#` comments, then `NAME,VALUE` lines.
 std::string ardupilot_param_text(const EstimatorSet& set, const ExportProvenance& provenance);
+
+/// The PX4 module: module.yaml (the DECO_* parameters: type, default = the exported value,
+/// min/max, unit, descriptions, group decotune), CMakeLists.txt (px4_add_module), Kconfig and
+/// decotune_module.cpp (ModuleParams / DEFINE_PARAMETERS into the params structs, the reference
+/// step on a work queue).
+std::string px4_module_yaml_text(const EstimatorSet& set, const ExportProvenance& provenance);
+std::string px4_module_cmake_text();
+std::string px4_module_kconfig_text();
+std::string px4_module_cpp_text(const EstimatorSet& set, const ExportProvenance& provenance);
+/// The ArduPilot library AP_Decotune: the class with one AP_Float (AP_Int8 for the scheme) per
+/// parameter and its var_info table of AP_GROUPINFO entries with their @Param docs.
+std::string ardupilot_library_h_text(const EstimatorSet& set, const ExportProvenance& provenance);
+std::string ardupilot_library_cpp_text(const EstimatorSet& set,
+                                       const ExportProvenance& provenance);
 
 /// firmware/decotune_estimators.h and .c as compiled in.
 std::string_view estimators_h_text() noexcept;
@@ -95,8 +144,8 @@ ExportProvenance export_provenance(const presets::Preset& preset, std::string pr
 [[nodiscard]] bool export_refused(const ExportProvenance& provenance, bool force) noexcept;
 
 /// Why `target` cannot be the file an export in `format` writes ("expected a file name, got
-/// the folder 'fw'"; for c-header, a name other than the two files written beside it); empty
-/// when it can be.
+/// the folder 'fw'"; for c-header, a name other than the two files written beside it; for a
+/// folder format, "expected a folder, got the file ..."); empty when it can be.
 std::string export_target_problem(ExportFormat format, const std::filesystem::path& target);
 
 /// One file an export writes.
@@ -112,10 +161,13 @@ void write_all_or_none(const std::vector<ExportFile>& files);
 
 /// What an export of `set` in `format` to `target` writes, in the order it writes them: for
 /// c-header decotune_estimators.h and decotune_estimators.c beside `target`, then the parameter
-/// header; otherwise `target` alone. The last file is always `target`. Writes nothing; throws
-/// std::invalid_argument for a set the format cannot carry (a constant beyond float's range).
+/// header; for px4-module and ardupilot-library the files in the folder `target` (the
+/// estimators first, the file that names the parameters last); otherwise `target` alone. For a
+/// file format the last file is always `target`. Writes nothing; throws std::invalid_argument
+/// for a set the format cannot carry (a constant beyond float's range) or options it refuses.
 std::vector<ExportFile> export_files(const EstimatorSet& set, const ExportProvenance& provenance,
-                                     ExportFormat format, const std::filesystem::path& target);
+                                     ExportFormat format, const std::filesystem::path& target,
+                                     const ExportOptions& options = {});
 
 /// An export refused because the set fails error-severity rules (export_refused).
 class ExportRefused : public std::runtime_error {
@@ -139,6 +191,7 @@ class ExportRefused : public std::runtime_error {
 std::vector<std::filesystem::path> export_set(const EstimatorSet& set,
                                               const ExportProvenance& provenance,
                                               ExportFormat format,
-                                              const std::filesystem::path& target, bool force);
+                                              const std::filesystem::path& target, bool force,
+                                              const ExportOptions& options = {});
 
 }  // namespace decotune::cli
