@@ -7,6 +7,7 @@ target_link_libraries(decotune_tests PRIVATE decotune_cli decotune::workbench de
                                              decotune::analysis decotune::tuning
                                              GTest::gtest_main)
 # cli_plot_test.cpp draws with the renderer on QCustomPlot widgets.
+target_link_libraries(decotune_tests PRIVATE yaml-cpp)
 target_link_libraries(decotune_tests PRIVATE decotune::qt Qt6::Widgets
                                              QCustomPlotQt6::QCustomPlotQt6)
 target_compile_definitions(decotune_tests PRIVATE
