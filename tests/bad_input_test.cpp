@@ -833,8 +833,55 @@ std::vector<Row> flag_rows() {
       row("UnknownDiscretisation_Simulate", {"simulate", "--discretisation", "euler"},
           {"--discretisation: expected forward-euler, rk4 or semi-implicit, got 'euler'"}),
       row("UnknownFormat_Export", {"export", "--format", "xml", "--out", "@/o.xml"},
-          {"--format: expected c-header, json, px4-params or ardupilot-param, got 'xml'"},
+          {"--format: expected c-header, json, px4-params, ardupilot-param, px4-module or "
+           "ardupilot-library, got 'xml'"},
           {"@/o.xml"}),
+      // --vehicle-id: a MAVLink system id, for the px4-params file only.
+      row("VehicleIdZero_Export",
+          {"export", "--format", "px4-params", "--out", "@/o.params", "--vehicle-id", "0"},
+          {"decotune: --vehicle-id: expected a MAVLink system id, an integer in [1, 255], got "
+           "'0'\n"},
+          {"@/o.params"}),
+      row("VehicleId256_Export",
+          {"export", "--format", "px4-params", "--out", "@/o.params", "--vehicle-id", "256"},
+          {"--vehicle-id: expected a MAVLink system id, an integer in [1, 255], got '256'"},
+          {"@/o.params"}),
+      row("VehicleIdNegative_Export",
+          {"export", "--format", "px4-params", "--out", "@/o.params", "--vehicle-id=-1"},
+          {"--vehicle-id: expected a MAVLink system id, an integer in [1, 255], got '-1'"},
+          {"@/o.params"}),
+      row("VehicleIdFraction_Export",
+          {"export", "--format", "px4-params", "--out", "@/o.params", "--vehicle-id", "1.5"},
+          {"--vehicle-id: expected a MAVLink system id, an integer in [1, 255], got '1.5'"},
+          {"@/o.params"}),
+      row("VehicleIdWord_Export",
+          {"export", "--format", "px4-params", "--out", "@/o.params", "--vehicle-id", "one"},
+          {"--vehicle-id: expected a MAVLink system id, an integer in [1, 255], got 'one'"},
+          {"@/o.params"}),
+      row("VehicleIdHuge_Export",
+          {"export", "--format", "px4-params", "--out", "@/o.params", "--vehicle-id",
+           "99999999999999999999999"},
+          {"--vehicle-id: expected a MAVLink system id, an integer in [1, 255], got "
+           "'99999999999999999999999'"},
+          {"@/o.params"}),
+      row("VehicleIdLeadingSpace_Export",
+          {"export", "--format", "px4-params", "--out", "@/o.params", "--vehicle-id", " 7"},
+          {"--vehicle-id: expected a MAVLink system id, an integer in [1, 255], got ' 7'"},
+          {"@/o.params"}),
+      row("VehicleIdOnAParamFile_Export",
+          {"export", "--format", "ardupilot-param", "--out", "@/o.param", "--vehicle-id", "2"},
+          {"decotune: --vehicle-id: expected no --vehicle-id with --format ardupilot-param (only "
+           "a px4-params file names the vehicle), got '2'"},
+          {"@/o.param"}),
+      row("VehicleIdOnAModule_Export",
+          {"export", "--format", "px4-module", "--out", "@/m", "--vehicle-id", "2"},
+          {"--vehicle-id: expected no --vehicle-id with --format px4-module"}, {"@/m"}),
+      row("OutIsAFile_ExportPx4Module",
+          {"export", "--format", "px4-module", "--out", "@/file.txt"},
+          {"--out: expected a folder, got the file '@/file.txt'"}),
+      row("OutIsAFile_ExportArduPilotLibrary",
+          {"export", "--format", "ardupilot-library", "--out", "@/file.txt"},
+          {"--out: expected a folder, got the file '@/file.txt'"}),
       row("UnknownFormat_Plot",
           {"plot", "--figure", "damping", "--format", "svg", "--out", "@/o.svg"},
           {"--format: expected png or pdf, got 'svg'"}, {"@/o.svg"}),
@@ -974,7 +1021,8 @@ std::vector<Row> flag_rows() {
     r.files.emplace_back("results/job-0.json", bytes);
     rows.push_back(r);
   }
-  for (const std::string format : {"c-header", "json", "px4-params", "ardupilot-param"}) {
+  for (const std::string format : {"c-header", "json", "px4-params", "ardupilot-param",
+                                   "px4-module", "ardupilot-library"}) {
     rows.push_back(row("OutUnderAFile_Export_" + format,
                        {"export", "--format", format, "--out", "@/file.txt/out"},
                        {"@/file.txt", "--out"}));
@@ -1037,7 +1085,8 @@ std::vector<Row> flag_rows() {
                              {"cannot write '@/dir/decotune_estimators.c': File too large"},
                              {"@/dir/decotune_estimators.h"}),
                          full_at_8k));
-  for (const std::string format : {"c-header", "json", "px4-params", "ardupilot-param"}) {
+  for (const std::string format : {"c-header", "json", "px4-params", "ardupilot-param",
+                                   "px4-module", "ardupilot-library"}) {
     rows.push_back(limited(
         row("FullDisk_Export_" + format, {"export", "--format", format, "--out", "@/new/p.out"},
             {"cannot write '@/new/", "File too large"}, {"@/new"}),
