@@ -16,6 +16,9 @@
 #include <QPushButton>
 #include <QTemporaryDir>
 #include <QtTest>
+#include <clocale>
+#include <cstdio>
+#include <cstdlib>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -68,6 +71,9 @@ const char* file_name(ExportFormat f) {
       return "vehicle.params";
     case ExportFormat::kArduPilotParam:
       return "vehicle.param";
+    case ExportFormat::kPx4Module:  // folders; the dialog offers the file formats only
+    case ExportFormat::kArduPilotLibrary:
+      return "out";
   }
   return "out";
 }
@@ -239,6 +245,52 @@ class ExportDialogTest : public QObject {
     QVERIFY(!dialog.export_to(dir.filePath("fw/decotune_params.h"), &error));
     QVERIFY2(error.contains("beyond float's range"), qPrintable(error));
     QVERIFY(entries(dir.path()).isEmpty());
+  }
+
+  // The window runs with the C library's locale from the environment (QApplication calls
+  // setlocale(LC_ALL, "")): under a comma locale the export still writes '.'.
+  void theExportWritesDecimalPointsUnderACommaLocale() {
+    QTemporaryDir dir;
+    QVERIFY(dir.isValid());
+    const std::string previous = std::setlocale(LC_ALL, nullptr);
+    const char* old_locpath = std::getenv("LOCPATH");
+    const std::string saved_locpath = old_locpath != nullptr ? old_locpath : "";
+    if (std::setlocale(LC_NUMERIC, "de_DE.UTF-8") == nullptr) {
+      QDir().mkpath(dir.filePath("locales"));
+      const std::string cmd = "localedef -i de_DE -f UTF-8 '" +
+                              dir.filePath("locales/de_DE.UTF-8").toStdString() +
+                              "' > /dev/null 2>&1";
+      if (std::system(cmd.c_str()) == 0) {
+        ::setenv("LOCPATH", dir.filePath("locales").toLocal8Bit().constData(), 1);
+      }
+    }
+    const bool comma = std::setlocale(LC_NUMERIC, "de_DE.UTF-8") != nullptr;
+    char probe[16] = "";
+    if (comma) std::snprintf(probe, sizeof probe, "%g", 0.5);
+    QString error;
+    bool exported = false;
+    QString preview;
+    if (comma) {
+      ExportDialog dialog(presets::load_preset("paper"), "paper");
+      dialog.set_format(ExportFormat::kCHeader);
+      preview = dialog.preview()->toPlainText();
+      exported = dialog.export_to(dir.filePath("fw/decotune_params.h"), &error);
+    }
+    std::setlocale(LC_ALL, previous.c_str());
+    if (old_locpath != nullptr) {
+      ::setenv("LOCPATH", saved_locpath.c_str(), 1);
+    } else {
+      ::unsetenv("LOCPATH");
+    }
+    if (!comma) QSKIP("no de_DE.UTF-8 locale and localedef could not make one");
+    QCOMPARE(QString(probe), QString("0,5"));  // the locale was in force
+    QVERIFY2(exported, qPrintable(error));
+    const QString header = QString::fromUtf8(read_all(dir.filePath("fw/decotune_params.h")));
+    QVERIFY(header.contains("#define DECO_SAMPLE_PERIOD_S 0.00999999978f\n"));
+    QVERIFY(header.contains("  { 1.0f, 30.0f, 0.100000001f, 0.833333313f, \\\n"));
+    QVERIFY(header.contains("Ts = 0.01 s"));
+    QVERIFY(!header.contains(QRegularExpression("[0-9],[0-9]")));
+    QCOMPARE(preview, header);
   }
 
   void aPathThatCannotBeWrittenReportsWhyAndLeavesNothing() {
