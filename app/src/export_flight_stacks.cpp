@@ -216,7 +216,7 @@ bool Decotune::init()
 		PX4_ERR("DECO_TS: expected a period > 0 s");
 		return false;
 	}
-	ScheduleOnInterval((uint32_t)(_ts * 1e6f));
+	ScheduleOnInterval((uint32_t)(_ts * 1e6f + 0.5f)); /* us, rounded */
 	return true;
 }
 
@@ -253,7 +253,7 @@ void Decotune::Run()
 		_parameter_update_sub.copy(&update);
 		updateParams();
 		load_parameters();
-		ScheduleOnInterval((uint32_t)(_ts * 1e6f));
+		ScheduleOnInterval((uint32_t)(_ts * 1e6f + 0.5f)); /* us, rounded */
 	}
 
 	for (int c = 0; c < kChannels; ++c) {
@@ -395,9 +395,9 @@ std::string ardupilot_library_cpp_text(const EstimatorSet& set,
     if (p.integer) {
       o << "    // @Values: 0:Forward Euler,1:RK4,2:Semi-implicit\n";
     } else {
-      // ArduPilot's @Range takes both ends; an unbounded one (k, Ts) is documented up to 1e6
-      // (or the exported value, if larger) as advice to the ground station.
-      const double hi = p.max ? *p.max : std::max(1e6, p.value);
+      // ArduPilot's @Range takes both ends; an unbounded one is documented up to 1 s for Ts
+      // and 1e6 for a gain (or the exported value, if larger), as advice to the ground station.
+      const double hi = p.max ? *p.max : std::max(p.unit == "s" ? 1.0 : 1e6, p.value);
       o << "    // @Range: " << bound(p.min) << ' ' << bound(hi) << '\n';
     }
     if (!p.unit.empty()) o << "    // @Units: " << p.unit << '\n';
