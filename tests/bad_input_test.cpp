@@ -876,8 +876,7 @@ std::vector<Row> flag_rows() {
       row("VehicleIdOnAModule_Export",
           {"export", "--format", "px4-module", "--out", "@/m", "--vehicle-id", "2"},
           {"--vehicle-id: expected no --vehicle-id with --format px4-module"}, {"@/m"}),
-      row("OutIsAFile_ExportPx4Module",
-          {"export", "--format", "px4-module", "--out", "@/file.txt"},
+      row("OutIsAFile_ExportPx4Module", {"export", "--format", "px4-module", "--out", "@/file.txt"},
           {"--out: expected a folder, got the file '@/file.txt'"}),
       row("OutIsAFile_ExportArduPilotLibrary",
           {"export", "--format", "ardupilot-library", "--out", "@/file.txt"},
@@ -1021,8 +1020,8 @@ std::vector<Row> flag_rows() {
     r.files.emplace_back("results/job-0.json", bytes);
     rows.push_back(r);
   }
-  for (const std::string format : {"c-header", "json", "px4-params", "ardupilot-param",
-                                   "px4-module", "ardupilot-library"}) {
+  for (const std::string format :
+       {"c-header", "json", "px4-params", "ardupilot-param", "px4-module", "ardupilot-library"}) {
     rows.push_back(row("OutUnderAFile_Export_" + format,
                        {"export", "--format", format, "--out", "@/file.txt/out"},
                        {"@/file.txt", "--out"}));
@@ -1085,8 +1084,8 @@ std::vector<Row> flag_rows() {
                              {"cannot write '@/dir/decotune_estimators.c': File too large"},
                              {"@/dir/decotune_estimators.h"}),
                          full_at_8k));
-  for (const std::string format : {"c-header", "json", "px4-params", "ardupilot-param",
-                                   "px4-module", "ardupilot-library"}) {
+  for (const std::string format :
+       {"c-header", "json", "px4-params", "ardupilot-param", "px4-module", "ardupilot-library"}) {
     rows.push_back(limited(
         row("FullDisk_Export_" + format, {"export", "--format", format, "--out", "@/new/p.out"},
             {"cannot write '@/new/", "File too large"}, {"@/new"}),

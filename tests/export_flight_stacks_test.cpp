@@ -85,10 +85,9 @@ TEST(ExportPx4Module, ModuleYamlDeclaresExactlyTheParamsFileParameters) {
   const fs::path module = dir.path() / "px4" / "decotune";
   const auto r = run_cli({"export", "--format", "px4-module", "--out", module.string()});
   ASSERT_EQ(r.code, 0) << r.err;
-  EXPECT_EQ(files_in(module),
-            (std::vector<std::string>{"CMakeLists.txt", "Kconfig", "decotune_estimators.c",
-                                      "decotune_estimators.h", "decotune_module.cpp",
-                                      "module.yaml"}));
+  EXPECT_EQ(files_in(module), (std::vector<std::string>{
+                                  "CMakeLists.txt", "Kconfig", "decotune_estimators.c",
+                                  "decotune_estimators.h", "decotune_module.cpp", "module.yaml"}));
   EXPECT_EQ(read_all(module / "decotune_estimators.c"), estimators_c_text());
   const YAML::Node yaml = YAML::LoadFile((module / "module.yaml").string());
   EXPECT_EQ(yaml["module_name"].as<std::string>(), "decotune");
@@ -122,15 +121,17 @@ TEST(ExportPx4Module, ModuleYamlDeclaresExactlyTheParamsFileParameters) {
     const float min = d["min"].as<float>();
     EXPECT_GT(min, 0.0f);  // k > 0, alpha and eps in (0, 1), Ts > 0
     EXPECT_LE(min, as_float(p.value));
-    const bool fraction = p.name.find("ALPHA") != std::string::npos ||
-                          p.name.find("EPS") != std::string::npos;
+    const bool fraction =
+        p.name.find("ALPHA") != std::string::npos || p.name.find("EPS") != std::string::npos;
     EXPECT_EQ(d["max"].IsDefined(), fraction);
     if (fraction) {
       EXPECT_LT(d["max"].as<float>(), 1.0f);
       EXPECT_GE(d["max"].as<float>(), as_float(p.value));
     }
     EXPECT_EQ(d["unit"].IsDefined(), p.name == "DECO_TS");
-    if (p.name == "DECO_TS") EXPECT_EQ(d["unit"].as<std::string>(), "s");
+    if (p.name == "DECO_TS") {
+      EXPECT_EQ(d["unit"].as<std::string>(), "s");
+    }
   }
   const std::string cmake = read_all(module / "CMakeLists.txt");
   EXPECT_NE(cmake.find("px4_add_module("), std::string::npos);
@@ -226,8 +227,9 @@ class SubscriptionInterval {
 };
 }
 )");
-  dir.write("stubs/uORB/topics/parameter_update.h",
-            "#pragma once\n#include <cstdint>\nstruct parameter_update_s { uint64_t timestamp; };\n");
+  dir.write(
+      "stubs/uORB/topics/parameter_update.h",
+      "#pragma once\n#include <cstdint>\nstruct parameter_update_s { uint64_t timestamp; };\n");
 }
 
 /// A host program that checks a flight-stack object against the reference step run with the
@@ -241,7 +243,8 @@ std::string check_program(const std::vector<ParamRow>& rows, const std::string& 
   return prologue + v + R"(#include <math.h>
 #include <stdio.h>
 int main() {
-)" + object + R"(
+)" + object +
+         R"(
   for (int c = 0; c < 6; ++c) {
     const int b = 2 + 8 * c;
     deco_corrector_params_t p;
@@ -281,7 +284,8 @@ TEST(ExportPx4Module, CompilesAgainstPx4StubsAndStepsWithTheParametersItReads) {
   if (!have("gcc") || !have("g++")) GTEST_SKIP() << "gcc or g++ not found";
   TempDir dir;
   const std::vector<ParamRow> rows = paper_params(dir);
-  const auto r = run_cli({"export", "--format", "px4-module", "--out", (dir.path() / "m").string()});
+  const auto r =
+      run_cli({"export", "--format", "px4-module", "--out", (dir.path() / "m").string()});
   ASSERT_EQ(r.code, 0) << r.err;
   std::vector<std::string> names;
   for (const ParamRow& p : rows) names.push_back(p.name);
@@ -292,16 +296,18 @@ TEST(ExportPx4Module, CompilesAgainstPx4StubsAndStepsWithTheParametersItReads) {
   std::string values = "float g_stub_params[] = {";
   for (const auto& kv : defs) values += kv.second["default"].as<std::string>() + ", ";
   values += "};\n";
-  dir.write("main.cpp",
-            check_program(rows, values + "#include \"m/decotune_module.cpp\"\n",
-                          "  Decotune obj;\n  if (!obj.init() || obj.interval_us != 10000) return 2;\n"
-                          "#define STEP(c, y1, y2, h) obj.step(c, y1, y2, h, v[0])\n"
-                          "#define CORRECTOR(c) obj.corrector_state(c)\n"
-                          "#define OBSERVER(c) obj.observer_state(c)\n"));
-  EXPECT_TRUE(run_in(dir.path(),
-                     "gcc -std=c99 -Wall -Wextra -Werror -pedantic -c m/decotune_estimators.c -o "
-                     "est.o && g++ -std=gnu++17 -Wall -Wextra -Werror -Wno-unused-parameter "
-                     "-DMODULE_NAME='\"decotune\"' -Istubs -Im main.cpp est.o -lm -o px4 && ./px4"));
+  dir.write(
+      "main.cpp",
+      check_program(rows, values + "#include \"m/decotune_module.cpp\"\n",
+                    "  Decotune obj;\n  if (!obj.init() || obj.interval_us != 10000) return 2;\n"
+                    "#define STEP(c, y1, y2, h) obj.step(c, y1, y2, h, v[0])\n"
+                    "#define CORRECTOR(c) obj.corrector_state(c)\n"
+                    "#define OBSERVER(c) obj.observer_state(c)\n"));
+  EXPECT_TRUE(
+      run_in(dir.path(),
+             "gcc -std=c99 -Wall -Wextra -Werror -pedantic -c m/decotune_estimators.c -o "
+             "est.o && g++ -std=gnu++17 -Wall -Wextra -Werror -Wno-unused-parameter "
+             "-DMODULE_NAME='\"decotune\"' -Istubs -Im main.cpp est.o -lm -o px4 && ./px4"));
   EXPECT_EQ(read_all(dir.path() / "log.txt"), "ok\n");
 }
 
@@ -345,9 +351,9 @@ TEST(ExportArduPilotLibrary, VarInfoDeclaresTheParamFileParametersWithTheirDocs)
   const fs::path lib = dir.path() / "AP_Decotune";
   auto r = run_cli({"export", "--format", "ardupilot-library", "--out", lib.string()});
   ASSERT_EQ(r.code, 0) << r.err;
-  EXPECT_EQ(files_in(lib), (std::vector<std::string>{"AP_Decotune.cpp", "AP_Decotune.h",
-                                                     "decotune_estimators.cpp",
-                                                     "decotune_estimators.h"}));
+  EXPECT_EQ(files_in(lib),
+            (std::vector<std::string>{"AP_Decotune.cpp", "AP_Decotune.h", "decotune_estimators.cpp",
+                                      "decotune_estimators.h"}));
   const fs::path param = dir.path() / "decotune.param";
   r = run_cli({"export", "--format", "ardupilot-param", "--out", param.string()});
   ASSERT_EQ(r.code, 0) << r.err;
@@ -445,8 +451,8 @@ class CommaLocale {
     if (const char* p = std::getenv("LOCPATH")) locpath_ = p;
     had_locpath_ = std::getenv("LOCPATH") != nullptr;
     if (std::setlocale(LC_NUMERIC, "de_DE.UTF-8") == nullptr) {
-      const std::string cmd = "localedef -i de_DE -f UTF-8 '" + (dir_.path() / "de_DE.UTF-8").string() +
-                              "' > /dev/null 2>&1";
+      const std::string cmd = "localedef -i de_DE -f UTF-8 '" +
+                              (dir_.path() / "de_DE.UTF-8").string() + "' > /dev/null 2>&1";
       if (std::system(cmd.c_str()) == 0) {
         ::setenv("LOCPATH", dir_.path().c_str(), 1);
         active_ = std::setlocale(LC_NUMERIC, "de_DE.UTF-8") != nullptr;
@@ -494,8 +500,8 @@ TEST(ExportLocale, EveryFormatWritesDecimalPointsUnderACommaLocale) {
     for (ExportFormat f : {ExportFormat::kCHeader, ExportFormat::kJson, ExportFormat::kPx4Params,
                            ExportFormat::kArduPilotParam, ExportFormat::kPx4Module,
                            ExportFormat::kArduPilotLibrary}) {
-      const fs::path target = dir.path() / std::string(to_string(f)) /
-                              (writes_folder(f) ? "out" : "decotune_params.h");
+      const fs::path target =
+          dir.path() / std::string(to_string(f)) / (writes_folder(f) ? "out" : "decotune_params.h");
       for (const fs::path& p : export_set(paper.estimators, provenance, f, target, false)) {
         texts[fs::relative(p, dir.path()).string()] = read_all(p);
       }
@@ -516,14 +522,16 @@ TEST(ExportLocale, EveryFormatWritesDecimalPointsUnderACommaLocale) {
       EXPECT_FALSE(std::regex_search(line, comma_number)) << line;
     }
   }
-  EXPECT_NE(texts["c-header/decotune_params.h"].find("#define DECO_SAMPLE_PERIOD_S 0.00999999978f\n"),
-            std::string::npos);
+  EXPECT_NE(
+      texts["c-header/decotune_params.h"].find("#define DECO_SAMPLE_PERIOD_S 0.00999999978f\n"),
+      std::string::npos);
   EXPECT_NE(texts["json/decotune_params.h"].find("\"sample_period_s\": 0.01"), std::string::npos);
   EXPECT_NE(texts["px4-params/decotune_params.h"].find("1\t1\tDECO_TS\t0.00999999978\t9\n"),
             std::string::npos);
   EXPECT_NE(texts["ardupilot-param/decotune_params.h"].find("\nDECO_X_ALPHA_C,0.100000001\n"),
             std::string::npos);
-  EXPECT_NE(texts["px4-module/out/module.yaml"].find("default: 0.00999999978\n"), std::string::npos);
+  EXPECT_NE(texts["px4-module/out/module.yaml"].find("default: 0.00999999978\n"),
+            std::string::npos);
   EXPECT_NE(texts["ardupilot-library/out/AP_Decotune.cpp"].find(
                 "AP_GROUPINFO(\"TS\", 1, AP_Decotune, _ts, 0.00999999978f)"),
             std::string::npos);

@@ -6,10 +6,10 @@
 #include <sstream>
 #include <string>
 
-#include "decotune/engine/number_format.hpp"
 #include "decotune/analysis/discrete.hpp"
 #include "decotune/analysis/pass_through.hpp"
 #include "decotune/analysis/quasi_linear.hpp"
+#include "decotune/engine/number_format.hpp"
 
 namespace decotune::analysis {
 
@@ -272,10 +272,11 @@ CheckReport check(const EstimatorSet& set, const DesignTolerances& tol, const Ru
   RuleList r{Channel::kX, {}};
   const double step = six_channel_step_s(target, set.discretisation);
   char hint[200];
-  decotune::c_snprintf(hint, sizeof hint,
-                "lengthen Ts to at least %.3g s, use forward Euler (%.3g s a step), or a faster "
-                "flight computer",
-                step, six_channel_step_s(target, Discretisation::kForwardEuler));
+  decotune::c_snprintf(
+      hint, sizeof hint,
+      "lengthen Ts to at least %.3g s, use forward Euler (%.3g s a step), or a faster "
+      "flight computer",
+      step, six_channel_step_s(target, Discretisation::kForwardEuler));
   r.add("firmware.step_time", step, "<=", set.sample_period_s,
         std::string("docs/firmware.md 6: worst six-channel ") +
             std::string(to_string(set.discretisation)) + " step on the " + target.name,

@@ -7,11 +7,11 @@
 #include <numbers>
 #include <stdexcept>
 
-#include "decotune/engine/number_format.hpp"
 #include "decotune/analysis/discrete.hpp"
 #include "decotune/analysis/identification.hpp"
 #include "decotune/analysis/pass_through.hpp"
 #include "decotune/analysis/quasi_linear.hpp"
+#include "decotune/engine/number_format.hpp"
 #include "decotune/engine/simulator.hpp"
 
 namespace decotune::analysis {

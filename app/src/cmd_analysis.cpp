@@ -2,13 +2,12 @@
 #include <cmath>
 #include <cstdio>
 #include <map>
-#include <optional>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 #include <variant>
 #include <vector>
 
-#include "decotune/engine/number_format.hpp"
 #include "cli.hpp"
 #include "commands.hpp"
 #include "decotune/analysis/channel_analysis.hpp"
@@ -17,6 +16,7 @@
 #include "decotune/analysis/quasi_linear.hpp"
 #include "decotune/analysis/rules.hpp"
 #include "decotune/analysis/verification.hpp"
+#include "decotune/engine/number_format.hpp"
 #include "decotune/presets/presets.hpp"
 
 namespace decotune::cli {
@@ -225,9 +225,12 @@ int run_analyze(const AnalyzeArgs& args, std::ostream& out) {
       for (const an::VerifiedQuantity& q : verification->quantities) {
         char line[200];
         decotune::c_snprintf(line, sizeof line, "  %-40s %-13s %-13s %s %s\n", q.id.c_str(),
-                      q.predicted ? fmt("%.4g", *q.predicted).c_str() : "-",
-                      q.measured ? fmt("%.4g", *q.measured).c_str() : "-",
-                      !q.agrees ? "-  " : *q.agrees ? "yes" : "NO ", q.unit.c_str());
+                             q.predicted ? fmt("%.4g", *q.predicted).c_str() : "-",
+                             q.measured ? fmt("%.4g", *q.measured).c_str() : "-",
+                             !q.agrees   ? "-  "
+                             : *q.agrees ? "yes"
+                                         : "NO ",
+                             q.unit.c_str());
         out << line;
       }
       for (const an::Rule& r : verification->rules) {
@@ -245,8 +248,9 @@ int run_analyze(const AnalyzeArgs& args, std::ostream& out) {
       const an::SecondOrder ca = an::corrector_at_amplitude(e.corrector, amplitude);
       const an::SecondOrder oa = an::observer_quasi_linear(e.observer, amplitude);
       char line[160];
-      decotune::c_snprintf(line, sizeof line, "  %-10g   %-17.6g  %-10.4g  %-16.6g  %-10.4g\n", amplitude,
-                    ca.natural_frequency(), ca.damping(), oa.natural_frequency(), oa.damping());
+      decotune::c_snprintf(line, sizeof line, "  %-10g   %-17.6g  %-10.4g  %-16.6g  %-10.4g\n",
+                           amplitude, ca.natural_frequency(), ca.damping(), oa.natural_frequency(),
+                           oa.damping());
       out << line;
     }
     return kExitOk;
@@ -406,8 +410,9 @@ int run_check(const CheckArgs& args, std::ostream& out) {
         if (r.channel != g.front()) continue;
         char line[160];
         decotune::c_snprintf(line, sizeof line, "    %-4s %-7s %-34s %12.6g %-2s %-12.6g ",
-                      r.passed ? "pass" : "FAIL", std::string(an::to_string(r.severity)).c_str(),
-                      r.id.c_str(), r.value, r.relation.c_str(), r.threshold);
+                             r.passed ? "pass" : "FAIL",
+                             std::string(an::to_string(r.severity)).c_str(), r.id.c_str(), r.value,
+                             r.relation.c_str(), r.threshold);
         out << line << r.equation << "\n";  // the equation whole, however long
         if (!r.passed) out << "         to pass: " << r.hint << "\n";
       }

@@ -31,8 +31,8 @@ int run_export(const ExportArgs& args, std::ostream& out, std::ostream& err) {
                        " (only a px4-params file names the vehicle), got '" + v + "'");
     }
     int id = 0;
-    const bool digits = !v.empty() && v.size() <= 3 &&
-                        v.find_first_not_of("0123456789") == std::string::npos;
+    const bool digits =
+        !v.empty() && v.size() <= 3 && v.find_first_not_of("0123456789") == std::string::npos;
     if (digits) id = std::stoi(v);
     if (!digits || id < kMinVehicleId || id > kMaxVehicleId) {
       throw UsageError("--vehicle-id: expected a MAVLink system id, an integer in [1, 255], got '" +

@@ -15,11 +15,11 @@
 #include <variant>
 #include <vector>
 
-#include "decotune/engine/number_format.hpp"
 #include "cli.hpp"
 #include "commands.hpp"
 #include "csv_trace.hpp"
 #include "decotune/engine/flight.hpp"
+#include "decotune/engine/number_format.hpp"
 #include "decotune/engine/simulator.hpp"
 #include "decotune/presets/atomic_file.hpp"
 #include "decotune/presets/presets.hpp"
@@ -171,7 +171,7 @@ int simulate_double_integrator(const Run& run, DoubleIntegratorScenario scenario
     auto row = [&](const char* name, const ErrorStats& s, const std::string& unit) {
       char buffer[160];
       decotune::c_snprintf(buffer, sizeof buffer, "  %-34s %12.6g %12.6g  %s\n", name, s.rms(),
-                    s.max_abs(), unit.c_str());
+                           s.max_abs(), unit.c_str());
       out << buffer;
     };
     char header[160];
@@ -191,11 +191,11 @@ int simulate_double_integrator(const Run& run, DoubleIntegratorScenario scenario
                       const std::string& unit) {
       char buffer[160];
       if (t) {
-        decotune::c_snprintf(buffer, sizeof buffer, "  %-34s %12.6g s (band %g %s)\n", name, *t, tol,
-                      unit.c_str());
+        decotune::c_snprintf(buffer, sizeof buffer, "  %-34s %12.6g s (band %g %s)\n", name, *t,
+                             tol, unit.c_str());
       } else {
-        decotune::c_snprintf(buffer, sizeof buffer, "  %-34s %12s   (band %g %s)\n", name, "not settled",
-                      tol, unit.c_str());
+        decotune::c_snprintf(buffer, sizeof buffer, "  %-34s %12s   (band %g %s)\n", name,
+                             "not settled", tol, unit.c_str());
       }
       out << buffer;
     };
@@ -368,21 +368,21 @@ void print_flight(std::ostream& out, const Run& run, const QuadrotorScenario& sc
   out << "  per channel, err = estimate or reading - truth (x, y, z: m and N; psi, theta, phi: "
          "rad and N m):\n";
   decotune::c_snprintf(line, sizeof line, "  %-7s %16s %16s %16s %18s\n", "channel", "xh1 err RMS",
-                "xh1 err max", "y1 err RMS", "delta_hat err RMS");
+                       "xh1 err max", "y1 err RMS", "delta_hat err RMS");
   out << line;
   for (Channel c : kAllChannels) {
     const auto i = static_cast<std::size_t>(c);
     decotune::c_snprintf(line, sizeof line, "  %-7s %16.6g %16.6g %16.6g %18.6g\n",
-                  std::string(to_string(c)).c_str(), m.estimate_error[i].rms(),
-                  m.estimate_error[i].max_abs(), m.measurement_error[i].rms(),
-                  m.uncertainty_error[i].rms());
+                         std::string(to_string(c)).c_str(), m.estimate_error[i].rms(),
+                         m.estimate_error[i].max_abs(), m.measurement_error[i].rms(),
+                         m.uncertainty_error[i].rms());
     out << line;
   }
   decotune::c_snprintf(line, sizeof line, "  %-42s %12s %12s\n", "", "RMS", "max");
   out << line;
   auto row = [&](const char* name, const ErrorStats& s, const char* unit) {
-    decotune::c_snprintf(line, sizeof line, "  %-42s %12.6g %12.6g  %s\n", name, s.rms(), s.max_abs(),
-                  unit);
+    decotune::c_snprintf(line, sizeof line, "  %-42s %12.6g %12.6g  %s\n", name, s.rms(),
+                         s.max_abs(), unit);
     out << line;
   };
   row("position error |p_hat - p| (corrector)", m.position_error, "m");
@@ -391,15 +391,17 @@ void print_flight(std::ostream& out, const Run& run, const QuadrotorScenario& sc
   row("tracking error |p - p_d|", m.tracking_error, "m");
   row("uncertainty error |delta_hat_p - delta_p|", m.uncertainty_norm_error, "N");
   decotune::c_snprintf(line, sizeof line, "  %-42s %12lld of the %lld control steps measured\n",
-                "steps with a rotor force clamped", static_cast<long long>(m.saturated_steps),
-                static_cast<long long>(m.position_error.count()));
+                       "steps with a rotor force clamped",
+                       static_cast<long long>(m.saturated_steps),
+                       static_cast<long long>(m.position_error.count()));
   out << line;
   if (m.position_settling_time_s) {
-    decotune::c_snprintf(line, sizeof line, "  %-42s %12.6g s (band %g m)\n", "position settling time",
-                  *m.position_settling_time_s, scenario.position_tolerance_m);
+    decotune::c_snprintf(line, sizeof line, "  %-42s %12.6g s (band %g m)\n",
+                         "position settling time", *m.position_settling_time_s,
+                         scenario.position_tolerance_m);
   } else {
-    decotune::c_snprintf(line, sizeof line, "  %-42s %12s   (band %g m)\n", "position settling time",
-                  "not settled", scenario.position_tolerance_m);
+    decotune::c_snprintf(line, sizeof line, "  %-42s %12s   (band %g m)\n",
+                         "position settling time", "not settled", scenario.position_tolerance_m);
   }
   out << line;
   if (folder) {

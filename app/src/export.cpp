@@ -10,9 +10,9 @@
 #include <system_error>
 #include <utility>
 
-#include "decotune/engine/number_format.hpp"
 #include "commands.hpp"
 #include "decotune/analysis/rules.hpp"
+#include "decotune/engine/number_format.hpp"
 #include "decotune/presets/atomic_file.hpp"
 #include "out_folder.hpp"
 
@@ -142,9 +142,9 @@ bool writes_folder(ExportFormat f) noexcept {
 }
 
 std::optional<ExportFormat> parse_export_format(std::string_view name) noexcept {
-  for (auto f : {ExportFormat::kCHeader, ExportFormat::kJson, ExportFormat::kPx4Params,
-                 ExportFormat::kArduPilotParam, ExportFormat::kPx4Module,
-                 ExportFormat::kArduPilotLibrary}) {
+  for (auto f :
+       {ExportFormat::kCHeader, ExportFormat::kJson, ExportFormat::kPx4Params,
+        ExportFormat::kArduPilotParam, ExportFormat::kPx4Module, ExportFormat::kArduPilotLibrary}) {
     if (name == to_string(f)) return f;
   }
   return std::nullopt;
@@ -309,8 +309,8 @@ constexpr double kOpenEnd = 1e-6;
 FlightParam gain(std::string name, double value, Channel ch, const char* estimator,
                  const char* symbol, const char* role) {
   FlightParam p{std::move(name), value, false};
-  p.display_name = std::string("Channel ") + std::string(to_string(ch)) + " " + estimator +
-                   " gain " + symbol;
+  p.display_name =
+      std::string("Channel ") + std::string(to_string(ch)) + " " + estimator + " gain " + symbol;
   p.description = std::string("The ") + estimator + "'s " + role + " gain " + symbol +
                   " of channel " + std::string(to_string(ch)) + " (" +
                   std::string(position_unit(ch)) + "), > 0.";
@@ -321,10 +321,10 @@ FlightParam gain(std::string name, double value, Channel ch, const char* estimat
 FlightParam fraction(std::string name, double value, Channel ch, const char* estimator,
                      const char* symbol, const char* role) {
   FlightParam p{std::move(name), value, false};
-  p.display_name = std::string("Channel ") + std::string(to_string(ch)) + " " + estimator +
-                   " " + symbol;
-  p.description = std::string("The ") + estimator + "'s " + role + " " + symbol +
-                  " of channel " + std::string(to_string(ch)) + ", in (0, 1).";
+  p.display_name =
+      std::string("Channel ") + std::string(to_string(ch)) + " " + estimator + " " + symbol;
+  p.description = std::string("The ") + estimator + "'s " + role + " " + symbol + " of channel " +
+                  std::string(to_string(ch)) + ", in (0, 1).";
   p.min = kOpenEnd;
   p.max = 1.0 - kOpenEnd;
   return p;
@@ -365,14 +365,14 @@ std::vector<FlightParam> flight_params(const EstimatorSet& set) {
     out.push_back(gain(p + "K2", e.corrector.k2, ch, "corrector", "k2", "velocity-error"));
     out.push_back(fraction(p + "ALPHA_C", e.corrector.alpha_c, ch, "corrector", "alpha_c",
                            "fractional exponent"));
-    out.push_back(fraction(p + "EPS_C", e.corrector.eps_c, ch, "corrector", "eps_c",
-                           "time-scale parameter"));
+    out.push_back(
+        fraction(p + "EPS_C", e.corrector.eps_c, ch, "corrector", "eps_c", "time-scale parameter"));
     out.push_back(gain(p + "K3", e.observer.k3, ch, "observer", "k3", "velocity-error"));
     out.push_back(gain(p + "K4", e.observer.k4, ch, "observer", "k4", "uncertainty"));
     out.push_back(fraction(p + "ALPHA_O", e.observer.alpha_o, ch, "observer", "alpha_o",
                            "fractional exponent"));
-    out.push_back(fraction(p + "EPS_O", e.observer.eps_o, ch, "observer", "eps_o",
-                           "time-scale parameter"));
+    out.push_back(
+        fraction(p + "EPS_O", e.observer.eps_o, ch, "observer", "eps_o", "time-scale parameter"));
   }
   for (const FlightParam& fp : out) require_name_fits(fp);
   return out;

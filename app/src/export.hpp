@@ -124,8 +124,7 @@ std::string px4_module_cpp_text(const EstimatorSet& set, const ExportProvenance&
 /// The ArduPilot library AP_Decotune: the class with one AP_Float (AP_Int8 for the scheme) per
 /// parameter and its var_info table of AP_GROUPINFO entries with their @Param docs.
 std::string ardupilot_library_h_text(const EstimatorSet& set, const ExportProvenance& provenance);
-std::string ardupilot_library_cpp_text(const EstimatorSet& set,
-                                       const ExportProvenance& provenance);
+std::string ardupilot_library_cpp_text(const EstimatorSet& set, const ExportProvenance& provenance);
 
 /// firmware/decotune_estimators.h and .c as compiled in.
 std::string_view estimators_h_text() noexcept;

@@ -201,7 +201,9 @@ private:
 )";
   for (std::size_t c = 0; c < kAllChannels.size(); ++c) {
     const std::size_t first = kFirstChannelParam + c * kChannelParams;
-    auto m = [&](std::size_t k) { return "_param_" + member_name(params[first + k].name) + ".get()"; };
+    auto m = [&](std::size_t k) {
+      return "_param_" + member_name(params[first + k].name) + ".get()";
+    };
     o << "\tdeco_corrector_init(&_corrector[" << c << "], " << m(0) << ", " << m(1) << ", " << m(2)
       << ", " << m(3) << ", _ts, s);\n";
     o << "\tdeco_observer_init(&_observer[" << c << "], " << m(4) << ", " << m(5) << ", " << m(6)
@@ -422,11 +424,16 @@ void AP_Decotune::update_parameters()
 )";
   for (std::size_t c = 0; c < kAllChannels.size(); ++c) {
     const std::size_t first = kFirstChannelParam + c * kChannelParams;
-    auto m = [&](std::size_t k) { return "_" + member_name(params[first + k].name) + ".get()"; };
+    auto m = [&](std::size_t k) {
+      std::string call(1, '_');  // (built up: gcc 12 warns falsely on "_" + std::string)
+      call += member_name(params[first + k].name);
+      call += ".get()";
+      return call;
+    };
     o << "    deco_corrector_init(&_corrector[" << c << "], " << m(0) << ", " << m(1) << ", "
       << m(2) << ", " << m(3) << ", ts, s);\n";
-    o << "    deco_observer_init(&_observer[" << c << "], " << m(4) << ", " << m(5) << ", "
-      << m(6) << ", " << m(7) << ", s);\n";
+    o << "    deco_observer_init(&_observer[" << c << "], " << m(4) << ", " << m(5) << ", " << m(6)
+      << ", " << m(7) << ", s);\n";
   }
   o << R"(}
 

@@ -194,7 +194,7 @@ std::string format_seconds(double s) {
     decotune::c_snprintf(buffer, sizeof buffer, "%.1f s", s);
   } else {
     decotune::c_snprintf(buffer, sizeof buffer, "%d min %02d s", static_cast<int>(s / 60.0),
-                  static_cast<int>(std::fmod(s, 60.0)));
+                         static_cast<int>(std::fmod(s, 60.0)));
   }
   return buffer;
 }
@@ -237,15 +237,16 @@ void ProgressReporter::print(const tuning::Progress& p) {
     const int width = 24;
     const int filled = budget_ > 0 ? std::min(width, p.evaluations * width / budget_) : width;
     decotune::c_snprintf(line, sizeof line, "\r%-9s [%s%s] %d/%d evals  best %.6g  %s  ETA %s   ",
-                  std::string(to_string(part_)).c_str(), std::string(filled, '#').c_str(),
-                  std::string(width - filled, '.').c_str(), p.evaluations, budget_, p.best_cost,
-                  format_seconds(p.elapsed_s).c_str(), format_seconds(eta).c_str());
+                         std::string(to_string(part_)).c_str(), std::string(filled, '#').c_str(),
+                         std::string(width - filled, '.').c_str(), p.evaluations, budget_,
+                         p.best_cost, format_seconds(p.elapsed_s).c_str(),
+                         format_seconds(eta).c_str());
     drawn_ = true;
   } else {
-    decotune::c_snprintf(line, sizeof line,
-                  "%s: %s: %d/%d evaluations, best cost %.6g, %s elapsed, ETA %s\n", label_.c_str(),
-                  std::string(to_string(part_)).c_str(), p.evaluations, budget_, p.best_cost,
-                  format_seconds(p.elapsed_s).c_str(), format_seconds(eta).c_str());
+    decotune::c_snprintf(
+        line, sizeof line, "%s: %s: %d/%d evaluations, best cost %.6g, %s elapsed, ETA %s\n",
+        label_.c_str(), std::string(to_string(part_)).c_str(), p.evaluations, budget_, p.best_cost,
+        format_seconds(p.elapsed_s).c_str(), format_seconds(eta).c_str());
   }
   err_ << line;
   err_.flush();

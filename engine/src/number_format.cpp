@@ -1,10 +1,11 @@
 #include "decotune/engine/number_format.hpp"
 
+#include <locale.h>  // newlocale, uselocale (POSIX)
+
 #include <charconv>
 #include <clocale>
 #include <cstdarg>
 #include <cstdio>
-#include <locale.h>  // newlocale, uselocale (POSIX)
 
 namespace decotune {
 

@@ -463,11 +463,11 @@ std::string Summary::brief_report() const {
       break;
   }
   char buf[160];
-  decotune::c_snprintf(buf, sizeof buf, " after %d evaluations, cost %s -> %s%s (%s s)", evaluations,
-                format_double(initial_cost).c_str(), format_double(final_cost).c_str(),
-                feasible ? "" : ", infeasible",
-                elapsed_s >= 100.0 ? std::to_string(std::lround(elapsed_s)).c_str()
-                                   : format_double(elapsed_s).c_str());
+  decotune::c_snprintf(buf, sizeof buf, " after %d evaluations, cost %s -> %s%s (%s s)",
+                       evaluations, format_double(initial_cost).c_str(),
+                       format_double(final_cost).c_str(), feasible ? "" : ", infeasible",
+                       elapsed_s >= 100.0 ? std::to_string(std::lround(elapsed_s)).c_str()
+                                          : format_double(elapsed_s).c_str());
   return line + buf;
 }
 

@@ -8,10 +8,10 @@
 #include <numbers>
 #include <stdexcept>
 
-#include "decotune/engine/number_format.hpp"
 #include "decotune/analysis/discrete.hpp"
 #include "decotune/analysis/identification.hpp"
 #include "decotune/analysis/quasi_linear.hpp"
+#include "decotune/engine/number_format.hpp"
 
 namespace decotune::workbench {
 namespace {
