@@ -1,8 +1,10 @@
 #pragma once
 // The exporters of `decotune export` (docs/firmware.md): a parameter set as a C header for the
-// reference C99 implementation under firmware/, as JSON, as a PX4 (QGroundControl) .params file
-// and as an ArduPilot .param file; and the export itself, all files or none, which `decotune
-// export` and the workbench's export dialog both run.
+// reference C99 implementation under firmware/, as JSON, as a PX4 (QGroundControl) .params file,
+// as an ArduPilot .param file, and as the PX4 module and ArduPilot library that declare those
+// parameters (export_flight_stacks.cpp); and the export itself, all files or none, which
+// `decotune export` and the workbench's export dialog both run. Every number is written in the
+// C locale whatever the process locale.
 
 #include <cstdint>
 #include <filesystem>
