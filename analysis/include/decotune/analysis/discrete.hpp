@@ -124,8 +124,9 @@ double quasi_linear_boundary(Discretisation scheme, double c, double a, double t
 /// step's 2x2 matrix (I + Ts J; the RK4 polynomial of Ts J; (I - Ts J)^-1).
 double observer_spectral_radius(const ObserverParams& o, Discretisation scheme, double ts,
                                 double amplitude);
-/// The corrector's quasi-linear error dynamics at A_c1 = amplitude (A_c2 = w_c A_c1),
-/// e1' = e2, e2' = -a0 e1 - a1 e2, stepped by the scheme: the spectral radius of the step.
+/// The corrector's quasi-linear error dynamics at A_c1 = amplitude (A_c2 balanced at w_c,
+/// corrector_at_amplitude), e1' = e2, e2' = -a0 e1 - a1 e2, stepped by the scheme: the spectral
+/// radius of the step.
 double corrector_spectral_radius(const CorrectorParams& c, Discretisation scheme, double ts,
                                  double amplitude);
 
