@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <random>
@@ -91,6 +92,28 @@ inline std::string read_all(const std::filesystem::path& path) {
   std::ostringstream s;
   s << in.rdbuf();
   return s.str();
+}
+
+/// Whether `compiler` runs (`compiler --version` exits 0).
+inline bool have(const char* compiler) {
+  return std::system((std::string(compiler) + " --version > /dev/null 2>&1").c_str()) == 0;
+}
+
+/// Runs `command` in `dir`, its output to `dir`/log.txt; true when it exits 0 (a failure is
+/// reported with the command and its log).
+inline bool run_in(const std::filesystem::path& dir, const std::string& command) {
+  const std::string full = "cd '" + dir.string() + "' && (" + command + ") > log.txt 2>&1";
+  const bool ok = std::system(full.c_str()) == 0;
+  if (!ok) ADD_FAILURE() << command << "\n" << read_all(dir / "log.txt");
+  return ok;
+}
+
+/// The lines of `text`, without their newlines.
+inline std::vector<std::string> lines_of(const std::string& text) {
+  std::vector<std::string> lines;
+  std::istringstream in(text);
+  for (std::string line; std::getline(in, line);) lines.push_back(line);
+  return lines;
 }
 
 /// The real binary (DECOTUNE_CLI) run with `args` in a child, its stdout to `out_file` and its

@@ -30,23 +30,9 @@ using test_support::read_all;
 using test_support::run_cli;
 using test_support::TempDir;
 
-bool have(const char* compiler) {
-  return std::system((std::string(compiler) + " --version > /dev/null 2>&1").c_str()) == 0;
-}
-
-bool run_in(const fs::path& dir, const std::string& command) {
-  const std::string full = "cd '" + dir.string() + "' && (" + command + ") > log.txt 2>&1";
-  const bool ok = std::system(full.c_str()) == 0;
-  if (!ok) ADD_FAILURE() << command << "\n" << read_all(dir / "log.txt");
-  return ok;
-}
-
-std::vector<std::string> lines_of(const std::string& text) {
-  std::vector<std::string> lines;
-  std::istringstream in(text);
-  for (std::string line; std::getline(in, line);) lines.push_back(line);
-  return lines;
-}
+using test_support::have;
+using test_support::lines_of;
+using test_support::run_in;
 
 struct ParamRow {
   std::string name;
