@@ -109,6 +109,12 @@ void provenance_lines(std::ostream& o, const ExportProvenance& p, const Estimato
   if (!p.tuning.empty()) o << prefix << "tuning: " << sanitise_comment(p.tuning) << '\n';
   o << prefix << "discretisation: " << to_string(set.discretisation)
     << ", Ts = " << text(set.sample_period_s) << " s\n";
+  failed_rules_lines(o, p, prefix);
+}
+
+}  // namespace
+
+void failed_rules_lines(std::ostream& o, const ExportProvenance& p, const char* prefix) {
   if (p.failed_rules.empty()) {
     o << prefix << "rules: no error-severity rule of decotune check fails\n";
   } else {
@@ -116,8 +122,6 @@ void provenance_lines(std::ostream& o, const ExportProvenance& p, const Estimato
     for (const std::string& r : p.failed_rules) o << prefix << "  " << sanitise_comment(r) << '\n';
   }
 }
-
-}  // namespace
 
 std::string_view to_string(ExportFormat f) noexcept {
   switch (f) {

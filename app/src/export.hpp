@@ -8,6 +8,7 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <iosfwd>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -70,6 +71,10 @@ std::string fnv1a64_hex(std::string_view text);
 /// becomes a space (no newline can start a directive), "*/" becomes "* /" and "/*" "/ *" (no
 /// comment ends or nests), "??" becomes "? ?" (no trigraph), and it is cut to 240 characters.
 std::string sanitise_comment(std::string_view text);
+
+/// The provenance's rule verdict as comment lines starting with `prefix`: that no error rule
+/// fails, or (exported with --force) the failed rules, one a line.
+void failed_rules_lines(std::ostream& o, const ExportProvenance& p, const char* prefix);
 
 /// A float literal C and C++ read back as the same float: the value rounded to float, printed
 /// with %.9g, with ".0" where it would otherwise be an integer, and the suffix f ("30.0f").

@@ -60,12 +60,7 @@ void provenance_comment(std::ostream& o, const ExportProvenance& p, const char* 
   o << prefix << "decotune " << sanitise_comment(p.version) << "; preset "
     << sanitise_comment(p.preset_name) << " (from " << sanitise_comment(p.preset_source)
     << ", content hash FNV-1a 64 " << p.preset_hash << ")\n";
-  if (p.failed_rules.empty()) {
-    o << prefix << "rules: no error-severity rule of decotune check fails\n";
-  } else {
-    o << prefix << "EXPORTED WITH --force: failed error-severity rules:\n";
-    for (const std::string& r : p.failed_rules) o << prefix << "  " << sanitise_comment(r) << '\n';
-  }
+  failed_rules_lines(o, p, prefix);
 }
 
 }  // namespace
