@@ -11,6 +11,8 @@
 #include <string>
 #include <vector>
 
+#include "read_only_table.hpp"
+
 namespace decotune::gui {
 namespace {
 
@@ -35,16 +37,9 @@ RulePanel::RulePanel(QWidget* parent) : QWidget(parent) {
   failures_only_ = new QCheckBox(tr("Failures only"));
   failures_only_->setObjectName("rule_failures_only");
 
-  table_ = new QTableWidget(0, kCount);
-  table_->setObjectName("rule_table");
-  table_->setHorizontalHeaderLabels({tr("Verdict"), tr("Severity"), tr("Rule"), tr("Channel"),
-                                     tr("Value"), tr("Must be"), tr("Equation"), tr("Hint")});
-  table_->setEditTriggers(QAbstractItemView::NoEditTriggers);
-  table_->setSelectionBehavior(QAbstractItemView::SelectRows);
-  table_->verticalHeader()->setVisible(false);
-  table_->verticalHeader()->setDefaultSectionSize(20);
-  table_->horizontalHeader()->setStretchLastSection(true);
-  table_->setWordWrap(false);
+  table_ =
+      make_read_only_table("rule_table", {tr("Verdict"), tr("Severity"), tr("Rule"), tr("Channel"),
+                                          tr("Value"), tr("Must be"), tr("Equation"), tr("Hint")});
 
   auto* top = new QHBoxLayout;
   top->addWidget(summary_, 1);

@@ -5,6 +5,8 @@
 #include <QTableWidget>
 #include <QVBoxLayout>
 
+#include "read_only_table.hpp"
+
 namespace decotune::gui {
 namespace {
 
@@ -20,16 +22,9 @@ VerificationPanel::VerificationPanel(QWidget* parent) : QWidget(parent) {
   summary_ = new QLabel(tr("Not measured yet"));
   summary_->setObjectName("verification_summary");
   summary_->setWordWrap(true);
-  table_ = new QTableWidget(0, kCount);
-  table_->setObjectName("verification_table");
-  table_->setHorizontalHeaderLabels({tr("Quantity"), tr("Predicted"), tr("Measured"),
-                                     tr("Agree"), tr("Tolerance"), tr("Predicted by")});
-  table_->setEditTriggers(QAbstractItemView::NoEditTriggers);
-  table_->setSelectionBehavior(QAbstractItemView::SelectRows);
-  table_->verticalHeader()->setVisible(false);
-  table_->verticalHeader()->setDefaultSectionSize(20);
-  table_->horizontalHeader()->setStretchLastSection(true);
-  table_->setWordWrap(false);
+  table_ = make_read_only_table("verification_table",
+                                {tr("Quantity"), tr("Predicted"), tr("Measured"), tr("Agree"),
+                                 tr("Tolerance"), tr("Predicted by")});
   auto* layout = new QVBoxLayout(this);
   layout->setContentsMargins(4, 4, 4, 4);
   layout->addWidget(summary_);
@@ -54,9 +49,9 @@ void VerificationPanel::show_verification(const analysis::Verification& v) {
     };
     for (int c = 0; c < kCount; ++c) {
       auto* item = new QTableWidgetItem(cells[c]);
-      item->setToolTip(c == kModel || c == kMeasured ? q(x.model) + "\n" + tr("Measured: ") +
-                                                           q(x.measurement)
-                                                     : cells[c]);
+      item->setToolTip(c == kModel || c == kMeasured
+                           ? q(x.model) + "\n" + tr("Measured: ") + q(x.measurement)
+                           : cells[c]);
       if (x.agrees && !*x.agrees) item->setBackground(kDisagreeFill);
       table_->setItem(row, c, item);
     }
