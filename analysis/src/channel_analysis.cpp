@@ -17,8 +17,8 @@ ChannelAnalysis analyze_channel(const ChannelEstimators& e, Channel channel, Dis
   a.corrector_amplitude = corrector_amplitude;
   a.observer_amplitude = observer_amplitude;
   {
-    const double w_c = corrector_quasi_linear(e.corrector, corrector_amplitude, 1.0)
-                           .natural_frequency();
+    const double w_c =
+        corrector_quasi_linear(e.corrector, corrector_amplitude, 1.0).natural_frequency();
     const CorrectorBalance b = corrector_balance(e.corrector, corrector_amplitude, w_c);
     a.corrector = b.model;
     a.corrector_velocity_amplitude = b.a_c2;
@@ -82,7 +82,8 @@ ChannelAnalysis analyze_channel(const ChannelEstimators& e, Channel channel, Dis
       analysis::corrector_pass_through(e.corrector, scheme, ts, context, tol.corrector_amplitude);
   a.observer_pass_through =
       analysis::observer_pass_through(e.observer, ts, context, tol.observer_amplitude);
-  const DiscreteFigures discrete{&a.chatter, a.observer_chatter_band, a.observer_boundary};
+  const DiscreteFigures discrete{&a.chatter, a.observer_chatter_band, a.observer_boundary,
+                                 &a.corrector_pass_through, &a.observer_pass_through};
   a.rules = check_channel(e, channel, scheme, ts, tol, context, &discrete);
   return a;
 }

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <optional>
 #include <sstream>
 #include <string>
 
@@ -69,8 +70,8 @@ std::optional<LeftOutRules> left_out_rules(Channel channel, const RuleContext& c
   if (scenario_rules_apply(channel, ctx)) return std::nullopt;
   LeftOutRules l{channel, {}, {}};
   for (std::string_view id : kScenarioRuleIds) l.rule_ids.emplace_back(id);
-  l.reason = "the scenario's channel " + std::string(to_string(*ctx.scenario_channel)) +
-             " is in " + std::string(position_unit(*ctx.scenario_channel)) + ", channel " +
+  l.reason = "the scenario's channel " + std::string(to_string(*ctx.scenario_channel)) + " is in " +
+             std::string(position_unit(*ctx.scenario_channel)) + ", channel " +
              std::string(to_string(channel)) + " in " + std::string(position_unit(channel));
   return l;
 }
@@ -166,10 +167,13 @@ std::vector<Rule> check_channel(const ChannelEstimators& e, Channel channel, Dis
   // Filtering: the sensors' noise in the estimates, predicted at the operating point the
   // scenario sets (pass_through.hpp; docs/theory.md 7a).
   if (scenario_applies && c.k1 > 0 && c.k2 > 0 && c.eps_c > 0) {
-    const CorrectorPassThrough pass =
-        corrector_pass_through(c, scheme, ts, ctx, tol.corrector_amplitude);
-    r.add("corrector.filtering", pass.position_noise.value.value_or(kNaN), "<=",
-          tol.position_noise_max,
+    std::optional<CorrectorPassThrough> computed;
+    const CorrectorPassThrough& pass =
+        discrete && discrete->corrector_pass
+            ? *discrete->corrector_pass
+            : computed.emplace(corrector_pass_through(c, scheme, ts, ctx, tol.corrector_amplitude));
+    r.add("corrector.filtering", pass.position_noise.value.value_or(kNaN),
+          "<=", tol.position_noise_max,
           "docs/theory.md 7a: GPS noise n1 in xh1, " +
               std::string(to_string(pass.operating_point.regime)) + " corrector" +
               (scheme == Discretisation::kSemiImplicit ? "" : " (semi-implicit model)"),
@@ -178,7 +182,11 @@ std::vector<Rule> check_channel(const ChannelEstimators& e, Channel channel, Dis
     r.rules.back().source = "predicted";
   }
   if (scenario_applies && o.k3 > 0 && o.k4 > 0 && o.eps_o > 0) {
-    const Prediction pass = observer_pass_through(o, ts, ctx, tol.observer_amplitude);
+    std::optional<Prediction> computed;
+    const Prediction& pass =
+        discrete && discrete->observer_pass
+            ? *discrete->observer_pass
+            : computed.emplace(observer_pass_through(o, ts, ctx, tol.observer_amplitude));
     r.add("observer.filtering", pass.value.value_or(kNaN), "<=", tol.uncertainty_noise_max,
           "section 4.2: noise n2 through b0 s/(s^2+b1 s+b0) at A_o", Severity::kWarning,
           "raise eps_o or alpha_o to narrow the band (section 4.3, filtering)");

@@ -27,11 +27,11 @@ std::string num(double v) {
 }
 
 // The tolerances of docs/theory.md 7b, with the reason for each there.
-constexpr double kGpsNoiseFactor = 10.0;    // heavy-tailed: a few radar steps make the pull
-constexpr double kLargeErrorFactor = 3.0;   // the radar bursts part is heavy-tailed too (7b)
-constexpr double kRadarNoiseFactor = 3.0;   // a random walk over a few seeds; the DF at alpha_c 0.5
+constexpr double kGpsNoiseFactor = 10.0;   // heavy-tailed: a few radar steps make the pull
+constexpr double kLargeErrorFactor = 3.0;  // the radar bursts part is heavy-tailed too (7b)
+constexpr double kRadarNoiseFactor = 3.0;  // a random walk over a few seeds; the DF at alpha_c 0.5
 constexpr double kObserverNoiseFactor = 1.25;
-constexpr double kGainFactor = 1.25;        // describing functions at alpha_c >= 0.05
+constexpr double kGainFactor = 1.25;  // describing functions at alpha_c >= 0.05
 constexpr double kPhaseDegrees = 10.0;
 constexpr double kModeFactor = 1.15;
 constexpr double kBandFactor = 1.2;  // the position term moves the orbit: Euler 1-3%, RK4 to 18%
@@ -121,8 +121,8 @@ MeasuredNoise measure_noise(const DoubleIntegratorScenario& s, const EstimatorSe
   m.error_in_xh4 = std::sqrt(d4 / n);
   m.note = "RMS about its mean over t >= " + num(s.settle_after_s) +
            " s of the change with that noise (or the large error d) off, " +
-           std::to_string(opt.seeds) + " seeds from " + std::to_string(opt.first_seed) +
-           " of '" + s.name + "'";
+           std::to_string(opt.seeds) + " seeds from " + std::to_string(opt.first_seed) + " of '" +
+           s.name + "'";
   return m;
 }
 
@@ -135,11 +135,18 @@ double reachable(double w, double ts) {
 void add_gain(std::vector<VerifiedQuantity>& out, const std::string& id, double w,
               std::optional<cd> predicted, cd measured, const std::string& model,
               const std::string& measurement) {
-  VerifiedQuantity g{id + "_gain@" + num(w), "1", std::nullopt, std::abs(measured),
-                     kGainFactor, 0.0, std::nullopt, model, measurement};
-  VerifiedQuantity ph{id + "_phase_deg@" + num(w), "deg", std::nullopt,
-                      std::arg(measured) * 180.0 / std::numbers::pi, kPhaseDegrees, 0.0,
-                      std::nullopt, model, measurement};
+  VerifiedQuantity g{id + "_gain@" + num(w), "1",         std::nullopt,
+                     std::abs(measured),     kGainFactor, 0.0,
+                     std::nullopt,           model,       measurement};
+  VerifiedQuantity ph{id + "_phase_deg@" + num(w),
+                      "deg",
+                      std::nullopt,
+                      std::arg(measured) * 180.0 / std::numbers::pi,
+                      kPhaseDegrees,
+                      0.0,
+                      std::nullopt,
+                      model,
+                      measurement};
   if (predicted) {
     g.predicted = std::abs(*predicted);
     ph.predicted = std::arg(*predicted) * 180.0 / std::numbers::pi;
@@ -167,10 +174,18 @@ template <class Gain>
 void add_mode(std::vector<VerifiedQuantity>& out, const std::string& estimator,
               const SecondOrder& model, double ts, const std::string& wn_model,
               const std::string& path, Gain gain) {
-  VerifiedQuantity wn{estimator + ".omega_n", "rad/s", model.natural_frequency(), std::nullopt,
-                      kModeFactor, 0.0, std::nullopt, wn_model, ""};
-  VerifiedQuantity zeta{estimator + ".zeta", "1", model.damping(), std::nullopt, kModeFactor, 0.0,
-                        std::nullopt, "the quasi-linear " + estimator + "'s damping", ""};
+  VerifiedQuantity wn{estimator + ".omega_n", "rad/s",     model.natural_frequency(),
+                      std::nullopt,           kModeFactor, 0.0,
+                      std::nullopt,           wn_model,    ""};
+  VerifiedQuantity zeta{estimator + ".zeta",
+                        "1",
+                        model.damping(),
+                        std::nullopt,
+                        kModeFactor,
+                        0.0,
+                        std::nullopt,
+                        "the quasi-linear " + estimator + "'s damping",
+                        ""};
   const double target = -0.5 * std::numbers::pi;
   double lo = reachable(model.natural_frequency() / 3.0, ts);
   double hi = reachable(model.natural_frequency() * 3.0, ts);
@@ -182,7 +197,8 @@ void add_mode(std::vector<VerifiedQuantity>& out, const std::string& estimator,
     const double w = std::sqrt(lo * hi);
     wn.measured = w;
     zeta.measured = 1.0 / (2.0 * std::abs(gain(w)));
-    wn.measurement = zeta.measurement = "the -90 degree crossing of " + path + " and its gain there";
+    wn.measurement = zeta.measurement =
+        "the -90 degree crossing of " + path + " and its gain there";
   } else {
     wn.measurement = zeta.measurement =
         "no -90 degree crossing of " + path + " between w_n/3 and 3 w_n";
@@ -215,15 +231,16 @@ Verification verify_channel(const ChannelEstimators& e, Channel channel, Discret
   set.sample_period_s = ts;
   set[scenario.channel] = e;
   const MeasuredNoise noise = measure_noise(scenario, set, opt);
-  const CorrectorPassThrough cp = corrector_pass_through(e.corrector, scheme, ts, ctx,
-                                                         tol.corrector_amplitude);
+  const CorrectorPassThrough cp =
+      corrector_pass_through(e.corrector, scheme, ts, ctx, tol.corrector_amplitude);
   const Prediction op = observer_pass_through(e.observer, ts, ctx, tol.observer_amplitude);
   {
     // The corrector's: predicted only where its step is a contraction (semi-implicit).
     auto corrector_noise = [&](const char* id, std::optional<double> measured, double factor,
                                const Prediction& p) {
-      VerifiedQuantity q{id, "m", std::nullopt, measured, factor, 1e-12, std::nullopt,
-                         implicit ? p.model : explicit_why, noise.note};
+      VerifiedQuantity q{id,        "m",   std::nullopt, measured,
+                         factor,    1e-12, std::nullopt, implicit ? p.model : explicit_why,
+                         noise.note};
       if (implicit) q.predicted = p.value;
       settle(q);
       v.quantities.push_back(std::move(q));
@@ -235,14 +252,26 @@ Verification verify_channel(const ChannelEstimators& e, Channel channel, Discret
     corrector_noise("corrector.large_error_rms", noise.error_in_xh1, kLargeErrorFactor,
                     cp.large_error);
     // The observer reads no position: the GPS reaches it not at all (the paper's decoupling).
-    VerifiedQuantity decoupled{"observer.large_error_rms", "m/s^2", 0.0, noise.error_in_xh4,
-                               1.0, 1e-12, std::nullopt,
+    VerifiedQuantity decoupled{"observer.large_error_rms",
+                               "m/s^2",
+                               0.0,
+                               noise.error_in_xh4,
+                               1.0,
+                               1e-12,
+                               std::nullopt,
                                "eq. (14) has no y1: the observer is decoupled from the GPS",
                                noise.note};
     settle(decoupled);
     v.quantities.push_back(std::move(decoupled));
-    VerifiedQuantity o{"observer.velocity_noise_rms", "m/s^2", op.value, noise.velocity_in_xh4,
-                       kObserverNoiseFactor, 1e-12, std::nullopt, op.model, noise.note};
+    VerifiedQuantity o{"observer.velocity_noise_rms",
+                       "m/s^2",
+                       op.value,
+                       noise.velocity_in_xh4,
+                       kObserverNoiseFactor,
+                       1e-12,
+                       std::nullopt,
+                       op.model,
+                       noise.note};
     settle(o);
     v.quantities.push_back(o);
   }
@@ -281,13 +310,11 @@ Verification verify_channel(const ChannelEstimators& e, Channel channel, Discret
     const SecondOrder cm = corrector_at_amplitude(e.corrector, a_c);
     if (cm.damping() < 1.0) {
       // y1 = A sin(w t) leaves e1 = |s (s + a1) / D| A, sqrt(1 + 1/(4 zeta^2)) A at w_n.
-      const double a_y =
-          a_c / std::sqrt(1.0 + 1.0 / (4.0 * cm.damping() * cm.damping()));
-      add_mode(v.quantities, "corrector", cm, ts, "eq. (18) at A_c1 = " + num(a_c),
-               "y1 -> xh1 of the discrete corrector (y1 = " + num(a_y) + " sin(w t), y2 = 0)",
-               [&](double w) {
-                 return identify_corrector(e.corrector, a_y, w, ts, scheme, 5, 3).gain;
-               });
+      const double a_y = a_c / std::sqrt(1.0 + 1.0 / (4.0 * cm.damping() * cm.damping()));
+      add_mode(
+          v.quantities, "corrector", cm, ts, "eq. (18) at A_c1 = " + num(a_c),
+          "y1 -> xh1 of the discrete corrector (y1 = " + num(a_y) + " sin(w t), y2 = 0)",
+          [&](double w) { return identify_corrector(e.corrector, a_y, w, ts, scheme, 5, 3).gain; });
     }
   }
   if (om.damping() < 1.0) {
@@ -300,12 +327,20 @@ Verification verify_channel(const ChannelEstimators& e, Channel channel, Discret
 
   // Chatter bands at rest.
   const ChatterBand band = corrector_chatter(e.corrector, scheme, ts);
+  const double observer_band = observer_chatter(e.observer, scheme, ts);
   {
     // Below a thousandth of chatter_max a band counts as none (the continuous corrector's own
     // slow pull leaves up to 5e-5 m/s at alpha_c = 0.9).
     const double floor = 1e-3 * tol.chatter_max;
-    VerifiedQuantity q{"corrector.chatter_band", "m/s", std::nullopt, band.simulated, kBandFactor,
-                       floor, std::nullopt, "", "the discrete corrector at rest, settled: 2 max|xh2 - y2|"};
+    VerifiedQuantity q{"corrector.chatter_band",
+                       "m/s",
+                       std::nullopt,
+                       band.simulated,
+                       kBandFactor,
+                       floor,
+                       std::nullopt,
+                       "",
+                       "the discrete corrector at rest, settled: 2 max|xh2 - y2|"};
     if (band.orbit_band) {
       q.predicted = *band.orbit_band;
       q.model = std::string("the largest attracting orbit of the tau map: ") +
@@ -318,22 +353,32 @@ Verification verify_channel(const ChannelEstimators& e, Channel channel, Discret
     }
     settle(q);
     v.quantities.push_back(q);
-    VerifiedQuantity o{"observer.chatter_band", "m/s", std::nullopt,
-                       observer_chatter(e.observer, scheme, ts), kBandFactor, floor, std::nullopt,
-                       "", "the discrete observer at rest, settled"};
+    VerifiedQuantity o{"observer.chatter_band",
+                       "m/s",
+                       std::nullopt,
+                       observer_band,
+                       kBandFactor,
+                       floor,
+                       std::nullopt,
+                       "",
+                       "the discrete observer at rest, settled"};
     if (implicit) {
       o.predicted = 0.0;
       o.model = "semi-implicit: a contraction, no orbit (docs/theory.md 4.2)";
     } else {
-      o.model = "no prediction: the quasi-linear boundary gives the order of the band only "
-                "(docs/theory.md 4.4)";
+      o.model =
+          "no prediction: the quasi-linear boundary gives the order of the band only "
+          "(docs/theory.md 4.4)";
     }
     settle(o);
     v.quantities.push_back(o);
   }
 
-  // The rules, with measured values where the predictions do not hold.
-  v.rules = check_channel(e, channel, scheme, ts, tol, ctx);
+  // The rules, with measured values where the predictions do not hold, from the figures measured
+  // and predicted above (none computed twice).
+  const DiscreteFigures figures{&band, observer_band,
+                                observer_quasi_linear_boundary(e.observer, scheme, ts), &cp, &op};
+  v.rules = check_channel(e, channel, scheme, ts, tol, ctx, &figures);
   auto replace = [&](const char* rule_id, const VerifiedQuantity& q) {
     if (!q.measured || q.agrees.value_or(false)) return;
     for (Rule& r : v.rules) {

@@ -52,9 +52,9 @@ struct RuleContext {
   /// RMS of the position reading's whole error d + n1 (m): sets the corrector's operating point
   /// (0: none given, the design amplitude is used).
   double position_error_std{0.0};
-  NoiseModel velocity_noise;    ///< n2's model: its steps set the pinned corrector's pull
+  NoiseModel velocity_noise;            ///< n2's model: its steps set the pinned corrector's pull
   MeasurementErrorSpec position_error;  ///< the large error d's components (their spectra)
-  double window_start_s{0.0};   ///< the scenario's metric window (s): a random walk's length
+  double window_start_s{0.0};  ///< the scenario's metric window (s): a random walk's length
   double window_end_s{0.0};
 };
 RuleContext rule_context(const DoubleIntegratorScenario& scenario);
@@ -89,14 +89,22 @@ double passed_noise_band_pass(double b0, double b1, double std, double rate_hz);
 
 struct ChatterBand;
 
-/// The discrete-time figures the chatter rules use, when the caller has them already.
+struct CorrectorPassThrough;
+struct Prediction;
+
+/// The figures the chatter and filtering rules use, when the caller has them already.
 struct DiscreteFigures {
   const ChatterBand* corrector_band;  ///< corrector_chatter(corrector, scheme, ts)
   double observer_band;               ///< observer_chatter(observer, scheme, ts)
   double observer_boundary;           ///< observer_quasi_linear_boundary(observer, scheme, ts)
+  /// corrector_pass_through(corrector, scheme, ts, context, tol.corrector_amplitude), or null.
+  const CorrectorPassThrough* corrector_pass{nullptr};
+  /// observer_pass_through(observer, ts, context, tol.observer_amplitude), or null.
+  const Prediction* observer_pass{nullptr};
 };
 
-/// Every rule for one channel. `discrete`, when given, saves recomputing the chatter bands.
+/// Every rule for one channel. `discrete`, when given, saves recomputing the chatter bands and
+/// (where it carries them) the noise pass-through.
 /// The scenario's rules (kScenarioRuleIds) are left out where scenario_rules_apply is false.
 std::vector<Rule> check_channel(const ChannelEstimators& estimators, Channel channel,
                                 Discretisation scheme, double ts, const DesignTolerances& tol,
