@@ -10,9 +10,6 @@
 #define DECO_POWF powf
 #endif
 
-/* Newton iterations of one scalar solve at most (bisection alone needs about 30 in float). */
-#define DECO_MAX_ITERATIONS 200
-
 /* m with the sign of s, for m >= 0 (the sign of a zero s does not matter here). */
 static float deco_with_sign(float m, float s) { return s < 0.0f ? -m : m; }
 
@@ -48,108 +45,203 @@ static float deco_max3(float a, float b, float c) {
 static int deco_finite2(float a, float b) { return isfinite(a) && isfinite(b); }
 
 /* ------------------------------------------------------------------------------------------ */
-/* The scalar equations of the semi-implicit steps. */
+/* The scalar equations of the semi-implicit steps (docs/theory.md 4.2 to 4.4): each is G(t) = 0
+ * for an increasing G with G' >= 1 everywhere, solved by deco_solve() in a number of
+ * evaluations that has a proved bound. */
 
-/* Backward Euler of the corrector, in z = xh2+ - y2 (docs/theory.md 4.2):
- *   F(z) = z + (y2 - xh2) + dt c1 sig(e1(z), rho) + dt c2 sig(z, alpha_c),
- *   e1(z) = xh1 - y1 + dt (y2 + z). */
+/* One evaluation of G. */
 typedef struct {
-  const deco_corrector_params_t* p;
+  float t;     /* the point */
+  float g;     /* G(t) */
+  float slope; /* G'(t) >= 1; +inf at a kink */
+  float
+      noise;  /* the sum of the magnitudes of G's terms: G(t) is known to about FLT_EPSILON noise */
+  float aux;  /* corrector: z(t); observer: t^alpha_o */
+  float daux; /* d aux / dt */
+} deco_point_t;
+
+/* Backward Euler of the corrector. In z = xh2+ - y2 the equation is
+ *   F(z) = z + b + P(z) + Q(z) = 0,  b = y2 - xh2,  P(z) = dt c1 sig(e1(z), rho),
+ *   Q(z) = dt c2 sig(z, alpha_c),   e1(z) = xh1 - y1 + dt (y2 + z).
+ * Inside |z| < z* = (alpha_c dt c2)^(1/(1 - alpha_c)), where Q' > 1, the fractional term
+ * dominates and Newton in z diverges, so the unknown there is t = Q(z), in which that term is
+ * linear; outside it is z shifted to meet it, t = z + sign(z) (z* / alpha_c - z*). t, dt/dz and
+ * the slope of G(t) = F(z(t)) are continuous at |z| = z*, and G' >= 1 everywhere:
+ *   |t| <  t* = z* / alpha_c:  z(t) = z* sig(t / t*, 1/alpha_c),  G(t) = z(t) + b + P(z(t)) + t,
+ *   |t| >= t*:                 z(t) = t - sign(t) (t* - z*),      G(t) = F(z(t)). */
+typedef struct {
   float dt;
   float e1_at_y2; /* e1(0) */
-  float y2_minus_x2;
+  float b;        /* y2 - xh2 */
+  float tc1;      /* dt c1 */
+  float tc2;      /* dt c2 */
+  float z_star;   /* 0 where there is no inner region (alpha_c = 0 or 1) */
+  float t_star;   /* z* / alpha_c */
+  float rho, alpha, inv_alpha;
 } deco_corrector_eq_t;
 
-/* dt c1 sig(e1(z), rho) and its derivative in z. */
-static float deco_position_term(const deco_corrector_eq_t* q, float z, float* slope) {
+/* G at t, given z = z(t), Q(z(t)) = q_z and the slopes dz/dt and dQ/dt there. One powf. */
+static void deco_corrector_at(const deco_corrector_eq_t* q, float t, float z, float q_z,
+                              float dz_dt, float dq_dt, deco_point_t* e) {
   const float e1 = q->e1_at_y2 + q->dt * z;
   const float a1 = fabsf(e1);
-  const float p1 = deco_abs_pow(a1, q->p->rho);
-  *slope = q->dt * q->dt * deco_sig_slope(q->p->c1, q->p->rho, a1, p1);
-  return q->dt * q->p->c1 * deco_with_sign(p1, e1);
+  const float pow_rho = deco_abs_pow(a1, q->rho);
+  const float p1 = q->tc1 * pow_rho; /* |P| */
+  const float dp_dz = q->dt * deco_sig_slope(q->tc1, q->rho, a1, pow_rho);
+  e->t = t;
+  e->aux = z;
+  e->daux = dz_dt;
+  e->g = z + q->b + deco_with_sign(p1, e1) + q_z;
+  e->slope = dz_dt * (1.0f + dp_dz) + dq_dt;
+  if (isnan(e->slope)) e->slope = INFINITY; /* 0 inf where both kinks meet */
+  e->noise = fabsf(z) + fabsf(q->b) + p1 + fabsf(q_z);
 }
 
-/* F(z) given |z|^alpha_c = abs_z_pow_a. */
-static float deco_corrector_f(const deco_corrector_eq_t* q, float z, float abs_z_pow_a,
-                              float* slope) {
-  float dp;
-  const float pt = deco_position_term(q, z, &dp);
-  *slope = 1.0f + dp + q->dt * deco_sig_slope(q->p->c2, q->p->alpha_c, fabsf(z), abs_z_pow_a);
-  return z + q->y2_minus_x2 + pt + q->dt * q->p->c2 * deco_with_sign(abs_z_pow_a, z);
+/* The outer region's G at z, t = z + sign(z) (t* - z*), given |z|^alpha_c. */
+static void deco_corrector_outer(const deco_corrector_eq_t* q, float t, float z, float pow_a,
+                                 deco_point_t* e) {
+  deco_corrector_at(q, t, z, q->tc2 * deco_with_sign(pow_a, z), 1.0f,
+                    deco_sig_slope(q->tc2, q->alpha, fabsf(z), pow_a), e);
 }
 
-/* The equation in w = sig(z, alpha_c) (inside |z| < z*, where Newton in z diverges). */
-static float deco_corrector_fw(const deco_corrector_eq_t* q, float x, float* slope) {
-  const float ax = fabsf(x);
-  const float az = deco_abs_pow(ax, q->p->inv_alpha); /* |z| */
-  const float zz = deco_with_sign(az, x);
-  float dp;
-  const float pt = deco_position_term(q, zz, &dp);
-  const float dz_dw = ax == 0.0f ? 0.0f : q->p->inv_alpha * az / ax;
-  const float tc2 = q->dt * q->p->c2;
-  *slope = dz_dw == 0.0f ? tc2 : dz_dw * (1.0f + dp) + tc2;
-  if (isnan(*slope)) *slope = INFINITY;
-  return zz + q->y2_minus_x2 + pt + tc2 * x;
+/* G at t. Two powf. */
+static void deco_corrector_at_t(const deco_corrector_eq_t* q, float t, deco_point_t* e) {
+  const float at = fabsf(t);
+  if (at < q->t_star) {
+    const float az = q->z_star * deco_abs_pow(at / q->t_star, q->inv_alpha);
+    deco_corrector_at(q, t, deco_with_sign(az, t), t, at == 0.0f ? 0.0f : q->inv_alpha * az / at,
+                      1.0f, e);
+  } else {
+    const float z = t - deco_with_sign(q->t_star - q->z_star, t);
+    deco_corrector_outer(q, t, z, deco_abs_pow(fabsf(z), q->alpha), e);
+  }
+}
+
+/* G at the t of a given z. Two powf. */
+static void deco_corrector_at_z(const deco_corrector_eq_t* q, float z, deco_point_t* e) {
+  const float az = fabsf(z);
+  const float pow_a = deco_abs_pow(az, q->alpha);
+  if (az < q->z_star) {
+    /* t = Q(z), dz/dt = 1 / Q'(z) = |z| / (alpha_c |Q(z)|) */
+    const float q_z = q->tc2 * deco_with_sign(pow_a, z);
+    const float aq = fabsf(q_z);
+    deco_corrector_at(q, q_z, z, q_z, aq == 0.0f ? 0.0f : q->inv_alpha * az / aq, 1.0f, e);
+  } else {
+    deco_corrector_outer(q, z + deco_with_sign(q->t_star - q->z_star, z), z, pow_a, e);
+  }
 }
 
 /* Backward Euler of the observer in u = |e|, e = xh3+ - y2:
- *   u + A u^alpha_o + B u^p = |r|. */
+ *   G(u) = u + A u^alpha_o + B u^p - |r| = 0 on [0, |r|]. One powf and one sqrtf. */
 typedef struct {
   float a, p, big_a, big_b, abs_r;
 } deco_observer_eq_t;
 
-static float deco_observer_f(const deco_observer_eq_t* q, float x, float* slope) {
-  const float pow_a = deco_abs_pow(x, q->a);
-  const float pow_p = sqrtf(x * pow_a);
-  *slope =
-      1.0f + deco_sig_slope(q->big_a, q->a, x, pow_a) + deco_sig_slope(q->big_b, q->p, x, pow_p);
-  return x + q->big_a * pow_a + q->big_b * pow_p - q->abs_r;
+static void deco_observer_at(const deco_observer_eq_t* q, float u, deco_point_t* e) {
+  const float pow_a = deco_abs_pow(u, q->a);
+  const float pow_p = sqrtf(u * pow_a);
+  const float sum = u + q->big_a * pow_a + q->big_b * pow_p;
+  e->t = u;
+  e->aux = pow_a;
+  e->g = sum - q->abs_r;
+  e->daux = deco_sig_slope(1.0f, q->a, u, pow_a);
+  e->slope = 1.0f + q->big_a * e->daux + deco_sig_slope(q->big_b, q->p, u, pow_p);
+  e->noise = sum + q->abs_r;
 }
 
 /* Which equation deco_solve() works on. */
-enum { DECO_EQ_CORRECTOR_Z, DECO_EQ_CORRECTOR_W, DECO_EQ_OBSERVER };
+enum { DECO_EQ_CORRECTOR, DECO_EQ_OBSERVER };
 
-static float deco_eval(int which, const void* eq, float x, float* slope) {
-  switch (which) {
-    case DECO_EQ_CORRECTOR_Z: {
-      const deco_corrector_eq_t* q = (const deco_corrector_eq_t*)eq;
-      return deco_corrector_f(q, x, deco_abs_pow(fabsf(x), q->p->alpha_c), slope);
-    }
-    case DECO_EQ_CORRECTOR_W:
-      return deco_corrector_fw((const deco_corrector_eq_t*)eq, x, slope);
-    default:
-      return deco_observer_f((const deco_observer_eq_t*)eq, x, slope);
-  }
+static void deco_eval(int which, const void* eq, float t, deco_point_t* e) {
+  if (which == DECO_EQ_CORRECTOR)
+    deco_corrector_at_t((const deco_corrector_eq_t*)eq, t, e);
+  else
+    deco_observer_at((const deco_observer_eq_t*)eq, t, e);
 }
 
-/* Root of a non-decreasing f on [lo, hi] with f(lo) <= 0 <= f(hi): Newton's method
- * safeguarded with bisection, to the last bits of float (the engine's solve_monotone). */
-static float deco_solve(int which, const void* eq, float lo, float hi, float x) {
-  float scale, tol;
-  int it;
-  if (!(lo < hi)) return lo;
-  if (x < lo) x = lo;
-  if (x > hi) x = hi;
-  scale = deco_max3(fabsf(lo), fabsf(hi), FLT_MIN);
-  tol = 4.0f * FLT_EPSILON * scale;
-  for (it = 0; it < DECO_MAX_ITERATIONS; ++it) {
-    float slope = 0.0f, next;
-    const float fx = deco_eval(which, eq, x, &slope);
-    if (fx == 0.0f) return x;
-    if (fx < 0.0f)
-      lo = x;
-    else
-      hi = x;
-    if (hi - lo <= tol) break;
-    next = x - fx / slope;
-    if (!(next > lo && next < hi) || next == x) next = 0.5f * (lo + hi);
-    if (fabsf(next - x) <= tol) {
-      x = next;
-      break;
-    }
-    x = next;
+/* z(t) of the corrector, t^alpha_o of the observer, at a point not evaluated. At most one powf. */
+static float deco_aux(int which, const void* eq, float t) {
+  if (which == DECO_EQ_CORRECTOR) {
+    const deco_corrector_eq_t* q = (const deco_corrector_eq_t*)eq;
+    const float at = fabsf(t);
+    if (!(at < q->t_star)) return t - deco_with_sign(q->t_star - q->z_star, t);
+    return deco_with_sign(q->z_star * deco_abs_pow(at / q->t_star, q->inv_alpha), t);
   }
-  return x;
+  return deco_abs_pow(t, ((const deco_observer_eq_t*)eq)->a);
+}
+
+/* G' >= 1: the root lies within |G(t)| of t, on the side G's sign says. */
+static void deco_narrow(float* lo, float* hi, const deco_point_t* e) {
+  if (e->g > 0.0f) {
+    const float b = e->t - e->g;
+    if (e->t < *hi) *hi = e->t;
+    if (b > *lo) *lo = b;
+  } else if (e->g < 0.0f) {
+    const float b = e->t - e->g;
+    if (e->t > *lo) *lo = e->t;
+    if (b < *hi) *hi = b;
+  }
+  if (*lo > *hi) *lo = *hi = e->t; /* rounding in t - G(t) */
+}
+
+/* The most halvings deco_solve() plans: a bracket of width <= 2 max(|lo|, |hi|) reaches the
+ * stop width 8 FLT_EPSILON max(|lo|, |hi|) in 21 (docs/theory.md 4.4). */
+#define DECO_HALVINGS_MAX 21
+
+/* The root of G (increasing, G' >= 1) in [lo, hi], given the evaluation *e at a point of
+ * [lo, hi]; on return *e holds the root's t and aux. Newton's method from the last point, each
+ * step held to the interval around the bracket's midpoint that still lets the bracket reach
+ * the stop width within the planned halvings plus one (the bound of the ITP method): at most
+ * DECO_HALVINGS_MAX + 2 evaluations of G including the first, and one aux, whatever G does.
+ * Stops early when the residual is at float precision (then the root is within |G| of t). */
+static void deco_solve(int which, const void* eq, float lo, float hi, deco_point_t* e) {
+  float scale, stop, radius;
+  int n, k;
+  if (e->g == 0.0f) return;
+  deco_narrow(&lo, &hi, e);
+  scale = deco_max3(fabsf(lo), fabsf(hi), 0.0f);
+  stop = 8.0f * FLT_EPSILON * scale; /* the width at which the bracket is the answer */
+  radius = stop;
+  for (n = 0; n < DECO_HALVINGS_MAX && radius < hi - lo; ++n) radius *= 2.0f;
+  /* radius = (stop / 2) 2^(n + 1): after step k the width is at most radius / 2^k. */
+  for (k = 0; k <= n; ++k) {
+    const float w = hi - lo;
+    const float mid = lo + 0.5f * w;
+    float x, r;
+    if (!(w > stop) || !(w > 4.0f * FLT_EPSILON * deco_max3(fabsf(lo), fabsf(hi), 0.0f))) break;
+    /* Newton's step; at a kink (slope +inf) the step of slope 1, to the end of the bracket that
+     * G' >= 1 gives, which is the root where the other terms are flat. */
+    x = e->t - (e->slope < INFINITY ? e->g / e->slope : e->g);
+    /* A step below half an ulp: try the neighbour on the root's side. */
+    if (x == e->t)
+      x = e->t - deco_with_sign(deco_max3(fabsf(e->t) * FLT_EPSILON, FLT_MIN, 0.0f), e->g);
+    if (!(x >= lo && x <= hi)) x = mid;
+    r = radius - 0.5f * w - FLT_EPSILON * scale;
+    if (r < 0.0f) r = 0.0f;
+    if (x > mid + r) x = mid + r;
+    if (x < mid - r) x = mid - r;
+    radius *= 0.5f;
+    deco_eval(which, eq, x, e);
+    if (!(fabsf(e->g) > FLT_EPSILON * e->noise)) {
+      /* The residual is at float precision, so the root is within |G| of t: one more Newton
+       * step, with aux to first order, takes out the residual's bias (no evaluation). */
+      if (e->slope < INFINITY && e->daux < INFINITY) {
+        const float step = e->g / e->slope;
+        e->t -= step;
+        e->aux -= e->daux * step;
+      }
+      return;
+    }
+    deco_narrow(&lo, &hi, e);
+  }
+  /* The bracket is at the stop width: the answer is Newton's step from the last point where it
+   * stays in the bracket (far closer to the root than the bracket's width), else the midpoint. */
+  {
+    float x = e->t - (e->slope < INFINITY ? e->g / e->slope : e->g);
+    if (!(x >= lo && x <= hi)) x = lo + 0.5f * (hi - lo);
+    e->t = x;
+    e->aux = deco_aux(which, eq, x);
+  }
 }
 
 /* ------------------------------------------------------------------------------------------ */
@@ -167,7 +259,7 @@ void deco_corrector_init(deco_corrector_params_t* p, float k1, float k2, float a
   p->inv_alpha = alpha_c > 0.0f ? 1.0f / alpha_c : 0.0f;
   p->z_exp = alpha_c < 1.0f ? 1.0f / (1.0f - alpha_c) : 0.0f;
   p->ts = ts;
-  p->z_star = (alpha_c > 0.0f && alpha_c < 1.0f) ? DECO_POWF(ts * p->c2, p->z_exp) : 0.0f;
+  p->z_star = (alpha_c > 0.0f && alpha_c < 1.0f) ? DECO_POWF(alpha_c * ts * p->c2, p->z_exp) : 0.0f;
   p->scheme = scheme;
 }
 
@@ -180,42 +272,34 @@ static void deco_corrector_rhs(const deco_corrector_params_t* p, float x1, float
 
 static void deco_corrector_semi_implicit(const deco_corrector_params_t* p, float x1, float x2,
                                          float y1, float y2, float dt, float* n1, float* n2) {
-  const float alpha = p->alpha_c;
   deco_corrector_eq_t q;
-  float z_kink, z_start, lo, hi, z, z_star, unused, v;
-  q.p = p;
+  deco_point_t e;
+  float z_kink, t_kink, lo, hi, v;
   q.dt = dt;
   q.e1_at_y2 = x1 - y1 + dt * y2;
-  q.y2_minus_x2 = y2 - x2;
-  z_kink = -q.e1_at_y2 / dt;
-  z_start = x2 - y2;
-  lo = deco_min3(z_start, 0.0f, z_kink);
-  hi = deco_max3(z_start, 0.0f, z_kink);
-
+  q.b = y2 - x2;
+  q.tc1 = dt * p->c1;
+  q.tc2 = dt * p->c2;
+  q.rho = p->rho;
+  q.alpha = p->alpha_c;
+  q.inv_alpha = p->inv_alpha;
   if (dt == p->ts)
-    z_star = p->z_star;
+    q.z_star = p->z_star;
   else
-    z_star = (alpha > 0.0f && alpha < 1.0f) ? DECO_POWF(dt * p->c2, p->z_exp) : 0.0f;
-
-  if (alpha == 0.0f || alpha >= 1.0f || !(z_star > 0.0f)) {
-    z = deco_solve(DECO_EQ_CORRECTOR_Z, &q, lo, hi, z_start);
-  } else {
-    /* z*^alpha = z* / (dt c2), since z*^(1 - alpha) = dt c2: no powf. */
-    const float z_star_pow_a = z_star / (dt * p->c2);
-    if (hi > z_star && deco_corrector_f(&q, z_star, z_star_pow_a, &unused) < 0.0f) {
-      z = deco_solve(DECO_EQ_CORRECTOR_Z, &q, z_star, hi, z_start);
-    } else if (lo < -z_star && deco_corrector_f(&q, -z_star, z_star_pow_a, &unused) > 0.0f) {
-      z = deco_solve(DECO_EQ_CORRECTOR_Z, &q, lo, -z_star, z_start);
-    } else {
-      float w;
-      if (lo < -z_star) lo = -z_star;
-      if (hi > z_star) hi = z_star;
-      w = deco_solve(DECO_EQ_CORRECTOR_W, &q, deco_sig(lo, alpha), deco_sig(hi, alpha),
-                     deco_sig(z_start, alpha));
-      z = deco_sig(w, p->inv_alpha);
-    }
-  }
-  v = y2 + z;
+    q.z_star =
+        (p->alpha_c > 0.0f && p->alpha_c < 1.0f) ? DECO_POWF(p->alpha_c * q.tc2, p->z_exp) : 0.0f;
+  q.t_star = q.z_star * p->inv_alpha;
+  /* Start from xh2+ = xh2 (z = xh2 - y2), the last root. The root lies between it, z = 0 and
+   * the z where e1 = 0, where every term of F changes sign; in t, a point inside (-z*, z*) is
+   * replaced by the end of that interval on its side, which holds its t. */
+  deco_corrector_at_z(&q, x2 - y2, &e);
+  z_kink = -q.e1_at_y2 / dt;
+  t_kink = fabsf(z_kink) < q.z_star ? deco_with_sign(q.t_star, z_kink)
+                                    : z_kink + deco_with_sign(q.t_star - q.z_star, z_kink);
+  lo = deco_min3(e.t, 0.0f, t_kink);
+  hi = deco_max3(e.t, 0.0f, t_kink);
+  deco_solve(DECO_EQ_CORRECTOR, &q, lo, hi, &e);
+  v = y2 + e.aux;
   *n1 = x1 + dt * v;
   *n2 = v;
 }
@@ -307,6 +391,7 @@ void deco_observer_step(const deco_observer_params_t* p, deco_observer_state_t* 
       /* e + A sig(e, alpha_o) + B sig(e, p) = r, A = dt^2 d3, B = dt d4,
        * r = xh3 + dt (xh4 + h) - y2: e has the sign of r and |e| <= |r|. */
       deco_observer_eq_t q;
+      deco_point_t pt;
       const float r = s->x3 + dt * (s->x4 + h) - y2;
       float u, pow_p, dt_d3_pow_a;
       q.a = p->alpha_o;
@@ -318,10 +403,12 @@ void deco_observer_step(const deco_observer_params_t* p, deco_observer_state_t* 
         s->flags |= DECO_FLAG_OVERFLOW;
         return;
       }
-      u = deco_solve(DECO_EQ_OBSERVER, &q, 0.0f, q.abs_r, q.abs_r);
+      deco_observer_at(&q, q.abs_r, &pt);
+      deco_solve(DECO_EQ_OBSERVER, &q, 0.0f, q.abs_r, &pt);
+      u = pt.t;
       /* xh4 from the equation the root satisfies, A |e|^alpha_o = |r| - |e| - B |e|^p, not
        * from |e|^alpha_o of the rounded root, which the power alpha_o < 1 would amplify. */
-      pow_p = sqrtf(u * deco_abs_pow(u, q.a));
+      pow_p = sqrtf(u * pt.aux);
       dt_d3_pow_a = q.abs_r - u - q.big_b * pow_p;
       if (dt_d3_pow_a < 0.0f) dt_d3_pow_a = 0.0f;
       dt_d3_pow_a /= dt;

@@ -7,8 +7,11 @@
  *   DECO_FORWARD_EULER  x+ = x + dt f(x)
  *   DECO_RK4            classical RK4, inputs held over the step
  *   DECO_SEMI_IMPLICIT  backward Euler in the estimator state, inputs held: one scalar monotone
- *                       equation per estimator, solved by Newton safeguarded with bisection
- *                       (the corrector in w = sig(z, alpha_c) where |z| < z*)
+ *                       equation per estimator, solved by Newton's method held to the interval
+ *                       that keeps a proved bound (docs/theory.md 4.4): at most 47 powf per
+ *                       corrector step (48 where dt is not ts) and 23 per observer step,
+ *                       whatever the input, under any optimisation level or FMA contraction
+ *                       (the corrector in t = Q(z) where |z| < z*)
  * The measurements (y1, y2) and the known input h are held over the step (zero-order hold).
  *
  * Units: a channel's position in m (or rad), time in s. Fill a params struct with the
@@ -18,7 +21,7 @@
  * (= {0}) is a valid start: every estimate 0, no flag.
  *
  * dt and Ts: the step takes its length dt as an argument. Every derived constant but z* is
- * independent of the sample period; z* = (Ts c2)^(1/(1 - alpha_c)) is precomputed for the
+ * independent of the sample period; z* = (alpha_c Ts c2)^(1/(1 - alpha_c)) is precomputed for the
  * params' ts, and a semi-implicit corrector step whose dt differs from ts computes it from dt
  * (one powf more), so every dt gives exactly the engine's algorithm at that dt. The tuning and the
  * checks of decotune, however, hold for the exported Ts only.
@@ -61,7 +64,8 @@ typedef struct {
   float inv_alpha; /* 1 / alpha_c (0 when alpha_c = 0) */
   float z_exp;     /* 1 / (1 - alpha_c) (0 when alpha_c >= 1) */
   float ts;        /* the sample period z_star is computed for (s) */
-  float z_star;    /* (ts c2)^(1/(1 - alpha_c)) (m/s); 0 unless 0 < alpha_c < 1 */
+  float z_star;    /* (alpha_c ts c2)^(1/(1 - alpha_c)) (m/s), where the velocity term's slope
+                      ts c2 alpha_c |z|^(alpha_c - 1) is 1; 0 unless 0 < alpha_c < 1 */
   uint8_t scheme;  /* DECO_FORWARD_EULER, DECO_RK4 or DECO_SEMI_IMPLICIT */
 } deco_corrector_params_t;
 

@@ -64,10 +64,10 @@ TEST(ExportCHeader, PaperHeaderHasTheMacrosGuardsAndProvenance) {
     EXPECT_NE(h.find(std::string("#define DECO_") + c + "_OBSERVER \\"), std::string::npos) << c;
   }
   // k1, k2, alpha_c, eps_c = 1/1.2, rho = 0.1/1.9, c1 = k1 eps_c^(rho-3), c2 = k2 / eps_c^3,
-  // 1/alpha_c, 1/(1 - alpha_c), Ts, z* = (Ts c2)^(1/0.9) (docs/theory.md sections 2 and 4.2).
+  // 1/alpha_c, 1/(1 - alpha_c), Ts, z* = (alpha_c Ts c2)^(1/0.9) (docs/theory.md 2 and 4.2).
   EXPECT_NE(h.find("{ 1.0f, 30.0f, 0.100000001f, 0.833333313f, \\\n    0.0526315793f, "
                    "1.71149766f, 51.8400002f, \\\n    10.0f, 1.11111116f, 0.00999999978f, "
-                   "0.481904626f, DECO_SEMI_IMPLICIT }"),
+                   "0.0373121239f, DECO_SEMI_IMPLICIT }"),
             std::string::npos)
       << h;
   // k3, k4, alpha_o, eps_o = 1/1.1, d3 = k3/eps_o^2 = 24.2, d4 = k4/eps_o = 4.4, p = 0.8.

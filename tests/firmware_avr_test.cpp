@@ -281,11 +281,11 @@ TEST(FirmwareAvr, Atmega2560TraceMatchesTheHostAndSixChannelStepCyclesAreCounted
     // Forward Euler and RK4 use only + - * / and powf/sqrtf once per term; avr-libc's powf is
     // not correctly rounded, so AVR and host differ by a few ulps per step, which the stable
     // estimators do not accumulate: measured 1.8e-7 of (1 + the largest value) (docs/firmware.md
-    // section 6), bound 1e-6. The semi-implicit scheme stops Newton at 4 FLT_EPSILON of the
-    // bracket, and the corrector's bracket reaches |xh1 - y1| / dt (800 m/s after the 8 m jump,
-    // a tolerance of 3.8e-4 m/s): an ulp of powf can move the stop by up to that. Measured
-    // 1.3e-4 of (1 + the largest value) (2.5e-4 m/s on xh2 of 1.03 m/s), bound 5e-4.
-    const double bound = s == 0 ? 5e-4 : 1e-6;
+    // section 6), bound 1e-6. The semi-implicit solve stops where its residual is at float
+    // precision or its bracket at 8 FLT_EPSILON of its scale (docs/theory.md 4.4), and an ulp of
+    // powf can move which evaluation stops it: measured 2.6e-5 of (1 + the largest value)
+    // (7.1e-5 after the 8 m jump), bound 1e-4.
+    const double bound = s == 0 ? 1e-4 : 1e-6;
     EXPECT_LE(worst, bound) << kSchemes[s];
     const auto& cyc = avr.cycles.at(s);
     ASSERT_EQ(cyc.size(), 3u);

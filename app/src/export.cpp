@@ -84,7 +84,7 @@ CorrectorConstants corrector_constants(const CorrectorParams& p, double ts) {
   CorrectorConstants k{c.rho(), c.c1(), c.c2(), 0.0, 0.0, 0.0};
   k.inv_alpha = a > 0.0 ? 1.0 / a : 0.0;
   k.z_exp = a < 1.0 ? 1.0 / (1.0 - a) : 0.0;
-  k.z_star = (a > 0.0 && a < 1.0) ? std::pow(ts * k.c2, k.z_exp) : 0.0;
+  k.z_star = (a > 0.0 && a < 1.0) ? std::pow(a * ts * k.c2, k.z_exp) : 0.0;
   return k;
 }
 

@@ -5,6 +5,7 @@
 #include <limits>
 #include <stdexcept>
 
+#include "decotune/engine/bounded_root.hpp"
 #include "decotune/engine/sig.hpp"
 #include "validation.hpp"
 
@@ -50,35 +51,6 @@ bool check_estimator_params(std::string* why, const char* k_a_name, double k_a,
   }
   if (!(eps > 0.0)) return fail(why, std::string(eps_name) + " must be > 0");
   return true;
-}
-
-// Root of a non-decreasing function f on [lo, hi] with f(lo) <= 0 <= f(hi), by Newton's method
-// safeguarded with bisection. `f(x, &slope)` returns f(x) and writes f'(x) (may be +inf at the
-// kinks of the fractional powers). Converges to the last bits of double precision.
-template <class F>
-double solve_monotone(double lo, double hi, double x, F&& f) noexcept {
-  if (!(lo < hi)) return lo;
-  x = std::clamp(x, lo, hi);
-  const double scale = std::max({std::fabs(lo), std::fabs(hi), std::numeric_limits<double>::min()});
-  const double tol = 4.0 * std::numeric_limits<double>::epsilon() * scale;
-  for (int it = 0; it < 200; ++it) {
-    double slope = 0.0;
-    const double fx = f(x, &slope);
-    if (fx == 0.0) return x;
-    if (fx < 0.0)
-      lo = x;
-    else
-      hi = x;
-    if (hi - lo <= tol) break;
-    double next = x - fx / slope;
-    if (!(next > lo && next < hi) || next == x) next = 0.5 * (lo + hi);
-    if (std::fabs(next - x) <= tol) {
-      x = next;
-      break;
-    }
-    x = next;
-  }
-  return x;
 }
 
 // d/de of c*sig(e, a) given |e|^a already computed: c a |e|^(a-1), +inf at e = 0 for a < 1.
@@ -147,12 +119,14 @@ void SignalCorrector::step_rk4(CorrectorState& s, double y1, double y2, double t
 // Backward Euler in (xh1, xh2) with y held:
 //   xh1+ = xh1 + ts v,   v = xh2+,
 //   v = xh2 - ts [c1 sig(xh1 + ts v - y1, rho) + c2 sig(v - y2, alpha_c)].
-// In z = v - y2, F(z) = z + (y2 - xh2) + ts c1 sig(e1(z), rho) + ts c2 sig(z, alpha_c) with
-// e1(z) = xh1 + ts (y2 + z) - y1 is strictly increasing, so the root is unique; it lies between
-// the smallest and largest of xh2 - y2, 0 and the z where e1 = 0, where every term changes sign.
-// Newton's method diverges on |z|^a for a < 1/2, so where the fractional term dominates the
-// linear one (|z| < z* = (ts c2)^(1/(1 - alpha_c))) the solve runs in w = sig(z, alpha_c),
-// in which that term is linear and z = sig(w, 1/alpha_c) smooth; outside, it runs in z.
+// In z = v - y2, F(z) = z + b + P(z) + Q(z) with b = y2 - xh2, P(z) = ts c1 sig(e1(z), rho),
+// Q(z) = ts c2 sig(z, alpha_c) and e1(z) = xh1 + ts (y2 + z) - y1 is strictly increasing, so the
+// root is unique; it lies between the smallest and largest of xh2 - y2, 0 and the z where e1 = 0,
+// where every term changes sign. Inside |z| < z* = (alpha_c ts c2)^(1/(1 - alpha_c)), where
+// Q' > 1, Newton in z diverges on |z|^a, so the unknown there is t = Q(z), in which that term is
+// linear; outside it is t = z + sign(z) (t* - z*), t* = z* / alpha_c. t, dt/dz and G' are
+// continuous at |z| = z*, and G(t) = F(z(t)) has G' >= 1 everywhere, which solve_bounded()
+// needs (docs/theory.md 4.2 and 4.4; the firmware's deco_corrector_semi_implicit is the same).
 void SignalCorrector::step_semi_implicit(CorrectorState& s, double y1, double y2,
                                          double ts) const noexcept {
   const double alpha = params_.alpha_c;
@@ -163,55 +137,66 @@ void SignalCorrector::step_semi_implicit(CorrectorState& s, double y1, double y2
     return;
   }
   const double e1_at_y2 = s.x1 - y1 + ts * y2;  // e1(0)
-  const double z_kink = -e1_at_y2 / ts;         // e1(z_kink) = 0
-  const double z_start = s.x2 - y2;
-  double lo = std::min({z_start, 0.0, z_kink});
-  double hi = std::max({z_start, 0.0, z_kink});
+  const double b = y2 - s.x2;
+  const double tc1 = ts * c1_;
+  const double tc2 = ts * c2_;
+  const double inv_alpha = alpha > 0.0 ? 1.0 / alpha : 0.0;
+  const double z_star =
+      (alpha > 0.0 && alpha < 1.0) ? std::pow(alpha * tc2, 1.0 / (1.0 - alpha)) : 0.0;
+  const double t_star = z_star * inv_alpha;
+  const double shift = t_star - z_star;  // t - z outside, for z > 0
 
-  auto position_term = [&](double z, double* slope) {  // ts c1 sig(e1(z), rho), d/dz
+  // G at t given z = z(t), Q(z(t)) and the slopes dz/dt and dQ/dt there.
+  auto at = [&](double t, double z, double q_z, double dz_dt, double dq_dt, RootPoint* e) {
     const double e1 = e1_at_y2 + ts * z;
     const double a1 = std::fabs(e1);
-    const double p1 = abs_pow(a1, rho_);
-    *slope = ts * ts * sig_slope(c1_, rho_, a1, p1);
-    return ts * c1_ * std::copysign(p1, e1);
+    const double pow_rho = abs_pow(a1, rho_);
+    const double p1 = tc1 * pow_rho;
+    const double dp_dz = ts * sig_slope(tc1, rho_, a1, pow_rho);
+    e->t = t;
+    e->aux = z;
+    e->daux = dz_dt;
+    e->g = z + b + std::copysign(p1, e1) + q_z;
+    e->slope = dz_dt * (1.0 + dp_dz) + dq_dt;
+    if (std::isnan(e->slope)) e->slope = std::numeric_limits<double>::infinity();
+    e->noise = std::fabs(z) + std::fabs(b) + p1 + std::fabs(q_z);
   };
-  auto f_z = [&](double z, double* slope) {
-    double dp;
-    const double p = position_term(z, &dp);
-    const double az = std::fabs(z);
-    const double q = abs_pow(az, alpha);
-    *slope = 1.0 + dp + ts * sig_slope(c2_, alpha, az, q);
-    return z + (y2 - s.x2) + p + ts * c2_ * std::copysign(q, z);
+  auto outer = [&](double t, double z, double pow_a, RootPoint* e) {
+    at(t, z, tc2 * std::copysign(pow_a, z), 1.0, sig_slope(tc2, alpha, std::fabs(z), pow_a), e);
+  };
+  auto z_of_t = [&](double t) {
+    const double a_t = std::fabs(t);
+    if (!(a_t < t_star)) return t - std::copysign(shift, t);
+    return std::copysign(z_star * abs_pow(a_t / t_star, inv_alpha), t);
+  };
+  auto at_t = [&](double t, RootPoint* e) {
+    const double a_t = std::fabs(t);
+    const double z = z_of_t(t);
+    if (a_t < t_star) {
+      at(t, z, t, a_t == 0.0 ? 0.0 : inv_alpha * std::fabs(z) / a_t, 1.0, e);
+    } else {
+      outer(t, z, abs_pow(std::fabs(z), alpha), e);
+    }
   };
 
-  double z;
-  const double z_star = alpha < 1.0 ? std::pow(ts * c2_, 1.0 / (1.0 - alpha)) : 0.0;
-  double unused;
-  if (alpha == 0.0 || alpha >= 1.0 || !(z_star > 0.0)) {
-    z = solve_monotone(lo, hi, z_start, f_z);
-  } else if (hi > z_star && f_z(z_star, &unused) < 0.0) {
-    z = solve_monotone(z_star, hi, z_start, f_z);
-  } else if (lo < -z_star && f_z(-z_star, &unused) > 0.0) {
-    z = solve_monotone(lo, -z_star, z_start, f_z);
+  // Start from xh2+ = xh2 (z = xh2 - y2), the last root.
+  RootPoint e;
+  const double z_start = s.x2 - y2;
+  const double a_start = std::fabs(z_start);
+  const double pow_start = abs_pow(a_start, alpha);
+  if (a_start < z_star) {
+    const double q_z = tc2 * std::copysign(pow_start, z_start);  // t = Q(z)
+    const double a_q = std::fabs(q_z);
+    at(q_z, z_start, q_z, a_q == 0.0 ? 0.0 : inv_alpha * a_start / a_q, 1.0, &e);
   } else {
-    const double inv_alpha = 1.0 / alpha;
-    lo = std::max(lo, -z_star);
-    hi = std::min(hi, z_star);
-    const double w = solve_monotone(
-        sig(lo, alpha), sig(hi, alpha), sig(z_start, alpha), [&](double x, double* slope) {
-          const double ax = std::fabs(x);
-          const double az = abs_pow(ax, inv_alpha);  // |z|
-          const double zz = std::copysign(az, x);
-          double dp;
-          const double p = position_term(zz, &dp);
-          const double dz_dw = ax == 0.0 ? 0.0 : inv_alpha * az / ax;
-          *slope = dz_dw == 0.0 ? ts * c2_ : dz_dw * (1.0 + dp) + ts * c2_;
-          if (std::isnan(*slope)) *slope = std::numeric_limits<double>::infinity();
-          return zz + (y2 - s.x2) + p + ts * c2_ * x;
-        });
-    z = sig(w, inv_alpha);
+    outer(z_start + std::copysign(shift, z_start), z_start, pow_start, &e);
   }
-  const double v = y2 + z;
+  // In t, a point inside (-z*, z*) is replaced by the end of (-t*, t*) on its side.
+  const double z_kink = -e1_at_y2 / ts;  // e1(z_kink) = 0
+  const double t_kink = std::fabs(z_kink) < z_star ? std::copysign(t_star, z_kink)
+                                                   : z_kink + std::copysign(shift, z_kink);
+  solve_bounded(std::min({e.t, 0.0, t_kink}), std::max({e.t, 0.0, t_kink}), e, at_t, z_of_t);
+  const double v = y2 + e.aux;
   s.x1 += ts * v;
   s.x2 = v;
 }
@@ -283,16 +268,25 @@ void UncertaintyObserver::step_semi_implicit(ObserverState& s, double y2, double
     s = {std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::quiet_NaN()};
     return;
   }
-  const double u = solve_monotone(0.0, abs_r, abs_r, [&](double x, double* slope) {
-    const double pow_a = abs_pow(x, a);
-    const double pow_p = std::sqrt(x * pow_a);
-    *slope = 1.0 + sig_slope(big_a, a, x, pow_a) + sig_slope(big_b, p, x, pow_p);
-    return x + big_a * pow_a + big_b * pow_p - abs_r;
-  });
+  auto eval = [&](double u, RootPoint* e) {
+    const double pow_a = abs_pow(u, a);
+    const double pow_p = std::sqrt(u * pow_a);
+    const double sum = u + big_a * pow_a + big_b * pow_p;
+    e->t = u;
+    e->aux = pow_a;
+    e->daux = sig_slope(1.0, a, u, pow_a);
+    e->g = sum - abs_r;
+    e->slope = 1.0 + big_a * e->daux + sig_slope(big_b, p, u, pow_p);
+    e->noise = sum + abs_r;
+  };
+  RootPoint e;
+  eval(abs_r, &e);
+  solve_bounded(0.0, abs_r, e, eval, [&](double u) { return abs_pow(u, a); });
+  const double u = e.t;
   // xh4 from the equation the root satisfies, A |e|^alpha_o = |r| - |e| - B |e|^p, not from
   // |e|^alpha_o itself: the root carries a rounding error of a few ulp of |r|, which the power
   // alpha_o < 1 would amplify into xh4 (chatter for small alpha_o, nonsense for huge Ts).
-  const double pow_p = std::sqrt(u * abs_pow(u, a));
+  const double pow_p = std::sqrt(u * e.aux);
   const double ts_d3_pow_a = std::max(abs_r - u - big_b * pow_p, 0.0) / ts;  // ts d3 |e|^alpha_o
   s.x3 = y2 + std::copysign(u, r);
   s.x4 -= std::copysign(ts_d3_pow_a, r);
