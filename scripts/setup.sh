@@ -11,6 +11,7 @@ packages=(
   clang libclang-rt-14-dev llvm  # the checking build: sanitizers, libFuzzer, llvm-symbolizer
   parallel  # GNU parallel: the sharded batch test (docs/cluster.md)
   gcc-avr avr-libc simavr  # the firmware on a simulated ATmega2560 (docs/firmware.md)
+  arduino-core-avr  # the Arduino AVR core: the example sketch built for the Mega 2560 (docs/firmware.md 5)
   locales  # localedef and the de_DE sources: the export tests under a comma locale
 )
 
