@@ -12,6 +12,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <map>
 #include <regex>
 #include <sstream>
 #include <string>
@@ -226,6 +227,10 @@ TEST(FirmwareArduino, SemiImplicitAt100HzReportsOverrunsAndStepsThroughTheElapse
       kStopAfterS, sketch.steps, sketch.sample_times, sketch.overrun_count, sketch.overruns.size(),
       shortest, longest, skipped, sketch.stepped_us, sketch.elapsed_us,
       (sketch.steps - 1) * static_cast<unsigned long>(kPeriodUs), sketch.longest_pass_us);
+  std::map<unsigned long, int> by_skipped;  // how many overruns skipped 1, 2, ... sample times
+  for (const Overrun& o : sketch.overruns) ++by_skipped[o.skipped];
+  for (const auto& [k, n] : by_skipped)
+    std::printf("  %d overruns skipped %lu sample time(s)\n", n, k);
   EXPECT_EQ(sketch.overrun_count, sketch.overruns.size());
   EXPECT_EQ(sketch.longest_pass_us, longest);
   // Every sample time was either stepped at or skipped and stepped through by the next step.
