@@ -227,6 +227,11 @@ TEST(FirmwareArduino, SemiImplicitAt100HzReportsOverrunsAndStepsThroughTheElapse
       kStopAfterS, sketch.steps, sketch.sample_times, sketch.overrun_count, sketch.overruns.size(),
       shortest, longest, skipped, sketch.stepped_us, sketch.elapsed_us,
       (sketch.steps - 1) * static_cast<unsigned long>(kPeriodUs), sketch.longest_pass_us);
+  for (std::size_t i = 0; i < std::min<std::size_t>(3, sketch.overruns.size()); ++i) {
+    const Overrun& o = sketch.overruns[i];
+    std::printf("  overrun %lu: pass %lu us, %lu sample time(s) skipped\n", o.count, o.pass_us,
+                o.skipped);
+  }
   std::map<unsigned long, int> by_skipped;  // how many overruns skipped 1, 2, ... sample times
   for (const Overrun& o : sketch.overruns) ++by_skipped[o.skipped];
   for (const auto& [k, n] : by_skipped)
