@@ -45,7 +45,7 @@ static float deco_max3(float a, float b, float c) {
 static int deco_finite2(float a, float b) { return isfinite(a) && isfinite(b); }
 
 /* ------------------------------------------------------------------------------------------ */
-/* The scalar equations of the semi-implicit steps (docs/theory.md 4.2 to 4.4): each is G(t) = 0
+/* The scalar equations of the semi-implicit steps (docs/theory.md 4.2 and 4.2.1): each is G(t) = 0
  * for an increasing G with G' >= 1 everywhere, solved by deco_solve() in a number of
  * evaluations that has a proved bound. */
 
@@ -185,7 +185,7 @@ static void deco_narrow(float* lo, float* hi, const deco_point_t* e) {
 }
 
 /* The most halvings deco_solve() plans: a bracket of width <= 2 max(|lo|, |hi|) reaches the
- * stop width 8 FLT_EPSILON max(|lo|, |hi|) in 21 (docs/theory.md 4.4). */
+ * stop width 8 FLT_EPSILON max(|lo|, |hi|) in 21 (docs/theory.md 4.2.1). */
 #define DECO_HALVINGS_MAX 21
 
 /* The root of G (increasing, G' >= 1) in [lo, hi], given the evaluation *e at a point of

@@ -8,7 +8,7 @@
  *   DECO_RK4            classical RK4, inputs held over the step
  *   DECO_SEMI_IMPLICIT  backward Euler in the estimator state, inputs held: one scalar monotone
  *                       equation per estimator, solved by Newton's method held to the interval
- *                       that keeps a proved bound (docs/theory.md 4.4): at most 47 powf per
+ *                       that keeps a proved bound (docs/theory.md 4.2.1): at most 47 powf per
  *                       corrector step (48 where dt is not ts) and 23 per observer step,
  *                       whatever the input, under any optimisation level or FMA contraction
  *                       (the corrector in t = Q(z) where |z| < z*)

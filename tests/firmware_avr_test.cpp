@@ -282,7 +282,7 @@ TEST(FirmwareAvr, Atmega2560TraceMatchesTheHostAndSixChannelStepCyclesAreCounted
     // not correctly rounded, so AVR and host differ by a few ulps per step, which the stable
     // estimators do not accumulate: measured 1.8e-7 of (1 + the largest value) (docs/firmware.md
     // section 6), bound 1e-6. The semi-implicit solve stops where its residual is at float
-    // precision or its bracket at 8 FLT_EPSILON of its scale (docs/theory.md 4.4), and an ulp of
+    // precision or its bracket at 8 FLT_EPSILON of its scale (docs/theory.md 4.2.1), and an ulp of
     // powf can move which evaluation stops it: measured 2.6e-5 of (1 + the largest value)
     // (7.1e-5 after the 8 m jump), bound 1e-4.
     const double bound = s == 0 ? 1e-4 : 1e-6;

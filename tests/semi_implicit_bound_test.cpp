@@ -1,4 +1,4 @@
-// The bounded semi-implicit step (docs/theory.md section 4.4): solve_bounded() against closed
+// The bounded semi-implicit step (docs/theory.md section 4.2.1): solve_bounded() against closed
 // forms and its proved evaluation bound, the engine's steps against their exact roots, and the
 // exported C steps over millions of random and adversarial states, built as the firmware is built
 // (C99, GNU C with FMA contraction, -O0 to -O3), with their powf calls counted.
@@ -100,7 +100,7 @@ TEST(BoundedRoot, NeverExceedsTheBoundOnKinksOfAnySteepness) {
     const double first_g = e.g;
     const int n = solve_bounded(-100.0, 100.0, e, g, [](double t) { return t; });
     worst = std::max(worst, n);
-    // The guarantee (theory.md 4.4): within the stop width 8 eps S (plus 3 ulp of rounding) or,
+    // The guarantee (theory.md 4.2.1): within the stop width 8 eps S (plus 3 ulp of rounding) or,
     // where the residual stopped it, within 2 |G| <= 2 eps (G's noise) of the root.
     RootPoint at_result;
     g(e.t, &at_result);
@@ -160,7 +160,7 @@ TEST(BoundedRoot, EngineCorrectorStepSolvesItsEquationOverAdversarialStates) {
       worst = std::max(worst, static_cast<double>(std::fabs((s.x2 - y2) - z) / (kEps * scale)));
     }
   }
-  // The solve is within 8 eps S of the root plus rounding (theory.md 4.4); y2 + z adds half an
+  // The solve is within 8 eps S of the root plus rounding (theory.md 4.2.1); y2 + z adds half an
   // ulp of the sum.
   EXPECT_LE(worst, 12.0);
   std::printf("[ engine corrector ] 20000 adversarial steps: root error at most %.2f eps S\n",
@@ -201,7 +201,7 @@ std::map<std::string, Family> parse_families(const std::string& text) {
   return out;
 }
 
-// Proved bounds (theory.md 4.4): the corrector's solve evaluates G at most DECO_HALVINGS_MAX + 2
+// Proved bounds (theory.md 4.2.1): the corrector's solve evaluates G at most DECO_HALVINGS_MAX + 2
 // = 23 times (two powf each) and computes one aux (one powf), plus z* where dt is not the
 // exported Ts; the observer's at most 22 times (one powf each: its bracket [0, |r|] is half
 // as wide relative to S) and one aux.
@@ -245,7 +245,7 @@ class FirmwareSolver : public ::testing::Test {
           << build << " " << name;
       EXPECT_LE(f.observer_max, kObserverBound) << build << " " << name;
       // Every root within the stop width 8 FLT_EPSILON S of the exact root of the same float
-      // equation, plus rounding (11 in all, theory.md 4.4).
+      // equation, plus rounding (11 in all, theory.md 4.2.1).
       EXPECT_LE(f.error_max, 11.0) << build << " " << name;
       EXPECT_LE(f.observer_error_max, 11.0) << build << " " << name;
     }

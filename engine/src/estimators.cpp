@@ -126,7 +126,7 @@ void SignalCorrector::step_rk4(CorrectorState& s, double y1, double y2, double t
 // Q' > 1, Newton in z diverges on |z|^a, so the unknown there is t = Q(z), in which that term is
 // linear; outside it is t = z + sign(z) (t* - z*), t* = z* / alpha_c. t, dt/dz and G' are
 // continuous at |z| = z*, and G(t) = F(z(t)) has G' >= 1 everywhere, which solve_bounded()
-// needs (docs/theory.md 4.2 and 4.4; the firmware's deco_corrector_semi_implicit is the same).
+// needs (docs/theory.md 4.2 and 4.2.1; the firmware's deco_corrector_semi_implicit is the same).
 void SignalCorrector::step_semi_implicit(CorrectorState& s, double y1, double y2,
                                          double ts) const noexcept {
   const double alpha = params_.alpha_c;

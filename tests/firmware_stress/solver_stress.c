@@ -1,7 +1,7 @@
 /* solver_stress.c: drives the semi-implicit steps of firmware/decotune_estimators.c over
  * realistic and adversarial states, counts their powf calls, and measures each corrector root
  * against the exact root of the same float equation found in long double (test
- * tests/semi_implicit_bound_test.cpp, docs/theory.md section 4.4).
+ * tests/semi_implicit_bound_test.cpp, docs/theory.md section 4.2.1).
  *
  * Built with -DDECO_POWF=counted_powf. Usage:
  *   solver_stress random N    N random and adversarial states for each parameter set
@@ -41,7 +41,7 @@ static long double sigl(long double x, long double a) {
 /* The float equation of the step, F(z) = z + b + dt c1 sig(e1, rho) + dt c2 sig(z, alpha_c) with
  * b and e1(0) rounded to float as the step rounds them, solved by bisection in long double.
  * *scale receives a bound on S, the largest magnitude of the solver's bracket after its first
- * point (docs/theory.md 4.4): |z_start| + |F(z_start)| + t*. */
+ * point (docs/theory.md 4.2.1): |z_start| + |F(z_start)| + t*. */
 static long double exact_z(const deco_corrector_params_t* p, float x1, float x2, float y1, float y2,
                            float dt, long double* scale) {
   const long double e0 = (long double)(x1 - y1 + dt * y2);

@@ -1,6 +1,6 @@
 #pragma once
 // The root of an increasing scalar function with slope >= 1 in a number of evaluations that has
-// a proved bound (docs/theory.md section 4.4): Newton's method from the last point, each step
+// a proved bound (docs/theory.md section 4.2.1): Newton's method from the last point, each step
 // held to the interval about the bracket's midpoint that still lets the bracket reach the stop
 // width within the planned halvings plus one (the bound of the ITP method). The semi-implicit
 // steps of both estimators solve their equations with it; firmware/decotune_estimators.c has
