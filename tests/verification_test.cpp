@@ -17,7 +17,7 @@ namespace {
 
 const ChannelEstimators kPaper{{1.0, 30.0, 0.1, 1 / 1.2}, {20.0, 4.0, 0.6, 1 / 1.1}};
 // The main job's result (`tune --preset paper --scenario gps-large-error`, README).
-const ChannelEstimators kTuned{{0.01, 1.5286307108301647, 0.05, 0.8355777667520687},
+const ChannelEstimators kTuned{{0.01, 1.5454344034940148, 0.05, 0.8387508748030346},
                                {8.691925665144376, 5.912536135557326, 0.610207967507912,
                                 0.9879674853338094}};
 
