@@ -323,6 +323,40 @@ TEST_F(FirmwareSolver, RealisticInputsCostFewPowfAndJumpsEveryOtherStepStayBound
   f.close();
   ASSERT_TRUE(build("-std=c99 -pedantic -O2", "stress"));
   const auto families = run("stress", "trace inputs.txt");
+  // The float states against the engine's double ones along the jumps: the solve's precision
+  // follows the step's own scale, not the |xh1 - y1| / Ts = 1000 m/s end of its bracket.
+  {
+    const std::string cmd =
+        "cd '" + dir_.path().string() + "' && ./stress track inputs.txt > track.txt";
+    ASSERT_EQ(std::system(cmd.c_str()), 0);
+    std::ifstream in(dir_.path() / "inputs.txt"), out(dir_.path() / "track.txt");
+    const SignalCorrector c(paper.estimators[Channel::kX].corrector);
+    const UncertaintyObserver o(paper.estimators[Channel::kX].observer);
+    const double ts = static_cast<double>(static_cast<float>(paper.estimators.sample_period_s));
+    CorrectorState cs;
+    ObserverState os;
+    double y1, y2, h, f1, f2, f3, f4, dev[4] = {0, 0, 0, 0}, scale[4] = {0, 0, 0, 0};
+    std::size_t i = 0;
+    while (in >> y1 >> y2 >> h) {
+      if (i++ & 1u) y1 = static_cast<double>(static_cast<float>(y1) + 10.0f);
+      c.step(cs, y1, y2, ts, Discretisation::kSemiImplicit);
+      o.step(os, y2, h, ts, Discretisation::kSemiImplicit);
+      ASSERT_TRUE(out >> f1 >> f2 >> f3 >> f4);
+      const double d[4] = {cs.x1, cs.x2, os.x3, os.x4}, fl[4] = {f1, f2, f3, f4};
+      for (int k = 0; k < 4; ++k) {
+        dev[k] = std::max(dev[k], std::fabs(fl[k] - d[k]));
+        scale[k] = std::max(scale[k], std::fabs(d[k]));
+      }
+    }
+    EXPECT_GE(i, 6000u);
+    // The bound of ExportFirmware.CStepsFollowTheEnginesDoublePrecisionEstimators: 1e-5 of
+    // (1 + the largest value); the solve before this one missed it by 17 times here.
+    for (int k = 0; k < 4; ++k) EXPECT_LE(dev[k], 1e-5 * (1.0 + scale[k])) << "estimate " << k;
+    std::printf(
+        "[ jump every other step ] max |float - double| xh1 %.3g m (of %.3g), xh2 %.3g m/s "
+        "(of %.3g), xh3 %.3g m/s, xh4 %.3g m/s^2\n",
+        dev[0], scale[0], dev[1], scale[1], dev[2], dev[3]);
+  }
   ASSERT_EQ(families.size(), 2u);
   expect_within_bounds(families, "trace");
   const Family& t = families.at("paper-trace");

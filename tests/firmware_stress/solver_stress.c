@@ -7,6 +7,7 @@
  *   solver_stress random N    N random and adversarial states for each parameter set
  *   solver_stress trace FILE  the paper set stepped along the inputs "y1 y2 h" of FILE, once as
  *                             they are and once with a 10 m GPS jump every other step
+ *   solver_stress track FILE  the latter's states, one line per step
  * Prints one line per family: "family <name> steps <n> corrector_max <powf> corrector_mean
  * <powf> observer_max <powf> observer_mean <powf> error_max <corrector root error, units of
  * FLT_EPSILON S> observer_error_max <observer root error, units of FLT_EPSILON |r|>". */
@@ -219,10 +220,32 @@ static void trace_family(const char* name, const deco_corrector_params_t* cp,
   print_family(&f);
 }
 
+/* The paper set's channel x stepped along FILE with a 10 m GPS jump at every other step; prints
+ * xh1 xh2 xh3 xh4 after each step (for the comparison with the double engine). */
+static int track(const char* path) {
+  const deco_corrector_params_t cp = DECO_X_CORRECTOR;
+  const deco_observer_params_t op = DECO_X_OBSERVER;
+  deco_corrector_state_t cs = DECO_CORRECTOR_STATE_INIT;
+  deco_observer_state_t os = DECO_OBSERVER_STATE_INIT;
+  float y1, y2, h;
+  unsigned long i = 0;
+  FILE* in = fopen(path, "r");
+  if (!in) return 2;
+  while (fscanf(in, "%f %f %f", &y1, &y2, &h) == 3) {
+    if (i++ & 1u) y1 += 10.0f;
+    deco_corrector_step(&cp, &cs, y1, y2, DECO_SAMPLE_PERIOD_S);
+    deco_observer_step(&op, &os, y2, h, DECO_SAMPLE_PERIOD_S);
+    printf("%.9g %.9g %.9g %.9g\n", (double)cs.x1, (double)cs.x2, (double)os.x3, (double)os.x4);
+  }
+  fclose(in);
+  return cs.flags || os.flags ? 3 : 0;
+}
+
 int main(int argc, char** argv) {
   const deco_corrector_params_t paper_c = DECO_X_CORRECTOR;
   const deco_observer_params_t paper_o = DECO_X_OBSERVER;
   const float ts = DECO_SAMPLE_PERIOD_S;
+  if (argc == 3 && strcmp(argv[1], "track") == 0) return track(argv[2]);
   if (argc == 3 && strcmp(argv[1], "trace") == 0) {
     trace_family("paper-trace", &paper_c, &paper_o, argv[2], 0);
     trace_family("paper-trace-jump-every-other-step", &paper_c, &paper_o, argv[2], 1);
