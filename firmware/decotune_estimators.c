@@ -54,10 +54,9 @@ typedef struct {
   float t;     /* the point */
   float g;     /* G(t) */
   float slope; /* G'(t) >= 1; +inf at a kink */
-  float
-      noise;  /* the sum of the magnitudes of G's terms: G(t) is known to about FLT_EPSILON noise */
-  float aux;  /* corrector: z(t); observer: t^alpha_o */
-  float daux; /* d aux / dt */
+  float noise; /* the sum of the magnitudes of G's terms, which G(t) is rounded to */
+  float aux;   /* corrector: z(t); observer: t^alpha_o */
+  float daux;  /* d aux / dt */
 } deco_point_t;
 
 /* Backward Euler of the corrector. In z = xh2+ - y2 the equation is
@@ -184,6 +183,24 @@ static void deco_narrow(float* lo, float* hi, const deco_point_t* e) {
   if (*lo > *hi) *lo = *hi = e->t; /* rounding in t - G(t) */
 }
 
+/* Newton's step from *e; at a kink (slope +inf) the step of slope 1, to the end of the bracket
+ * that G' >= 1 gives, which is the root where the other terms are flat. */
+static float deco_newton(const deco_point_t* e) {
+  return e->t - (e->slope < INFINITY ? e->g / e->slope : e->g);
+}
+
+/* True when G(t)'s residual is at float precision, so that the root is within |G| of t; then
+ * one more Newton step, with aux to first order, takes out the residual's bias (no evaluation). */
+static int deco_converged(deco_point_t* e) {
+  if (fabsf(e->g) > FLT_EPSILON * e->noise) return 0;
+  if (e->slope < INFINITY && e->daux < INFINITY) {
+    const float step = e->g / e->slope;
+    e->t -= step;
+    e->aux -= e->daux * step;
+  }
+  return 1;
+}
+
 /* The most halvings deco_solve() plans: a bracket of width <= 2 max(|lo|, |hi|) reaches the
  * stop width 8 FLT_EPSILON max(|lo|, |hi|) in 21 (docs/theory.md 4.2.1). */
 #define DECO_HALVINGS_MAX 21
@@ -193,11 +210,11 @@ static void deco_narrow(float* lo, float* hi, const deco_point_t* e) {
  * step held to the interval around the bracket's midpoint that still lets the bracket reach
  * the stop width within the planned halvings plus one (the bound of the ITP method): at most
  * DECO_HALVINGS_MAX + 2 evaluations of G including the first, and one aux, whatever G does.
- * Stops early when the residual is at float precision (then the root is within |G| of t). */
+ * Stops early when the residual is at float precision (deco_converged). */
 static void deco_solve(int which, const void* eq, float lo, float hi, deco_point_t* e) {
   float scale, stop, radius;
   int n, k;
-  if (e->g == 0.0f) return;
+  if (deco_converged(e)) return;
   deco_narrow(&lo, &hi, e);
   scale = deco_max3(fabsf(lo), fabsf(hi), 0.0f);
   stop = 8.0f * FLT_EPSILON * scale; /* the width at which the bracket is the answer */
@@ -209,9 +226,7 @@ static void deco_solve(int which, const void* eq, float lo, float hi, deco_point
     const float mid = lo + 0.5f * w;
     float x, r;
     if (!(w > stop) || !(w > 4.0f * FLT_EPSILON * deco_max3(fabsf(lo), fabsf(hi), 0.0f))) break;
-    /* Newton's step; at a kink (slope +inf) the step of slope 1, to the end of the bracket that
-     * G' >= 1 gives, which is the root where the other terms are flat. */
-    x = e->t - (e->slope < INFINITY ? e->g / e->slope : e->g);
+    x = deco_newton(e);
     /* A step below half an ulp: try the neighbour on the root's side. */
     if (x == e->t)
       x = e->t - deco_with_sign(deco_max3(fabsf(e->t) * FLT_EPSILON, FLT_MIN, 0.0f), e->g);
@@ -222,26 +237,14 @@ static void deco_solve(int which, const void* eq, float lo, float hi, deco_point
     if (x < mid - r) x = mid - r;
     radius *= 0.5f;
     deco_eval(which, eq, x, e);
-    if (!(fabsf(e->g) > FLT_EPSILON * e->noise)) {
-      /* The residual is at float precision, so the root is within |G| of t: one more Newton
-       * step, with aux to first order, takes out the residual's bias (no evaluation). */
-      if (e->slope < INFINITY && e->daux < INFINITY) {
-        const float step = e->g / e->slope;
-        e->t -= step;
-        e->aux -= e->daux * step;
-      }
-      return;
-    }
+    if (deco_converged(e)) return;
     deco_narrow(&lo, &hi, e);
   }
   /* The bracket is at the stop width: the answer is Newton's step from the last point where it
    * stays in the bracket (far closer to the root than the bracket's width), else the midpoint. */
-  {
-    float x = e->t - (e->slope < INFINITY ? e->g / e->slope : e->g);
-    if (!(x >= lo && x <= hi)) x = lo + 0.5f * (hi - lo);
-    e->t = x;
-    e->aux = deco_aux(which, eq, x);
-  }
+  e->t = deco_newton(e);
+  if (!(e->t >= lo && e->t <= hi)) e->t = lo + 0.5f * (hi - lo);
+  e->aux = deco_aux(which, eq, e->t);
 }
 
 /* ------------------------------------------------------------------------------------------ */

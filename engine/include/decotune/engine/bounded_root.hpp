@@ -37,6 +37,21 @@ inline constexpr int kMaxRootEvaluations = kMaxRootHalvings + 2;
 template <class Eval, class Aux>
 int solve_bounded(double lo, double hi, RootPoint& e, Eval&& eval, Aux&& aux) noexcept {
   constexpr double kEps = std::numeric_limits<double>::epsilon();
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  // Newton's step; at a kink (slope +inf) the step of slope 1, to the end of the bracket that
+  // G' >= 1 gives, which is the root where the other terms are flat.
+  auto newton = [](const RootPoint& p) { return p.t - (p.slope < kInf ? p.g / p.slope : p.g); };
+  // True when the residual is at eps, so that the root is within |G| of t; then one more Newton
+  // step, with aux to first order, takes out the residual's bias (no evaluation).
+  auto converged = [](RootPoint& p) {
+    if (std::fabs(p.g) > kEps * p.noise) return false;
+    if (p.slope < kInf && p.daux < kInf) {
+      const double step = p.g / p.slope;
+      p.t -= step;
+      p.aux -= p.daux * step;
+    }
+    return true;
+  };
   // G' >= 1: the root lies within |G(t)| of t, on the side G's sign says.
   auto narrow = [&lo, &hi](const RootPoint& p) {
     if (p.g > 0.0) {
@@ -48,7 +63,7 @@ int solve_bounded(double lo, double hi, RootPoint& e, Eval&& eval, Aux&& aux) no
     }
     if (lo > hi) lo = hi = p.t;  // rounding in t - G(t)
   };
-  if (e.g == 0.0) return 0;
+  if (converged(e)) return 0;
   narrow(e);
   const double scale = std::max(std::fabs(lo), std::fabs(hi));
   const double stop = 8.0 * kEps * scale;  // the width at which the bracket is the answer
@@ -61,9 +76,7 @@ int solve_bounded(double lo, double hi, RootPoint& e, Eval&& eval, Aux&& aux) no
     const double w = hi - lo;
     const double mid = lo + 0.5 * w;
     if (!(w > stop) || !(w > 4.0 * kEps * std::max(std::fabs(lo), std::fabs(hi)))) break;
-    // Newton's step; at a kink (slope +inf) the step of slope 1, to the end of the bracket that
-    // G' >= 1 gives, which is the root where the other terms are flat.
-    double x = e.t - (e.slope < std::numeric_limits<double>::infinity() ? e.g / e.slope : e.g);
+    double x = newton(e);
     // A step below half an ulp: try the neighbour on the root's side.
     if (x == e.t) {
       x = e.t -
@@ -75,25 +88,14 @@ int solve_bounded(double lo, double hi, RootPoint& e, Eval&& eval, Aux&& aux) no
     radius *= 0.5;
     eval(x, &e);
     ++evaluations;
-    if (!(std::fabs(e.g) > kEps * e.noise)) {
-      // The residual is at eps, so the root is within |G| of t: one more Newton step, with aux
-      // to first order, takes out the residual's bias (no evaluation).
-      constexpr double kInf = std::numeric_limits<double>::infinity();
-      if (e.slope < kInf && e.daux < kInf) {
-        const double step = e.g / e.slope;
-        e.t -= step;
-        e.aux -= e.daux * step;
-      }
-      return evaluations;
-    }
+    if (converged(e)) return evaluations;
     narrow(e);
   }
   // The bracket is at the stop width: the answer is Newton's step from the last point where it
   // stays in the bracket (far closer to the root than the bracket's width), else the midpoint.
-  double x = e.t - (e.slope < std::numeric_limits<double>::infinity() ? e.g / e.slope : e.g);
-  if (!(x >= lo && x <= hi)) x = lo + 0.5 * (hi - lo);
-  e.t = x;
-  e.aux = aux(x);
+  e.t = newton(e);
+  if (!(e.t >= lo && e.t <= hi)) e.t = lo + 0.5 * (hi - lo);
+  e.aux = aux(e.t);
   return evaluations;
 }
 
