@@ -11,6 +11,7 @@ packages=(
   clang libclang-rt-14-dev llvm  # the checking build: sanitizers, libFuzzer, llvm-symbolizer
   parallel  # GNU parallel: the sharded batch test (docs/cluster.md)
   gcc-avr avr-libc simavr  # the firmware on a simulated ATmega2560 (docs/firmware.md)
+  gcc-arm-none-eabi libnewlib-arm-none-eabi qemu-system-arm  # the firmware on a Cortex-M4F under QEMU (docs/firmware.md 6)
   arduino-core-avr  # the Arduino AVR core: the example sketch built for the Mega 2560 (docs/firmware.md 5)
   locales  # localedef and the de_DE sources: the export tests under a comma locale
 )
