@@ -119,16 +119,17 @@ TEST(Rules, SensingErrorOnGpsLargeErrorIsTheClosedForm) {
   EXPECT_NEAR(ctx.l_p, l_p, 1e-12);
   const double rho = 0.1 / 1.9;
   const double delta_c = std::pow(2.0, 1.0 - rho) * std::pow(20.0, rho) + l_p;
-  const Rule r = find(check_channel(paper.estimators[Channel::kX], Channel::kX,
-                                    paper.estimators.discretisation,
-                                    paper.estimators.sample_period_s, paper.tolerances, ctx),
-                      "corrector.sensing_error");
+  const Rule r = find(
+      check_channel(paper.estimators[Channel::kX], Channel::kX, paper.estimators.discretisation,
+                    paper.estimators.sample_period_s, paper.tolerances, ctx),
+      "corrector.sensing_error");
   EXPECT_NEAR(r.value, delta_c, 1e-12);
   EXPECT_NEAR(r.value, 2.989, 5e-4);
   for (std::uint64_t seed : {1u, 2u, 3u}) {
     const Signal h(s.known_input, Rng(seed)), sigma(s.uncertainty, Rng(seed + 100));
     double peak = 0.0;
-    for (double t = 0.0; t <= s.duration_s; t += 0.001) peak = std::max(peak, std::fabs(h(t) + sigma(t)));
+    for (double t = 0.0; t <= s.duration_s; t += 0.001)
+      peak = std::max(peak, std::fabs(h(t) + sigma(t)));
     EXPECT_LE(peak, ctx.l_p) << "seed " << seed;
   }
 }
@@ -152,13 +153,12 @@ TEST(Rules, ScenarioRulesOnlyOnChannelsOfTheScenariosKind) {
     std::vector<Channel> left;
     for (const LeftOutRules& l : report.left_out) {
       left.push_back(l.channel);
-      EXPECT_EQ(l.rule_ids, (std::vector<std::string>(kScenarioRuleIds.begin(),
-                                                        kScenarioRuleIds.end())));
+      EXPECT_EQ(l.rule_ids,
+                (std::vector<std::string>(kScenarioRuleIds.begin(), kScenarioRuleIds.end())));
       const bool angle = is_angular(scenario_channel);
       EXPECT_EQ(l.reason, "the scenario's channel " + std::string(to_string(scenario_channel)) +
                               " is in " + (angle ? "rad" : "m") + ", channel " +
-                              std::string(to_string(l.channel)) + " in " +
-                              (angle ? "m" : "rad"));
+                              std::string(to_string(l.channel)) + " in " + (angle ? "m" : "rad"));
     }
     for (Channel c : kAllChannels) {
       const bool same = is_angular(c) == is_angular(scenario_channel);
@@ -411,8 +411,8 @@ TEST(Chatter, SemiImplicitHasNoBandAndRk4SitsOnItsFalseEquilibrium) {
   EXPECT_NEAR(euler.peak_to_peak, euler.simulated, 1e-6);  // the symmetric orbit +-lambda
 }
 
-// firmware.step_time: only when a flight computer is named; the six-channel step measured on the
-// ATmega2560 (1213561 cycles semi-implicit, 122456 forward Euler at 16 MHz) against Ts.
+// firmware.step_time: only when a flight computer is named; the worst six-channel step from the
+// proved bound and the target's measured costs against 80 % of Ts.
 TEST(Rules, StepTimeOnTheTargetAgainstTs) {
   const presets::Preset paper = presets::load_preset("paper");
   const RuleContext ctx =
@@ -424,20 +424,41 @@ TEST(Rules, StepTimeOnTheTargetAgainstTs) {
     return it == report.rules.end() ? std::optional<Rule>() : std::optional<Rule>(*it);
   };
   EXPECT_FALSE(step_rule(paper.estimators, nullptr));
+  // The model: 6 (corrector + observer), each fixed + evaluations x per evaluation + calls x cost.
+  const double corrector = kAtmega2560.corrector.semi_implicit.fixed +
+                           23 * kAtmega2560.corrector.semi_implicit.per_evaluation +
+                           47 * kAtmega2560.pow;
+  const double observer = kAtmega2560.observer.semi_implicit.fixed +
+                          22 * kAtmega2560.observer.semi_implicit.per_evaluation +
+                          23 * (kAtmega2560.pow + kAtmega2560.sqrtf);
+  EXPECT_DOUBLE_EQ(six_channel_step_s(kAtmega2560, Discretisation::kSemiImplicit),
+                   6 * (corrector + observer) / 16e6);
   const auto semi = step_rule(paper.estimators, &kAtmega2560);
   ASSERT_TRUE(semi);
-  EXPECT_DOUBLE_EQ(semi->value, 1213561.0 / 16e6);
-  EXPECT_EQ(semi->threshold, 0.01);
+  EXPECT_DOUBLE_EQ(semi->value, six_channel_step_s(kAtmega2560, Discretisation::kSemiImplicit));
+  EXPECT_DOUBLE_EQ(semi->threshold, 0.8 * 0.01);
   EXPECT_EQ(semi->relation, "<=");
   EXPECT_FALSE(semi->passed);
-  EXPECT_EQ(semi->severity, Severity::kWarning);
-  EXPECT_NE(semi->hint.find("0.0758"), std::string::npos) << semi->hint;
+  EXPECT_EQ(semi->severity, Severity::kError);
+  // Nothing fits 8 ms on the ATmega2560: forward Euler's worst is above it.
+  EXPECT_NE(semi->hint.find("no scheme fits 80 %"), std::string::npos) << semi->hint;
   EstimatorSet euler = paper.estimators;
   euler.discretisation = Discretisation::kForwardEuler;
-  EXPECT_TRUE(step_rule(euler, &kAtmega2560)->passed);  // 7.65 ms <= 10 ms
+  const double euler_s = six_channel_step_s(kAtmega2560, Discretisation::kForwardEuler);
+  EXPECT_GT(euler_s, 0.008);
+  EXPECT_FALSE(step_rule(euler, &kAtmega2560)->passed);
+  euler.sample_period_s = 1.25 * euler_s * 1.001;
+  EXPECT_TRUE(step_rule(euler, &kAtmega2560)->passed);
   EstimatorSet slow = paper.estimators;
-  slow.sample_period_s = 0.08;
-  EXPECT_TRUE(step_rule(slow, &kAtmega2560)->passed);  // 75.8 ms <= 80 ms
+  slow.sample_period_s = 1.25 * six_channel_step_s(kAtmega2560, Discretisation::kSemiImplicit);
+  EXPECT_TRUE(step_rule(slow, &kAtmega2560)->passed);
+  // The Cortex-M4F at the stated assumption: every scheme fits 8 ms.
+  const auto m4 = step_rule(paper.estimators, &kCortexM4f);
+  ASSERT_TRUE(m4);
+  EXPECT_TRUE(m4->passed) << m4->value;
+  EXPECT_NE(m4->equation.find("instructions under QEMU"), std::string::npos);
+  EXPECT_EQ(find_target("host"), &kHost);
+  EXPECT_EQ(find_target("avr"), nullptr);
 }
 
 }  // namespace

@@ -253,16 +253,112 @@ ExistenceExponents existence_exponents(const ChannelEstimators& e, Channel chann
   return {channel, a > 0.0 ? (6.0 - 3.0 * a) / a : std::numeric_limits<double>::infinity(), 1.0};
 }
 
-double six_channel_step_s(const TargetTiming& target, Discretisation scheme) noexcept {
+// The measured costs (docs/firmware.md section 6, test FirmwareCost.*): each operation's worst
+// measured cost times 1.1 (powf, sqrtf) and the other work's bound from the measured steps with
+// its per-evaluation slope times 1.25, rounded up.
+const TargetTiming kAtmega2560{"atmega2560",
+                               "ATmega2560 at 16 MHz",
+                               "cycles",
+                               "cycles under simavr",
+                               16e6,
+                               "",
+                               6830.0,
+                               607.0,
+                               {{3430.0, 0.0}, {13700.0, 0.0}, {12900.0, 10700.0}},
+                               {{3290.0, 0.0}, {13500.0, 0.0}, {4930.0, 8600.0}}};
+const TargetTiming kCortexM4f{"cortex-m4f",
+                              "Cortex-M4F",
+                              "instructions",
+                              "instructions under QEMU (cycles not modelled)",
+                              168e6 / 2.0,
+                              "assumed 168 MHz and 2 cycles per instruction, neither measured",
+                              317.0,
+                              7.0,
+                              {{127.0, 0.0}, {327.0, 0.0}, {370.0, 228.0}},
+                              {{119.0, 0.0}, {297.0, 0.0}, {140.0, 182.0}}};
+const TargetTiming kHost{"host",
+                         "build machine",
+                         "ns",
+                         "measured on the build machine",
+                         1e9,
+                         "",
+                         24.5,
+                         1.4,
+                         {{27.5, 0.0}, {103.0, 0.0}, {73.8, 68.2}},
+                         {{22.9, 0.0}, {121.0, 0.0}, {7.92, 45.7}}};
+
+const TargetTiming* find_target(std::string_view id) noexcept {
+  for (const TargetTiming* t : kTargets) {
+    if (id == t->id) return t;
+  }
+  return nullptr;
+}
+
+std::string target_ids() {
+  std::string out;
+  for (const TargetTiming* t : kTargets) out += (out.empty() ? "" : ", ") + std::string(t->id);
+  return out;
+}
+
+// DECO_HALVINGS_MAX = 21: the corrector's solve evaluates G at most 21 + 2 = 23 times (two
+// powf each) plus one aux (one powf); the observer's at most 22 times (one powf, one sqrtf) plus
+// one aux (one powf), and the step one sqrtf more. Forward Euler: one right-hand side, RK4 four.
+StepBound corrector_step_bound(Discretisation scheme) noexcept {
   switch (scheme) {
     case Discretisation::kForwardEuler:
-      return target.cycles_forward_euler / target.clock_hz;
+      return {0, 2, 0};
     case Discretisation::kRk4:
-      return target.cycles_rk4 / target.clock_hz;
+      return {0, 8, 0};
     case Discretisation::kSemiImplicit:
-      return target.cycles_semi_implicit / target.clock_hz;
+      break;
   }
-  return target.cycles_semi_implicit / target.clock_hz;
+  return {23, 2 * 23 + 1, 0};
+}
+
+StepBound observer_step_bound(Discretisation scheme) noexcept {
+  switch (scheme) {
+    case Discretisation::kForwardEuler:
+      return {0, 1, 1};
+    case Discretisation::kRk4:
+      return {0, 4, 4};
+    case Discretisation::kSemiImplicit:
+      break;
+  }
+  return {22, 22 + 1, 22 + 1};
+}
+
+namespace {
+
+const StepCost& step_cost(const EstimatorCosts& c, Discretisation scheme) noexcept {
+  switch (scheme) {
+    case Discretisation::kForwardEuler:
+      return c.forward_euler;
+    case Discretisation::kRk4:
+      return c.rk4;
+    case Discretisation::kSemiImplicit:
+      break;
+  }
+  return c.semi_implicit;
+}
+
+double worst(const TargetTiming& t, const StepCost& other, const StepBound& b) noexcept {
+  return other.fixed + b.evaluations * other.per_evaluation + b.pow_calls * t.pow +
+         b.sqrtf_calls * t.sqrtf;
+}
+
+}  // namespace
+
+double corrector_step_worst(const TargetTiming& target, Discretisation scheme) noexcept {
+  return worst(target, step_cost(target.corrector, scheme), corrector_step_bound(scheme));
+}
+
+double observer_step_worst(const TargetTiming& target, Discretisation scheme) noexcept {
+  return worst(target, step_cost(target.observer, scheme), observer_step_bound(scheme));
+}
+
+double six_channel_step_s(const TargetTiming& target, Discretisation scheme) noexcept {
+  return 6.0 * (corrector_step_worst(target, scheme) + observer_step_worst(target, scheme)) /
+         target.units_per_second;
 }
 
 CheckReport check(const EstimatorSet& set, const DesignTolerances& tol, const RuleContext& ctx,
@@ -275,20 +371,36 @@ CheckReport check(const EstimatorSet& set, const DesignTolerances& tol, const Ru
     if (auto l = left_out_rules(ch, ctx)) report.left_out.push_back(std::move(*l));
   }
   if (target_or_none == nullptr) return report;
-  // The set's own rule: the flight code must finish a step of all six channels within Ts.
+  // The set's own rule: the worst step of all six channels, from the proved bound, must fit in
+  // kStepBudgetShare of Ts.
   const TargetTiming& target = *target_or_none;
   RuleList r{Channel::kX, {}};
+  const double ts = set.sample_period_s;
+  const double budget = kStepBudgetShare * ts;
   const double step = six_channel_step_s(target, set.discretisation);
-  char hint[200];
+  std::string fitting;
+  for (Discretisation d :
+       {Discretisation::kForwardEuler, Discretisation::kRk4, Discretisation::kSemiImplicit}) {
+    if (six_channel_step_s(target, d) <= budget) {
+      fitting += (fitting.empty() ? "" : ", ") + std::string(to_string(d));
+    }
+  }
+  char hint[400];
   decotune::c_snprintf(
       hint, sizeof hint,
-      "lengthen Ts to at least %.3g s, use forward Euler (%.3g s a step), or a faster "
-      "flight computer",
-      step, six_channel_step_s(target, Discretisation::kForwardEuler));
-  r.add("firmware.step_time", step, "<=", set.sample_period_s,
-        std::string("docs/firmware.md 6: worst six-channel ") +
-            std::string(to_string(set.discretisation)) + " step on the " + target.name,
-        Severity::kWarning, hint);
+      "%s fits %.0f %% of Ts = %.3g s on the %s; %s needs Ts >= %.3g s (forward Euler "
+      "%.3g s); or a faster flight computer",
+      fitting.empty() ? "no scheme" : fitting.c_str(), 100.0 * kStepBudgetShare, ts, target.name,
+      std::string(to_string(set.discretisation)).c_str(), step / kStepBudgetShare,
+      six_channel_step_s(target, Discretisation::kForwardEuler) / kStepBudgetShare);
+  std::string equation = "docs/firmware.md 6: worst six-channel " +
+                         std::string(to_string(set.discretisation)) + " step on the " +
+                         target.name + " from the proved bound, " + target.measured_how;
+  if (*target.assumption != '\0') equation += ", " + std::string(target.assumption);
+  char share[80];
+  decotune::c_snprintf(share, sizeof share, "; %.0f %% of Ts", 100.0 * kStepBudgetShare);
+  equation += share;
+  r.add("firmware.step_time", step, "<=", budget, equation, Severity::kError, hint);
   report.rules.insert(report.rules.end(), r.rules.begin(), r.rules.end());
   return report;
 }

@@ -15,7 +15,8 @@
 namespace decotune::analysis {
 
 enum class Severity {
-  kError,    ///< the estimator is undefined or unstable (ranges, Hurwitz)
+  kError,    ///< the estimator is undefined or unstable (ranges, Hurwitz), or too slow for the
+             ///< target named (firmware.step_time)
   kWarning,  ///< a recommendation of the paper or of discrete time
 };
 std::string_view to_string(Severity s) noexcept;
@@ -138,26 +139,80 @@ struct CheckReport {
   [[nodiscard]] bool passed_strict() const;
 };
 
-/// The measured cost of the flight code on a target: the worst cycles of one step of all six
-/// channels (corrector and observer each) of the reference C implementation, per
-/// discretisation. Measured over 200 steps with a transient (docs/firmware.md section 6).
-struct TargetTiming {
-  const char* name;
-  double clock_hz;
-  double cycles_forward_euler;
-  double cycles_rk4;
-  double cycles_semi_implicit;
+/// The cost model of the flight code on a target (docs/firmware.md section 6): the worst time of
+/// one step of an estimator is
+///   other.fixed + evaluations x other.per_evaluation + powf calls x pow + sqrtf calls x sqrtf,
+/// with the counts of the proved bound (StepBound) and each cost the worst measured on the
+/// target (test FirmwareCost.*, which asserts these constants are at least what it measures).
+/// `other` is the step's work outside powf and sqrtf. All costs are in the target's unit.
+struct StepCost {
+  double fixed{0.0};           ///< the step's other work outside the equation's evaluations
+  double per_evaluation{0.0};  ///< the other work of one evaluation of the semi-implicit equation
 };
-/// The paper's flight computer: an ATmega2560 at 16 MHz, avr-gcc -Os, run under simavr
-/// (test FirmwareAvr.Atmega2560TraceMatchesTheHostAndSixChannelStepCyclesAreCounted).
-inline constexpr TargetTiming kAtmega2560{"ATmega2560 at 16 MHz", 16e6, 122456.0, 495077.0,
-                                          1213561.0};
-/// Seconds one six-channel step of `scheme` takes on `target` at worst.
+struct EstimatorCosts {
+  StepCost forward_euler;
+  StepCost rk4;
+  StepCost semi_implicit;
+};
+struct TargetTiming {
+  const char* id;            ///< the name `check --target` takes
+  const char* name;          ///< e.g. "ATmega2560 at 16 MHz"
+  const char* unit;          ///< of the costs: "cycles", "instructions", "ns"
+  const char* measured_how;  ///< e.g. "cycles under simavr"
+  /// units per second: the clock for cycles, 1e9 for ns; for instructions an assumed clock over
+  /// an assumed cycles per instruction (`assumption` says which)
+  double units_per_second;
+  const char* assumption;  ///< what the conversion to seconds assumes ("" when it is measured)
+  /// One call of the power function the firmware is built with (DECO_POWF, avr-libc's or
+  /// newlib's powf here): the worst over x in [1e-30, 1e4] and the estimators' exponents. A
+  /// faster power function is another TargetTiming with its own figure here.
+  double pow;
+  double sqrtf;  ///< one sqrtf, the worst over [1e-38, 1e8]
+  EstimatorCosts corrector;
+  EstimatorCosts observer;
+};
+
+/// The proved bound on the operations of one step (docs/theory.md 4.4, the header of
+/// firmware/decotune_estimators.h): evaluations of the semi-implicit equation, and powf and sqrtf
+/// calls, at dt = the exported Ts.
+struct StepBound {
+  int evaluations;
+  int pow_calls;
+  int sqrtf_calls;
+};
+StepBound corrector_step_bound(Discretisation scheme) noexcept;
+StepBound observer_step_bound(Discretisation scheme) noexcept;
+
+/// The paper's flight computer: an ATmega2560 at 16 MHz, avr-gcc -Os, avr-libc's powf, cycles
+/// counted under simavr (test FirmwareCost.Atmega2560CostsAreWithinTheCompiledModel).
+extern const TargetTiming kAtmega2560;
+/// A Cortex-M4F (-mcpu=cortex-m4 -mfloat-abi=hard -mfpu=fpv4-sp-d16 -O2, newlib's powf):
+/// instructions counted under QEMU's mps2-an386 with -icount (cycles not modelled), converted
+/// at an assumed 168 MHz and 2 cycles per instruction.
+extern const TargetTiming kCortexM4f;
+/// This build machine: gcc -O2, glibc, measured in ns (FirmwareCost.HostCostsAreNearTheModel).
+extern const TargetTiming kHost;
+/// Every target `check --target` takes, in the order the help names them.
+inline constexpr std::array<const TargetTiming*, 3> kTargets{&kAtmega2560, &kCortexM4f, &kHost};
+/// The target of that id, or null.
+const TargetTiming* find_target(std::string_view id) noexcept;
+/// "atmega2560, cortex-m4f, host".
+std::string target_ids();
+
+/// The share of Ts the estimators may take: the rest of the period is the flight code's.
+inline constexpr double kStepBudgetShare = 0.8;
+/// Worst-case time (in the target's unit) of one step of one corrector and one observer with the
+/// set's channel parameters; the bound does not depend on them.
+double corrector_step_worst(const TargetTiming& target, Discretisation scheme) noexcept;
+double observer_step_worst(const TargetTiming& target, Discretisation scheme) noexcept;
+/// Seconds one step of all six channels (six correctors, six observers) of `scheme` takes on
+/// `target` at worst, from the proved bound and the target's costs.
 double six_channel_step_s(const TargetTiming& target, Discretisation scheme) noexcept;
 
 /// Every rule for every channel of the set and, when a flight computer is named, the set's own
-/// rule `firmware.step_time`: the six-channel step on `target` must fit in Ts (warning;
-/// reported on channel x).
+/// rule `firmware.step_time`: the worst six-channel step of the set's scheme on `target` must fit
+/// in kStepBudgetShare of Ts (error; reported on channel x; its hint names the schemes that fit
+/// and the shortest Ts the set's scheme fits).
 CheckReport check(const EstimatorSet& set, const DesignTolerances& tol, const RuleContext& context,
                   const TargetTiming* target = nullptr);
 
