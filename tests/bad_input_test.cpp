@@ -887,7 +887,7 @@ std::vector<Row> flag_rows() {
       row("UnknownFigure_Plot", {"plot", "--figure", "bode", "--out", "@/o.png"},
           {"--figure: expected all or one of"}, {"@/o.png"}),
       row("UnknownTarget_Check", {"check", "--target", "avr"},
-          {"--target: expected atmega2560, got 'avr'"}),
+          {"--target: expected one of atmega2560, cortex-m4f, host, got 'avr'"}),
 
       // Bad numbers on the command line.
       row("NaNDuration", {"simulate", "--duration", "nan"}, {"--duration: expected a finite"}),

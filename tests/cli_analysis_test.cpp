@@ -51,8 +51,8 @@ TEST(CliAnalyze, VerifyPutsEveryPredictionBesideItsMeasurement) {
   EXPECT_EQ(v["seeds"], 8);
   ASSERT_GT(v["quantities"].size(), 15u);
   for (const auto& q : v["quantities"]) {
-    for (const char* key : {"id", "unit", "predicted", "measured", "tolerance", "agrees", "model",
-                            "measurement"}) {
+    for (const char* key :
+         {"id", "unit", "predicted", "measured", "tolerance", "agrees", "model", "measurement"}) {
       EXPECT_TRUE(q.contains(key)) << key;
     }
     ASSERT_TRUE(q["measured"].is_number()) << q["id"];
@@ -164,11 +164,11 @@ TEST(CliCheck, ScenarioRulesAreLeftOutOnChannelsOfTheOtherKind) {
   const char* angles[] = {"psi", "theta", "phi"};
   for (std::size_t i = 0; i < 3; ++i) {
     EXPECT_EQ(left[i]["channel"], angles[i]);
-    EXPECT_EQ(left[i]["rules"], nlohmann::json::array({"corrector.sensing_error",
-                                                       "corrector.filtering",
-                                                       "observer.filtering"}));
-    EXPECT_EQ(left[i]["reason"], "the scenario's channel x is in m, channel " +
-                                     std::string(angles[i]) + " in rad");
+    EXPECT_EQ(left[i]["rules"],
+              nlohmann::json::array(
+                  {"corrector.sensing_error", "corrector.filtering", "observer.filtering"}));
+    EXPECT_EQ(left[i]["reason"],
+              "the scenario's channel x is in m, channel " + std::string(angles[i]) + " in rad");
   }
   const Result text = cli({"check", "--preset", "paper"});
   EXPECT_NE(text.out.find("  channel x y z:\n"), std::string::npos) << text.out;
@@ -232,20 +232,33 @@ TEST(CliCheck, TargetAddsTheStepTimeRule) {
   const Result plain = cli({"check", "--preset", "paper", "--json"});
   EXPECT_EQ(plain.out.find("firmware.step_time"), std::string::npos);
   const Result r = cli({"check", "--preset", "paper", "--target", "atmega2560", "--json"});
-  EXPECT_EQ(r.code, kExitOk) << r.err;  // a warning: only --strict makes it fail the check
+  // The paper set's semi-implicit scheme does not fit 80 % of 10 ms on the ATmega2560 at worst:
+  // an error, so the check fails.
+  EXPECT_EQ(r.code, kExitNegative) << r.err;
   const auto doc = nlohmann::json::parse(r.out);
+  ASSERT_TRUE(doc.contains("target"));
+  EXPECT_EQ(doc["target"]["id"], "atmega2560");
+  EXPECT_EQ(doc["target"]["schemes"].size(), 3u);
+  EXPECT_EQ(doc["target"]["budget_share"], 0.8);
   bool found = false;
   for (const auto& rule : doc["rules"]) {
     if (rule["id"] != "firmware.step_time") continue;
     found = true;
     EXPECT_FALSE(rule["passed"].get<bool>());
-    EXPECT_EQ(rule["severity"], "warning");
-    EXPECT_EQ(rule["threshold"], 0.01);
+    EXPECT_EQ(rule["severity"], "error");
+    EXPECT_DOUBLE_EQ(rule["threshold"].get<double>(), 0.8 * 0.01);
   }
   EXPECT_TRUE(found);
   const Result bad = cli({"check", "--preset", "paper", "--target", "avr"});
   EXPECT_EQ(bad.code, kExitBadInput);
-  EXPECT_NE(bad.err.find("--target: expected atmega2560"), std::string::npos) << bad.err;
+  EXPECT_NE(bad.err.find("--target: expected one of atmega2560, cortex-m4f, host"),
+            std::string::npos)
+      << bad.err;
+  for (const char* t : {"cortex-m4f", "host"}) {
+    const Result other = cli({"check", "--preset", "paper", "--target", t});
+    EXPECT_NE(other.out.find("firmware.step_time"), std::string::npos) << t;
+    EXPECT_NE(other.out.find("semi-implicit"), std::string::npos) << t;
+  }
 }
 
 }  // namespace

@@ -90,8 +90,9 @@ int run(int argc, const char* const* argv, std::ostream& out, std::ostream& err)
                         "Scenario whose error bounds and noise the rules use; default: the "
                         "preset's");
   check_cmd->add_option("--target", check.target,
-                        "Flight computer whose measured step time Ts must allow "
-                        "(firmware.step_time): atmega2560");
+                        "Flight computer whose worst-case step time (the proved bound times "
+                        "the measured cost of each operation) must fit 80 % of Ts "
+                        "(firmware.step_time): atmega2560, cortex-m4f or host");
   check_cmd->add_flag("--strict", check.strict, "Exit 1 when any rule fails, warnings included");
   check_cmd->add_flag("--json", check.json, "Print one JSON document on stdout");
 

@@ -189,15 +189,14 @@ int run_analyze(const AnalyzeArgs& args, std::ostream& out) {
     out << "decotune analyze: preset '" << preset.name << "', channel " << channel_name
         << ", scenario '" << scenario.name << "'\n"
         << "  corrector (eq. 13) at A_c1 = " << a.corrector_amplitude
-        << " (A_c2 = " << fmt("%.6g", a.corrector_velocity_amplitude)
-        << ", balanced at w_c):\n"
+        << " (A_c2 = " << fmt("%.6g", a.corrector_velocity_amplitude) << ", balanced at w_c):\n"
         << "    omega_n = " << fmt("%.6g", a.corrector.natural_frequency())
         << " rad/s, zeta = " << fmt("%.6g", a.corrector.damping())
         << ", y1 -> xh1 bandwidth (-3 dB) = " << fmt("%.6g", a.corrector_bandwidth) << " rad/s\n"
         << "    on the scenario: " << an::to_string(op.regime) << " (velocity error "
         << fmt("%.3g", op.balance.a_c2) << " m/s against radar steps of "
-        << fmt("%.3g", op.velocity_step_std) << " m/s RMS), GPS pull "
-        << fmt("%.3g", op.pull_gain) << " 1/s\n"
+        << fmt("%.3g", op.velocity_step_std) << " m/s RMS), GPS pull " << fmt("%.3g", op.pull_gain)
+        << " 1/s\n"
         << "    noise passed over the metric window: GPS n1 -> xh1 "
         << (pass.position_noise.value ? fmt("%.3g", *pass.position_noise.value) : "-")
         << " m, radar n2 -> xh1 "
@@ -347,7 +346,9 @@ int run_analyze(const AnalyzeArgs& args, std::ostream& out) {
                             {"model", q.model},
                             {"measurement", q.measurement}});
     }
-    doc["verification"] = {{"scenario", scenario.name}, {"seeds", an::VerifyOptions{}.seeds}, {"quantities", quantities}};
+    doc["verification"] = {{"scenario", scenario.name},
+                           {"seeds", an::VerifyOptions{}.seeds},
+                           {"quantities", quantities}};
   }
   out << doc.dump(2) << '\n';
   return kExitOk;
@@ -356,12 +357,19 @@ int run_analyze(const AnalyzeArgs& args, std::ostream& out) {
 int run_check(const CheckArgs& args, std::ostream& out) {
   const presets::Preset preset = presets::load_preset(args.preset);
   const DoubleIntegratorScenario scenario = rules_scenario(preset, args.scenario);
-  if (!args.target.empty() && args.target != "atmega2560") {
-    throw UsageError("--target: expected atmega2560, got '" + args.target + "'");
+  const an::TargetTiming* target = nullptr;
+  if (!args.target.empty()) {
+    target = an::find_target(args.target);
+    if (target == nullptr) {
+      throw UsageError("--target: expected one of " + an::target_ids() + ", got '" + args.target +
+                       "'");
+    }
   }
   const an::CheckReport report =
-      an::check(preset.estimators, preset.tolerances, an::rule_context(scenario),
-                args.target.empty() ? nullptr : &an::kAtmega2560);
+      an::check(preset.estimators, preset.tolerances, an::rule_context(scenario), target);
+  const double ts = preset.estimators.sample_period_s;
+  constexpr Discretisation kSchemes[] = {Discretisation::kForwardEuler, Discretisation::kRk4,
+                                         Discretisation::kSemiImplicit};
   const bool passed = args.strict ? report.passed_strict() : report.passed();
 
   if (args.json) {
@@ -376,12 +384,35 @@ int run_check(const CheckArgs& args, std::ostream& out) {
            {"gamma_o_lower_bound", x.gamma_o_lower_bound},
            {"equation", "Theorem 4.1: gamma_c > (6 - 3 alpha_c)/alpha_c, gamma_o > 1"}});
     }
-    out << json{{"preset", preset.name}, {"scenario", scenario.name},
-                {"strict", args.strict}, {"passed", passed},
-                {"rules", rules},        {"existence_exponents", exponents},
-                {"scenario_rules_left_out", left_out_json(report.left_out)}}
-               .dump(2)
-        << '\n';
+    json doc{{"preset", preset.name},
+             {"scenario", scenario.name},
+             {"strict", args.strict},
+             {"passed", passed},
+             {"rules", rules},
+             {"existence_exponents", exponents},
+             {"scenario_rules_left_out", left_out_json(report.left_out)}};
+    if (target != nullptr) {
+      json schemes = json::array();
+      for (Discretisation d : kSchemes) {
+        const double worst = an::six_channel_step_s(*target, d);
+        schemes.push_back({{"scheme", to_string(d)},
+                           {"worst_s", worst},
+                           {"corrector_worst", an::corrector_step_worst(*target, d)},
+                           {"observer_worst", an::observer_step_worst(*target, d)},
+                           {"fits_ts", worst <= ts},
+                           {"fits_budget", worst <= an::kStepBudgetShare * ts},
+                           {"shortest_ts_s", worst / an::kStepBudgetShare}});
+      }
+      doc["target"] = {{"id", target->id},
+                       {"name", target->name},
+                       {"unit", target->unit},
+                       {"measured", target->measured_how},
+                       {"assumption", target->assumption},
+                       {"budget_share", an::kStepBudgetShare},
+                       {"sample_period_s", ts},
+                       {"schemes", schemes}};
+    }
+    out << doc.dump(2) << '\n';
   } else {
     // Channels with the same parameters, of the same kind as to the scenario's rules, give the
     // same verdicts: print them once.
@@ -391,8 +422,7 @@ int run_check(const CheckArgs& args, std::ostream& out) {
       bool placed = false;
       for (auto& g : groups) {
         if (preset.estimators[g.front()] == preset.estimators[ch] &&
-            an::scenario_rules_apply(g.front(), context) ==
-                an::scenario_rules_apply(ch, context)) {
+            an::scenario_rules_apply(g.front(), context) == an::scenario_rules_apply(ch, context)) {
           g.push_back(ch);
           placed = true;
           break;
@@ -422,6 +452,26 @@ int run_check(const CheckArgs& args, std::ostream& out) {
     out << "  informational (Theorem 4.1, channel " << to_string(x.channel)
         << "): errors O(eps_c^(rho gamma_c - 1)) for some gamma_c > "
         << fmt("%.6g", x.gamma_c_lower_bound) << ", O(eps_o^(2 gamma_o - 1)) for gamma_o > 1\n";
+    if (target != nullptr) {
+      out << "  worst case per step of six correctors and six observers on the " << target->name
+          << " (the proved bound times the " << target->measured_how;
+      if (*target->assumption != '\0') out << "; " << target->assumption;
+      out << "), against Ts = " << fmt("%.6g", ts) << " s and "
+          << fmt("%.0f", 100.0 * an::kStepBudgetShare) << " % of it:\n";
+      for (Discretisation d : kSchemes) {
+        const double worst = an::six_channel_step_s(*target, d);
+        char line[200];
+        decotune::c_snprintf(
+            line, sizeof line,
+            "    %-14s %10.4g s  %6.1f %% of Ts  %-13s %-16s shortest Ts %.4g s%s\n",
+            std::string(to_string(d)).c_str(), worst, 100.0 * worst / ts,
+            worst <= ts ? "fits Ts" : "exceeds Ts",
+            worst <= an::kStepBudgetShare * ts ? "fits the budget" : "exceeds the budget",
+            worst / an::kStepBudgetShare,
+            d == preset.estimators.discretisation ? "  (the set's)" : "");
+        out << line;
+      }
+    }
     int failed_errors = 0, failed_warnings = 0;
     for (const an::Rule& r : report.rules) {
       if (!r.passed) ++(r.severity == an::Severity::kError ? failed_errors : failed_warnings);

@@ -66,9 +66,9 @@ int run_df(const DfArgs& args, std::ostream& out);
 struct AnalyzeArgs {
   std::string preset{"paper"};
   std::optional<double> amplitude;  ///< A_c1 for the corrector and A_o for the observer
-  std::string channel;  ///< empty: the scenario's own channel
-  std::string scenario;  ///< default: the preset's
-  bool verify{false};    ///< measure every prediction on the nonlinear discrete estimator
+  std::string channel;              ///< empty: the scenario's own channel
+  std::string scenario;             ///< default: the preset's
+  bool verify{false};  ///< measure every prediction on the nonlinear discrete estimator
   bool json{false};
 };
 int run_analyze(const AnalyzeArgs& args, std::ostream& out);
@@ -76,7 +76,8 @@ int run_analyze(const AnalyzeArgs& args, std::ostream& out);
 struct CheckArgs {
   std::string preset{"paper"};
   std::string scenario;  ///< default: the preset's
-  std::string target;    ///< flight computer for firmware.step_time: "" (none) or "atmega2560"
+  std::string target;    ///< flight computer for firmware.step_time: "" (none), "atmega2560",
+                         ///< "cortex-m4f" or "host"
   bool strict{false};
   bool json{false};
 };
