@@ -194,16 +194,69 @@ class ScheduledWorkItem {
   virtual ~ScheduledWorkItem() = default;
   void ScheduleOnInterval(uint32_t us) { interval_us = us; }
   void ScheduleClear() {}
+  void stub_run() { Run(); }  // what the work queue does every interval_us
   uint32_t interval_us = 0;
  protected:
   virtual void Run() = 0;
 };
 }
 )");
+  // The clock: the test sets g_stub_now.
+  fs::create_directories(dir.path() / "stubs/drivers");
+  dir.write("stubs/drivers/drv_hrt.h", R"(#pragma once
+#include <cstdint>
+typedef uint64_t hrt_abstime;
+inline hrt_abstime g_stub_now = 0;  // us since boot
+inline hrt_abstime hrt_absolute_time() { return g_stub_now; }
+namespace time_literals {
+constexpr hrt_abstime operator""_s(unsigned long long s) { return s * 1000000ULL; }
+constexpr hrt_abstime operator""_ms(unsigned long long ms) { return ms * 1000ULL; }
+constexpr hrt_abstime operator""_us(unsigned long long us) { return us; }
+}
+)");
+  // A bus of one message per topic: stub_publish stores its bytes, a Subscription copies them
+  // when their generation is new to it (updated(), update(), copy() as uORB's).
+  dir.write("stubs/uORB/Subscription.hpp", R"(#pragma once
+#include <cstdint>
+#include <cstring>
+#include <map>
+#include <string>
+#include <vector>
+#define ORB_ID(name) (#name)
+namespace uORB {
+struct StubTopic { std::vector<unsigned char> data; unsigned generation = 0; };
+inline std::map<std::string, StubTopic>& stub_topics() { static std::map<std::string, StubTopic> topics; return topics; }
+template <class T> void stub_publish(const char* name, const T& message) {
+  StubTopic& t = stub_topics()[name];
+  const unsigned char* bytes = reinterpret_cast<const unsigned char*>(&message);
+  t.data.assign(bytes, bytes + sizeof message);
+  ++t.generation;
+}
+class Subscription {
+ public:
+  explicit Subscription(const char* topic, uint8_t instance = 0) : _topic(topic) { (void)instance; }
+  bool updated() {
+    const auto it = stub_topics().find(_topic);
+    return it != stub_topics().end() && it->second.generation != _last_generation;
+  }
+  bool update(void* dst) { return updated() && copy(dst); }
+  bool copy(void* dst) {
+    const auto it = stub_topics().find(_topic);
+    if (it == stub_topics().end() || it->second.data.empty()) return false;
+    std::memcpy(dst, it->second.data.data(), it->second.data.size());
+    _last_generation = it->second.generation;
+    return true;
+  }
+ private:
+  std::string _topic;
+  unsigned _last_generation = 0;
+};
+}
+)");
   dir.write("stubs/uORB/SubscriptionInterval.hpp", R"(#pragma once
 #include <cstdint>
-namespace time_literals { constexpr uint64_t operator""_s(unsigned long long s) { return s * 1000000ULL; } }
-#define ORB_ID(name) (#name)
+#include <drivers/drv_hrt.h>
+#include <uORB/Subscription.hpp>
 namespace uORB {
 class SubscriptionInterval {
  public:
@@ -213,10 +266,97 @@ class SubscriptionInterval {
 };
 }
 )");
+  // PX4's MapProjection API with an equirectangular projection about the reference. PX4's is
+  // azimuthal equidistant: at the test's fix, 1e-5 deg north and east of the reference, the two
+  // differ by less than 2e-7 m.
+  fs::create_directories(dir.path() / "stubs/lib/geo");
+  dir.write("stubs/lib/geo/geo.h", R"(#pragma once
+#include <cmath>
+#include <cstdint>
+static constexpr float CONSTANTS_ONE_G = 9.80665f;
+static constexpr double CONSTANTS_RADIUS_OF_EARTH = 6371000;
+class MapProjection final {
+ public:
+  MapProjection() = default;
+  MapProjection(double lat_0, double lon_0, uint64_t timestamp = 0) { initReference(lat_0, lon_0, timestamp); }
+  void initReference(double lat_0, double lon_0, uint64_t timestamp = 0) {
+    _lat = lat_0;
+    _lon = lon_0;
+    _timestamp = timestamp;
+    _init = true;
+  }
+  bool isInitialized() const { return _init; }
+  uint64_t getProjectionReferenceTimestamp() const { return _timestamp; }
+  void project(double lat, double lon, float& x, float& y) const {
+    const double rad = 3.14159265358979323846 / 180.0;
+    x = static_cast<float>((lat - _lat) * rad * CONSTANTS_RADIUS_OF_EARTH);
+    y = static_cast<float>((lon - _lon) * rad * CONSTANTS_RADIUS_OF_EARTH * std::cos(_lat * rad));
+  }
+ private:
+  double _lat = 0.0;
+  double _lon = 0.0;
+  uint64_t _timestamp = 0;
+  bool _init = false;
+};
+)");
   dir.write(
       "stubs/uORB/topics/parameter_update.h",
       "#pragma once\n#include <cstdint>\nstruct parameter_update_s { uint64_t timestamp; };\n");
+  // The fields the module reads, named and typed as in PX4's msg/*.msg.
+  dir.write("stubs/uORB/topics/sensor_gps.h", R"(#pragma once
+#include <cstdint>
+struct sensor_gps_s {
+  uint64_t timestamp;
+  double latitude_deg;
+  double longitude_deg;
+  double altitude_msl_m;
+  uint8_t fix_type;
+  float vel_n_m_s;
+  float vel_e_m_s;
+  float vel_d_m_s;
+  bool vel_ned_valid;
+};
+)");
+  dir.write("stubs/uORB/topics/vehicle_local_position.h", R"(#pragma once
+#include <cstdint>
+struct vehicle_local_position_s {
+  uint64_t timestamp;
+  bool xy_global;
+  bool z_global;
+  uint64_t ref_timestamp;
+  double ref_lat;
+  double ref_lon;
+  float ref_alt;
+};
+)");
+  dir.write("stubs/uORB/topics/vehicle_attitude.h", R"(#pragma once
+#include <cstdint>
+struct vehicle_attitude_s { uint64_t timestamp; float q[4]; uint8_t quat_reset_counter; };
+)");
+  dir.write("stubs/uORB/topics/vehicle_angular_velocity.h", R"(#pragma once
+#include <cstdint>
+struct vehicle_angular_velocity_s { uint64_t timestamp; float xyz[3]; float xyz_derivative[3]; };
+)");
+  dir.write("stubs/uORB/topics/vehicle_acceleration.h", R"(#pragma once
+#include <cstdint>
+struct vehicle_acceleration_s { uint64_t timestamp; float xyz[3]; };
+)");
 }
+
+/// How the module is compiled on the host: gnu++17 with the warnings PX4 builds with
+/// (cmake/px4_add_common_flags.cmake), as errors.
+const std::string kPx4CompileFlags =
+    "-std=gnu++17 -Wall -Wextra -Werror -Warray-bounds -Wcast-align -Wdisabled-optimization "
+    "-Wdouble-promotion -Wfloat-equal -Wformat-security -Winit-self -Wlogical-op "
+    "-Wpointer-arith -Wshadow -Wuninitialized -Wunused-variable -Wunused-but-set-variable "
+    "-Wreorder -Wno-missing-field-initializers -Wno-unused-parameter -fno-exceptions -fno-rtti "
+    "-fno-threadsafe-statics -DMODULE_NAME='\"decotune\"'";
+
+/// After the module's text: the test's own code compares floats exactly and passes them to
+/// printf, which PX4's warnings (kPx4CompileFlags) would refuse.
+const std::string kHarnessPragmas =
+    "#pragma GCC diagnostic ignored \"-Wfloat-equal\"\n"
+    "#pragma GCC diagnostic ignored \"-Wdouble-promotion\"\n";
 
 /// A host program that checks a flight-stack object against the reference step run with the
 /// exported values directly: `object_steps` declares `obj` and defines STEP(c, y1, y2, h) and
@@ -266,35 +406,376 @@ int main() {
 )";
 }
 
-TEST(ExportPx4Module, CompilesAgainstPx4StubsAndStepsWithTheParametersItReads) {
-  if (!have("gcc") || !have("g++")) GTEST_SKIP() << "gcc or g++ not found";
-  TempDir dir;
+/// Exports the paper's module to `dir`/m and writes the PX4 stubs beside it; returns the
+/// .params file's rows and, in *values, the definition of g_stub_params: module.yaml's
+/// defaults in its order, the values the module's parameters read in the stub.
+std::vector<ParamRow> export_module_with_stubs(const TempDir& dir, std::string* values) {
   const std::vector<ParamRow> rows = paper_params(dir);
   const auto r =
       run_cli({"export", "--format", "px4-module", "--out", (dir.path() / "m").string()});
-  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(r.code, 0) << r.err;
   std::vector<std::string> names;
   for (const ParamRow& p : rows) names.push_back(p.name);
   write_px4_stubs(dir, names);
-  // The module's parameter values in the stub are module.yaml's defaults, in its order.
   const YAML::Node defs =
       YAML::LoadFile((dir.path() / "m" / "module.yaml").string())["parameters"][0]["definitions"];
-  std::string values = "float g_stub_params[] = {";
-  for (const auto& kv : defs) values += kv.second["default"].as<std::string>() + ", ";
-  values += "};\n";
+  *values = "float g_stub_params[] = {";
+  for (const auto& kv : defs) *values += kv.second["default"].as<std::string>() + ", ";
+  *values += "};\n";
+  return rows;
+}
+
+/// Compiles the reference C step and `dir`/main.cpp (which includes the module) as PX4 would
+/// and runs it, its output in `dir`/log.txt.
+bool build_and_run_px4(const TempDir& dir) {
+  return run_in(dir.path(),
+                "gcc -std=c99 -Wall -Wextra -Werror -pedantic -c m/decotune_estimators.c -o "
+                "est.o && g++ " +
+                    kPx4CompileFlags + " -Istubs -Im main.cpp est.o -lm -o px4 && ./px4");
+}
+
+TEST(ExportPx4Module, CompilesAgainstPx4StubsAndStepsWithTheParametersItReads) {
+  if (!have("gcc") || !have("g++")) GTEST_SKIP() << "gcc or g++ not found";
+  TempDir dir;
+  std::string values;
+  const std::vector<ParamRow> rows = export_module_with_stubs(dir, &values);
   dir.write(
       "main.cpp",
-      check_program(rows, values + "#include \"m/decotune_module.cpp\"\n",
+      check_program(rows, values + "#include \"m/decotune_module.cpp\"\n" + kHarnessPragmas,
                     "  Decotune obj;\n  if (!obj.init() || obj.interval_us != 10000) return 2;\n"
                     "#define STEP(c, y1, y2, h) obj.step(c, y1, y2, h, v[0])\n"
                     "#define CORRECTOR(c) obj.corrector_state(c)\n"
                     "#define OBSERVER(c) obj.observer_state(c)\n"));
-  EXPECT_TRUE(
-      run_in(dir.path(),
-             "gcc -std=c99 -Wall -Wextra -Werror -pedantic -c m/decotune_estimators.c -o "
-             "est.o && g++ -std=gnu++17 -Wall -Wextra -Werror -Wno-unused-parameter "
-             "-DMODULE_NAME='\"decotune\"' -Istubs -Im main.cpp est.o -lm -o px4 && ./px4"));
+  EXPECT_TRUE(build_and_run_px4(dir));
   EXPECT_EQ(read_all(dir.path() / "log.txt"), "ok\n");
+}
+
+/// The vehicle on the stub bus and the checks of what Run() steps each channel with. Every
+/// step of every channel is followed by the reference C step, started and stepped as the
+/// module's counters say with the readings the module recorded (follow()), and must equal it
+/// bit for bit; the readings are checked against the topics' values computed here by other
+/// means (the rotation of the Euler angles, the inverse kinematic relation, a central
+/// difference).
+const char* const kRunProgram = R"(#include <math.h>
+#include <stdio.h>
+
+static int failures = 0;
+#define CHECK(cond) ((cond) ? (void)0 : (void)(printf("line %d: %s\n", __LINE__, #cond), ++failures))
+static void check_near(int line, const char* what, double got, double expected, double tol) {
+  if (!(fabs(got - expected) <= tol)) {
+    printf("line %d: %s = %.9g, expected %.9g\n", line, what, got, expected);
+    ++failures;
+  }
+}
+#define CHECK_NEAR(got, expected, tol) check_near(__LINE__, #got, (got), (expected), (tol))
+
+struct Reference {
+  deco_corrector_params_t p;
+  deco_observer_params_t q;
+  deco_corrector_state_t s;
+  deco_observer_state_t o;
+  uint32_t steps, starts;
+};
+static Reference ref[6];
+
+static void follow(const Decotune& m) {
+  for (int c = 0; c < 6; ++c) {
+    Reference& r = ref[c];
+    const Decotune::Input& in = m.input(c);
+    CHECK(in.valid == (m.steps(c) != r.steps));
+    if (m.steps(c) == r.steps) continue;
+    CHECK(m.steps(c) == r.steps + 1);
+    if (m.starts(c) != r.starts) {
+      CHECK(m.starts(c) == r.starts + 1);
+      r.s.x1 = in.y1;
+      r.s.x2 = in.y2;
+      r.o.x3 = in.y2;
+      r.o.x4 = 0.f;
+      r.starts = m.starts(c);
+    }
+    deco_corrector_step(&r.p, &r.s, in.y1, in.y2, v[0]);
+    deco_observer_step(&r.q, &r.o, in.y2, in.h, v[0]);
+    r.steps = m.steps(c);
+    const deco_corrector_state_t& s = m.corrector_state(c);
+    const deco_observer_state_t& o = m.observer_state(c);
+    if (!(s.x1 == r.s.x1 && s.x2 == r.s.x2 && o.x3 == r.o.x3 && o.x4 == r.o.x4)) {
+      printf("channel %d step %u: %g %g %g %g against %g %g %g %g\n", c, (unsigned)r.steps,
+             s.x1, s.x2, o.x3, o.x4, r.s.x1, r.s.x2, r.o.x3, r.o.x4);
+      ++failures;
+    }
+    CHECK(s.flags == 0 && o.flags == 0);
+  }
+}
+
+static const double kPi = 3.14159265358979323846;
+static const double kRad = kPi / 180.0;
+static const double kLat0 = 47.3977419, kLon0 = 8.5455938;
+static const float kAlt0 = 488.0f;
+
+/* e = (psi, theta, phi): body (FRD) -> NED, R = Rz(psi) Ry(theta) Rx(phi). */
+static void rotation_of(const double e[3], double r[3][3]) {
+  const double cy = cos(e[0]), sy = sin(e[0]), cp = cos(e[1]), sp = sin(e[1]), cr = cos(e[2]),
+               sr = sin(e[2]);
+  const double z[3][3] = {{cy, -sy, 0}, {sy, cy, 0}, {0, 0, 1}};
+  const double y[3][3] = {{cp, 0, sp}, {0, 1, 0}, {-sp, 0, cp}};
+  const double x[3][3] = {{1, 0, 0}, {0, cr, -sr}, {0, sr, cr}};
+  double zy[3][3];
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) {
+      zy[i][j] = 0;
+      for (int k = 0; k < 3; ++k) zy[i][j] += z[i][k] * y[k][j];
+    }
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) {
+      r[i][j] = 0;
+      for (int k = 0; k < 3; ++k) r[i][j] += zy[i][k] * x[k][j];
+    }
+}
+
+static void quaternion_of(const double e[3], float q[4]) {
+  const double cy = cos(e[0] / 2), sy = sin(e[0] / 2), cp = cos(e[1] / 2), sp = sin(e[1] / 2),
+               cr = cos(e[2] / 2), sr = sin(e[2] / 2);
+  q[0] = (float)(cr * cp * cy + sr * sp * sy);
+  q[1] = (float)(sr * cp * cy - cr * sp * sy);
+  q[2] = (float)(cr * sp * cy + sr * cp * sy);
+  q[3] = (float)(cr * cp * sy - sr * sp * cy);
+}
+
+/* The body rates of Euler angle rates de at angles e (the inverse kinematic relation). */
+static void body_rates(const double e[3], const double de[3], double w[3]) {
+  w[0] = de[2] - de[0] * sin(e[1]);
+  w[1] = de[1] * cos(e[2]) + de[0] * cos(e[1]) * sin(e[2]);
+  w[2] = -de[1] * sin(e[2]) + de[0] * cos(e[1]) * cos(e[2]);
+}
+
+/* The attitude, rates and acceleration of a vehicle at Euler angles e with rates de and second
+ * derivatives dde, accelerating at acc (NED, m/s^2), stamped t. */
+static void publish_imu(hrt_abstime t, const double e[3], const double de[3], const double dde[3],
+                        const double acc[3], uint8_t reset_counter = 0) {
+  vehicle_attitude_s att{};
+  att.timestamp = t;
+  quaternion_of(e, att.q);
+  att.quat_reset_counter = reset_counter;
+  vehicle_angular_velocity_s av{};
+  av.timestamp = t;
+  double w[3], ep[3], em[3], dep[3], dem[3], wp[3], wm[3];
+  body_rates(e, de, w);
+  const double h = 1e-4;  // the rates' derivative: a central difference along e + de t + dde t^2/2
+  for (int i = 0; i < 3; ++i) {
+    ep[i] = e[i] + de[i] * h + 0.5 * dde[i] * h * h;
+    em[i] = e[i] - de[i] * h + 0.5 * dde[i] * h * h;
+    dep[i] = de[i] + dde[i] * h;
+    dem[i] = de[i] - dde[i] * h;
+  }
+  body_rates(ep, dep, wp);
+  body_rates(em, dem, wm);
+  for (int i = 0; i < 3; ++i) {
+    av.xyz[i] = (float)w[i];
+    av.xyz_derivative[i] = (float)((wp[i] - wm[i]) / (2 * h));
+  }
+  vehicle_acceleration_s ac{};  // the specific force an accelerometer reads: R^T (acc - g)
+  ac.timestamp = t;
+  double r[3][3];
+  rotation_of(e, r);
+  const double f[3] = {acc[0], acc[1], acc[2] - 9.80665};
+  for (int i = 0; i < 3; ++i) ac.xyz[i] = (float)(r[0][i] * f[0] + r[1][i] * f[1] + r[2][i] * f[2]);
+  uORB::stub_publish("vehicle_attitude", att);
+  uORB::stub_publish("vehicle_angular_velocity", av);
+  uORB::stub_publish("vehicle_acceleration", ac);
+}
+
+/* A 3-D fix 1e-5 deg north and east of the reference and 2 m above it, with its velocity. */
+static sensor_gps_s fix(hrt_abstime t) {
+  sensor_gps_s g{};
+  g.timestamp = t;
+  g.latitude_deg = kLat0 + 1e-5;
+  g.longitude_deg = kLon0 + 1e-5;
+  g.altitude_msl_m = (double)kAlt0 + 2.0;
+  g.fix_type = 3;
+  g.vel_n_m_s = 1.5f;
+  g.vel_e_m_s = -0.5f;
+  g.vel_d_m_s = 0.25f;
+  g.vel_ned_valid = true;
+  return g;
+}
+
+static vehicle_local_position_s origin(double lat, double lon, uint64_t ref_timestamp) {
+  vehicle_local_position_s lp{};
+  lp.timestamp = ref_timestamp;
+  lp.xy_global = true;
+  lp.z_global = true;
+  lp.ref_timestamp = ref_timestamp;
+  lp.ref_lat = lat;
+  lp.ref_lon = lon;
+  lp.ref_alt = kAlt0;
+  return lp;
+}
+
+int main() {
+  for (int c = 0; c < 6; ++c) {
+    const int b = 2 + 8 * c;
+    deco_corrector_init(&ref[c].p, v[b], v[b + 1], v[b + 2], v[b + 3], v[0], (uint8_t)v[1]);
+    deco_observer_init(&ref[c].q, v[b + 4], v[b + 5], v[b + 6], v[b + 7], (uint8_t)v[1]);
+  }
+  Decotune m;
+  if (!m.init()) return 2;
+  const double e[3] = {0.3, -0.2, 0.1}, de[3] = {0.05, -0.1, 0.2}, dde[3] = {0.3, 0.2, -0.1};
+  const double acc[3] = {0.4, -0.3, 0.2};
+  const double north = 1e-5 * kRad * 6371000.0;  // the stub projection's numbers
+  const double east = 1e-5 * kRad * 6371000.0 * cos(kLat0 * kRad);
+  const hrt_abstime t0 = 10000000;  // 10 s after boot
+
+  // Every channel steps, started from its reading: y1, y2, h as published.
+  g_stub_now = t0;
+  uORB::stub_publish("vehicle_local_position", origin(kLat0, kLon0, 5000000));
+  uORB::stub_publish("vehicle_gps_position", fix(t0));
+  publish_imu(t0, e, de, dde, acc);
+  m.stub_run();
+  follow(m);
+  for (int c = 0; c < 6; ++c) CHECK(m.steps(c) == 1 && m.starts(c) == 1);
+  CHECK_NEAR(m.input(0).y1, north, 1e-5);
+  CHECK_NEAR(m.input(1).y1, east, 1e-5);
+  CHECK_NEAR(m.input(2).y1, -2.0, 1e-5);
+  CHECK_NEAR(m.input(0).y2, 1.5, 0.0);
+  CHECK_NEAR(m.input(1).y2, -0.5, 0.0);
+  CHECK_NEAR(m.input(2).y2, 0.25, 0.0);
+  for (int i = 0; i < 3; ++i) {
+    CHECK_NEAR(m.input(i).h, acc[i], 1e-5);
+    CHECK_NEAR(m.input(3 + i).y1, e[i], 1e-6);  // psi, theta, phi of the quaternion
+    CHECK_NEAR(m.input(3 + i).y2, de[i], 1e-6);
+    CHECK_NEAR(m.input(3 + i).h, dde[i], 1e-5);
+  }
+
+  // 100 ms on, no new fix: the fix is held (zero-order hold) and the channels keep running.
+  const Decotune::Input held = m.input(0);
+  g_stub_now = t0 + 100000;
+  publish_imu(g_stub_now, e, de, dde, acc);
+  m.stub_run();
+  follow(m);
+  for (int c = 0; c < 6; ++c) CHECK(m.steps(c) == 2 && m.starts(c) == 1);
+  CHECK(m.input(0).y1 == held.y1 && m.input(0).y2 == held.y2);
+
+  // A fix 500 ms old still counts; 501 ms old it does not: x, y, z wait, the attitude steps.
+  g_stub_now = t0 + 500000;
+  publish_imu(g_stub_now, e, de, dde, acc);
+  m.stub_run();
+  follow(m);
+  CHECK(m.steps(0) == 3);
+  g_stub_now = t0 + 501000;
+  publish_imu(g_stub_now, e, de, dde, acc);
+  m.stub_run();
+  follow(m);
+  for (int c = 0; c < 3; ++c) CHECK(!m.input(c).valid && m.steps(c) == 3);
+  for (int c = 3; c < 6; ++c) CHECK(m.input(c).valid && m.steps(c) == 4);
+
+  // A fresh 2-D fix, and a 3-D fix without a valid velocity: no position step.
+  sensor_gps_s g = fix(g_stub_now);
+  g.fix_type = 2;
+  uORB::stub_publish("vehicle_gps_position", g);
+  m.stub_run();
+  follow(m);
+  g = fix(g_stub_now);
+  g.vel_ned_valid = false;
+  uORB::stub_publish("vehicle_gps_position", g);
+  m.stub_run();
+  follow(m);
+  for (int c = 0; c < 3; ++c) CHECK(!m.input(c).valid && m.steps(c) == 3);
+
+  // A valid fix again: x, y, z start again from it.
+  g_stub_now += 10000;
+  uORB::stub_publish("vehicle_gps_position", fix(g_stub_now));
+  publish_imu(g_stub_now, e, de, dde, acc);
+  m.stub_run();
+  follow(m);
+  for (int c = 0; c < 3; ++c) CHECK(m.steps(c) == 4 && m.starts(c) == 2);
+  CHECK_NEAR(m.input(0).y1, north, 1e-5);
+
+  // No global horizontal reference: x, y wait, z steps.
+  vehicle_local_position_s lp = origin(kLat0, kLon0, 5000000);
+  lp.xy_global = false;
+  uORB::stub_publish("vehicle_local_position", lp);
+  g_stub_now += 10000;
+  publish_imu(g_stub_now, e, de, dde, acc);
+  m.stub_run();
+  follow(m);
+  CHECK(!m.input(0).valid && !m.input(1).valid && m.input(2).valid);
+
+  // The reference point moves 1e-5 deg north: x, y, z start again about it, the fix now on
+  // its parallel.
+  uORB::stub_publish("vehicle_local_position", origin(kLat0 + 1e-5, kLon0, 6000000));
+  g_stub_now += 10000;
+  publish_imu(g_stub_now, e, de, dde, acc);
+  m.stub_run();
+  follow(m);
+  for (int c = 0; c < 3; ++c) CHECK(m.input(c).valid && m.starts(c) == 3);
+  CHECK_NEAR(m.input(0).y1, 0.0, 1e-5);
+  CHECK_NEAR(m.input(1).y1, 1e-5 * kRad * 6371000.0 * cos((kLat0 + 1e-5) * kRad), 1e-5);
+
+  // The attitude and acceleration 101 ms old: nothing steps (h of x, y, z needs them too).
+  g_stub_now += 101000;
+  uORB::stub_publish("vehicle_gps_position", fix(g_stub_now));
+  m.stub_run();
+  follow(m);
+  for (int c = 0; c < 6; ++c) CHECK(!m.input(c).valid);
+
+  // Pitched beyond 84.3 deg: psi, theta, phi wait; x, y, z step.
+  const double steep[3] = {0.3, 1.5, 0.1};
+  g_stub_now += 10000;
+  publish_imu(g_stub_now, steep, de, dde, acc);
+  m.stub_run();
+  follow(m);
+  for (int c = 0; c < 6; ++c) CHECK(m.input(c).valid == (c < 3));
+  for (int c = 0; c < 3; ++c) CHECK_NEAR(m.input(c).h, acc[c], 1e-5);
+
+  // Yaw across +-pi: read on from the last reading, without a 2 pi jump.
+  double turn[3] = {kPi - 0.01, -0.2, 0.1};
+  g_stub_now += 10000;
+  publish_imu(g_stub_now, turn, de, dde, acc);
+  m.stub_run();
+  follow(m);
+  CHECK_NEAR(m.input(3).y1, kPi - 0.01, 1e-5);
+  const uint32_t starts = m.starts(3);
+  turn[0] = -kPi + 0.01;
+  g_stub_now += 10000;
+  publish_imu(g_stub_now, turn, de, dde, acc);
+  m.stub_run();
+  follow(m);
+  CHECK_NEAR(m.input(3).y1, kPi + 0.01, 1e-5);
+  CHECK(m.starts(3) == starts);
+
+  // An attitude reset: psi, theta, phi start again, yaw read as it is.
+  g_stub_now += 10000;
+  publish_imu(g_stub_now, turn, de, dde, acc, 1);
+  m.stub_run();
+  follow(m);
+  for (int c = 3; c < 6; ++c) CHECK(m.starts(c) == starts + 1);
+  CHECK_NEAR(m.input(3).y1, -kPi + 0.01, 1e-5);
+
+  m.print_status();
+  if (failures != 0) return 1;
+  printf("ok\n");
+  return 0;
+}
+)";
+
+TEST(ExportPx4Module, RunStepsWithTheVehiclesTopicsOnlyWhenValidAndFresh) {
+  if (!have("gcc") || !have("g++")) GTEST_SKIP() << "gcc or g++ not found";
+  TempDir dir;
+  std::string values;
+  const std::vector<ParamRow> rows = export_module_with_stubs(dir, &values);
+  std::string v = "static const float v[] = {";
+  for (const ParamRow& p : rows) v += p.value + ", ";
+  v += "};\n";
+  dir.write("main.cpp",
+            values + "#include \"m/decotune_module.cpp\"\n" + kHarnessPragmas + v + kRunProgram);
+  EXPECT_TRUE(build_and_run_px4(dir));
+  const std::string log = read_all(dir.path() / "log.txt");
+  EXPECT_TRUE(log.ends_with("ok\n")) << log;
+  // decotune status: one line per channel, all stepping at the end.
+  for (const char* line :
+       {"x     steps: y1 ", "z     steps: y1 ", "psi   steps: y1 ", "phi   steps: y1 "}) {
+    EXPECT_NE(log.find(line), std::string::npos) << line << "\n" << log;
+  }
 }
 
 void write_ardupilot_stubs(const TempDir& dir) {
