@@ -14,6 +14,7 @@
 #include <QPlainTextEdit>
 #include <QPushButton>
 #include <QScrollArea>
+#include <QSpinBox>
 #include <QVBoxLayout>
 #include <exception>
 #include <filesystem>
@@ -25,10 +26,13 @@ namespace {
 
 using cli::ExportFormat;
 
-constexpr ExportFormat kFormats[] = {ExportFormat::kCHeader, ExportFormat::kJson,
-                                     ExportFormat::kPx4Params, ExportFormat::kArduPilotParam};
+constexpr ExportFormat kFormats[] = {ExportFormat::kCHeader,   ExportFormat::kJson,
+                                     ExportFormat::kPx4Params, ExportFormat::kArduPilotParam,
+                                     ExportFormat::kPx4Module, ExportFormat::kArduPilotLibrary};
 
-/// The file name the dialog proposes for a format.
+/// The file (or for a folder format the folder) name the dialog proposes for a format: for
+/// px4-module the folder name the module has in a PX4 tree (src/modules/decotune), for
+/// ardupilot-library the library's (libraries/AP_Decotune).
 QString default_file_name(ExportFormat f) {
   switch (f) {
     case ExportFormat::kCHeader:
@@ -39,8 +43,8 @@ QString default_file_name(ExportFormat f) {
       return "decotune.params";
     case ExportFormat::kArduPilotParam:
       return "decotune.param";
-    case ExportFormat::kPx4Module:  // folder formats: decotune export only, not in kFormats
-      return "decotune_px4";
+    case ExportFormat::kPx4Module:
+      return "decotune";
     case ExportFormat::kArduPilotLibrary:
       return "AP_Decotune";
   }
@@ -76,9 +80,13 @@ QString format_description(ExportFormat f) {
     case ExportFormat::kArduPilotParam:
       return "an ArduPilot parameter file";
     case ExportFormat::kPx4Module:
-      return "a PX4 module declaring the parameters";
+      return "a folder with a PX4 module that declares the parameters and steps the estimators "
+             "with the vehicle's measurements: module.yaml, decotune_module.cpp, CMakeLists.txt, "
+             "Kconfig and the reference implementation (docs/firmware.md 3.1)";
     case ExportFormat::kArduPilotLibrary:
-      return "an ArduPilot library declaring the parameters";
+      return "a folder with the ArduPilot library AP_Decotune, which declares the parameters: "
+             "AP_Decotune.h, AP_Decotune.cpp and the reference implementation (docs/firmware.md "
+             "3.2)";
   }
   return {};
 }
@@ -123,6 +131,16 @@ ExportDialog::ExportDialog(const presets::Preset& preset, const QString& preset_
   auto* path_row = new QHBoxLayout;
   path_row->addWidget(path_, 1);
   path_row->addWidget(browse_);
+  auto* path_label = new QLabel;
+
+  vehicle_id_ = new QSpinBox;
+  vehicle_id_->setRange(cli::kMinVehicleId, cli::kMaxVehicleId);
+  vehicle_id_->setValue(cli::ExportOptions{}.vehicle_id);
+  vehicle_id_->setToolTip(
+      "The MAVLink system id of the vehicle (its MAV_SYS_ID), the file's Vehicle-Id column: "
+      "QGroundControl refuses a file for another vehicle (--vehicle-id)");
+
+  preview_label_ = new QLabel;
 
   preview_ = new QPlainTextEdit;
   preview_->setReadOnly(true);
@@ -144,13 +162,14 @@ ExportDialog::ExportDialog(const presets::Preset& preset, const QString& preset_
   export_ = buttons->addButton("Export", QDialogButtonBox::AcceptRole);
   buttons->addButton(QDialogButtonBox::Close);
 
-  auto* form = new QFormLayout;
-  form->addRow("Format", format_);
-  form->addRow("", format_help);
-  form->addRow("Output file", path_row);
+  form_ = new QFormLayout;
+  form_->addRow("Format", format_);
+  form_->addRow("", format_help);
+  form_->addRow(path_label, path_row);
+  form_->addRow("Vehicle id", vehicle_id_);
   auto* layout = new QVBoxLayout(this);
-  layout->addLayout(form);
-  layout->addWidget(new QLabel("Preview of the output file:"));
+  layout->addLayout(form_);
+  layout->addWidget(preview_label_);
   layout->addWidget(preview_, 1);
   // The rules can be many (two per channel): the refusal scrolls rather than push the rest off.
   auto* refusal_area = new QScrollArea;
@@ -179,7 +198,13 @@ ExportDialog::ExportDialog(const presets::Preset& preset, const QString& preset_
   refusal_area->setVisible(refused);
   force_->setVisible(refused);
 
-  connect(format_, &QComboBox::currentIndexChanged, this, [this, format_help](int) {
+  // What follows the format: the proposed name, the help, the path's label and the vehicle id.
+  auto follow_format = [this, format_help, path_label] {
+    format_help->setText(format_description(format()));
+    path_label->setText(cli::writes_folder(format()) ? "Output folder" : "Output file");
+    form_->setRowVisible(vehicle_id_, format() == ExportFormat::kPx4Params);
+  };
+  connect(format_, &QComboBox::currentIndexChanged, this, [this, follow_format](int) {
     // A proposed name follows the format; a name the user chose stays.
     const QFileInfo info(path_->text());
     for (ExportFormat f : kFormats) {
@@ -188,18 +213,19 @@ ExportDialog::ExportDialog(const presets::Preset& preset, const QString& preset_
         break;
       }
     }
-    format_help->setText(format_description(format()));
+    follow_format();
     update_preview();
   });
   connect(path_, &QLineEdit::textChanged, this, [this] { update_state(); });
+  connect(vehicle_id_, &QSpinBox::valueChanged, this, [this](int) { update_preview(); });
   connect(force_, &QCheckBox::toggled, this, [this] { update_state(); });
   connect(browse_, &QPushButton::clicked, this, &ExportDialog::browse);
-  connect(export_, &QPushButton::clicked, this, [this] {
-    if (export_to(path_->text())) accept();
-  });
+  // The dialog stays open after an export: the status line lists what it wrote, and another
+  // format (the module, then its parameter file) can follow.
+  connect(export_, &QPushButton::clicked, this, [this] { export_to(path_->text()); });
   connect(buttons, &QDialogButtonBox::rejected, this, &QDialog::reject);
 
-  format_help->setText(format_description(format()));
+  follow_format();
   update_preview();
 }
 
@@ -211,12 +237,30 @@ void ExportDialog::set_format(ExportFormat f) {
   format_->setCurrentIndex(format_->findData(static_cast<int>(f)));
 }
 
+cli::ExportOptions ExportDialog::options() const {
+  cli::ExportOptions o;
+  if (format() == ExportFormat::kPx4Params) o.vehicle_id = vehicle_id_->value();
+  return o;
+}
+
 void ExportDialog::update_preview() {
   // The text does not depend on where it goes, so the preview needs no valid path.
   try {
     const std::vector<cli::ExportFile> files = cli::export_files(
-        preset_.estimators, provenance_, format(), to_path(default_file_name(format())));
+        preset_.estimators, provenance_, format(), to_path(default_file_name(format())), options());
     preview_->setPlainText(QString::fromStdString(files.back().text));
+    if (cli::writes_folder(format())) {
+      QStringList others;
+      for (std::size_t i = 0; i + 1 < files.size(); ++i) {
+        others << QString::fromStdString(files[i].path.filename().string());
+      }
+      preview_label_->setText(
+          QString("Preview of %1, the file that names the parameters (the folder also gets %2):")
+              .arg(QString::fromStdString(files.back().path.filename().string()),
+                   others.join(", ")));
+    } else {
+      preview_label_->setText("Preview of the output file:");
+    }
     preview_ok_ = true;
   } catch (const std::exception& e) {
     preview_->setPlainText(QString());
@@ -229,16 +273,24 @@ void ExportDialog::update_preview() {
 void ExportDialog::update_state() {
   const std::string problem = cli::export_target_problem(format(), to_path(path_->text()));
   if (preview_ok_) {
-    status_->setText(problem.empty() ? QString()
-                                     : "Output file: " + QString::fromStdString(problem));
+    const QString what = cli::writes_folder(format()) ? "Output folder: " : "Output file: ";
+    status_->setText(problem.empty() ? QString() : what + QString::fromStdString(problem));
   }
   export_->setEnabled(preview_ok_ && problem.empty() &&
                       !cli::export_refused(provenance_, force_->isChecked()));
 }
 
 void ExportDialog::browse() {
-  const QString chosen =
-      QFileDialog::getSaveFileName(this, "Export to", path_->text(), file_filter(format()));
+  QString chosen;
+  if (cli::writes_folder(format())) {
+    // An existing folder (the chooser can make a new one); a folder typed in the path that
+    // does not exist yet is created by the export.
+    const QFileInfo info(path_->text());
+    chosen = QFileDialog::getExistingDirectory(this, "Export into the folder",
+                                               info.exists() ? info.filePath() : info.path());
+  } else {
+    chosen = QFileDialog::getSaveFileName(this, "Export to", path_->text(), file_filter(format()));
+  }
   if (!chosen.isEmpty()) path_->setText(chosen);
 }
 
@@ -246,13 +298,16 @@ bool ExportDialog::export_to(const QString& path, QString* error) {
   written_.clear();
   QString message;
   try {
-    for (const std::filesystem::path& p : cli::export_set(preset_.estimators, provenance_, format(),
-                                                          to_path(path), force_->isChecked())) {
+    for (const std::filesystem::path& p :
+         cli::export_set(preset_.estimators, provenance_, format(), to_path(path),
+                         force_->isChecked(), options())) {
       written_.push_back(QString::fromStdString(p.string()));
     }
     QStringList names;
     for (const QString& p : written_) names << p;
-    status_->setText("Wrote " + names.join(", ") + ".");
+    status_->setText(written_.size() == 1
+                         ? "Wrote " + names.front() + "."
+                         : QString("Wrote %1 files:\n").arg(written_.size()) + names.join("\n"));
     return true;
   } catch (const cli::ExportRefused&) {
     message = refusal_->text();

@@ -1,9 +1,12 @@
 #pragma once
-// The workbench's export dialog: a preset's estimators in one of the formats of `decotune
-// export` (c-header, json, px4-params, ardupilot-param), with the output path, a live preview of
-// the text to be written (for c-header the parameter header), the refusal when the set fails an
-// error-severity rule (Force exports it anyway, as --force), and Export. It writes what
-// `decotune export` writes, by the same function (export_set in the app's export.hpp).
+// The workbench's export dialog: a preset's estimators in any format of `decotune export`
+// (c-header, json, px4-params, ardupilot-param, and the folders px4-module and
+// ardupilot-library), with the output file or folder, the vehicle id of a px4-params file
+// (--vehicle-id), a live preview of the text to be written (for c-header the parameter header,
+// for a folder the file that names the parameters), the refusal when the set fails an
+// error-severity rule (Force exports it anyway, as --force), and Export, after which the dialog
+// stays open and lists the files written. It writes what `decotune export` writes, by the same
+// function (export_set in the app's export.hpp).
 #include <QDialog>
 #include <QString>
 #include <optional>
@@ -16,8 +19,10 @@ class QCheckBox;
 class QComboBox;
 class QLabel;
 class QLineEdit;
+class QFormLayout;
 class QPlainTextEdit;
 class QPushButton;
+class QSpinBox;
 
 namespace decotune::gui {
 
@@ -33,10 +38,11 @@ class ExportDialog : public QDialog {
   ExportDialog(const decotune::presets::Preset& preset, const QString& preset_source,
                QWidget* parent = nullptr);
 
-  /// Writes the export in the chosen format (and Force) to `path`, all files or none, as
-  /// `decotune export --out path` does. False, with the reason in *error and in
-  /// status_label(), when the path cannot take it, the set is refused or a file cannot be
-  /// written (nothing is left behind then).
+  /// Writes the export in the chosen format (with Force, and for px4-params the vehicle id) to
+  /// `path`, a file or for px4-module and ardupilot-library a folder, all files or none, as
+  /// `decotune export --out path` does, and lists the files written in status_label(). False,
+  /// with the reason in *error and in status_label(), when the path cannot take it, the set is
+  /// refused or a file cannot be written (nothing is left behind then).
   bool export_to(const QString& path, QString* error = nullptr);
 
   /// The chosen format.
@@ -51,8 +57,14 @@ class ExportDialog : public QDialog {
   QComboBox* format_box() const noexcept { return format_; }
   QLineEdit* path_edit() const noexcept { return path_; }
   QPushButton* browse_button() const noexcept { return browse_; }
-  /// The text the chosen format writes to the output file.
+  /// The MAVLink system id a px4-params file is for (--vehicle-id, 1..255, default 1); shown
+  /// for px4-params only.
+  QSpinBox* vehicle_id_box() const noexcept { return vehicle_id_; }
+  /// The text the chosen format writes to the output file (for a folder format, to the file
+  /// that names the parameters: module.yaml, AP_Decotune.cpp).
   QPlainTextEdit* preview() const noexcept { return preview_; }
+  /// What the preview shows ("Preview of the output file:", "Preview of module.yaml, ...").
+  QLabel* preview_label() const noexcept { return preview_label_; }
   /// The refusal and the failed rules; hidden when the set passes every error-severity rule.
   QLabel* refusal_label() const noexcept { return refusal_; }
   QCheckBox* force_box() const noexcept { return force_; }
@@ -64,14 +76,19 @@ class ExportDialog : public QDialog {
   void update_preview();
   void update_state();
   void browse();
+  /// What the chosen format takes beyond the set: the vehicle id for px4-params.
+  decotune::cli::ExportOptions options() const;
 
   decotune::presets::Preset preset_;
   decotune::cli::ExportProvenance provenance_;
   std::vector<QString> written_;
 
   QComboBox* format_{nullptr};
+  QFormLayout* form_{nullptr};
   QLineEdit* path_{nullptr};
   QPushButton* browse_{nullptr};
+  QSpinBox* vehicle_id_{nullptr};
+  QLabel* preview_label_{nullptr};
   QPlainTextEdit* preview_{nullptr};
   QLabel* refusal_{nullptr};
   QCheckBox* force_{nullptr};

@@ -1,7 +1,9 @@
-// The export dialog (app/gui/export_dialog.hpp): every format writes the bytes `decotune export`
-// writes, c-header with the implementation beside it; the preview is the text written; a set
-// failing an error-severity rule is refused (nothing written) unless Force; a path that cannot
-// be written reports why and leaves nothing.
+// The export dialog (app/gui/export_dialog.hpp): every format, the folder formats px4-module and
+// ardupilot-library too, writes the bytes `decotune export` writes, c-header with the
+// implementation beside it, and px4-params for the vehicle id chosen as --vehicle-id; the preview
+// is the text written; Export keeps the dialog open and lists the files written; a set failing an
+// error-severity rule is refused (nothing written) unless Force; a path that cannot be written
+// reports why and leaves nothing.
 #include "export_dialog.hpp"
 
 #include <QCheckBox>
@@ -14,6 +16,7 @@
 #include <QLineEdit>
 #include <QPlainTextEdit>
 #include <QPushButton>
+#include <QSpinBox>
 #include <QTemporaryDir>
 #include <QtTest>
 #include <clocale>
@@ -58,8 +61,18 @@ QStringList entries(const QString& dir) {
   return QDir(dir).entryList(QDir::AllEntries | QDir::NoDotAndDotDot | QDir::Hidden, QDir::Name);
 }
 
-const ExportFormat kFormats[] = {ExportFormat::kCHeader, ExportFormat::kJson,
-                                 ExportFormat::kPx4Params, ExportFormat::kArduPilotParam};
+const ExportFormat kFormats[] = {ExportFormat::kCHeader,   ExportFormat::kJson,
+                                 ExportFormat::kPx4Params, ExportFormat::kArduPilotParam,
+                                 ExportFormat::kPx4Module, ExportFormat::kArduPilotLibrary};
+
+/// The files a folder format writes into its folder, by name.
+QStringList folder_files(ExportFormat f) {
+  if (f == ExportFormat::kPx4Module) {
+    return {"CMakeLists.txt",      "Kconfig",    "decotune_estimators.c", "decotune_estimators.h",
+            "decotune_module.cpp", "module.yaml"};
+  }
+  return {"AP_Decotune.cpp", "AP_Decotune.h", "decotune_estimators.cpp", "decotune_estimators.h"};
+}
 
 const char* file_name(ExportFormat f) {
   switch (f) {
@@ -71,9 +84,10 @@ const char* file_name(ExportFormat f) {
       return "vehicle.params";
     case ExportFormat::kArduPilotParam:
       return "vehicle.param";
-    case ExportFormat::kPx4Module:  // folders; the dialog offers the file formats only
+    case ExportFormat::kPx4Module:  // folders
+      return "decotune";
     case ExportFormat::kArduPilotLibrary:
-      return "out";
+      return "AP_Decotune";
   }
   return "out";
 }
@@ -112,16 +126,24 @@ class ExportDialogTest : public QObject {
           {"export", "--preset", "paper", "--format", format, "--out", cli_path.toStdString()});
       QVERIFY2(r.code == 0, r.err.c_str());
 
+      const bool folder = decotune::cli::writes_folder(f);
       const QStringList expected =
           f == ExportFormat::kCHeader
               ? QStringList{"decotune_estimators.c", "decotune_estimators.h", file_name(f)}
               : QStringList{file_name(f)};
       QCOMPARE(entries(gui_dir.filePath("fw")), expected);  // no temporary file left
       QCOMPARE(entries(cli_dir.filePath("fw")), expected);
-      for (const QString& name : expected) {
-        const QByteArray written = read_all(gui_dir.filePath("fw/" + name));
+      // A folder format's files are in the folder --out names.
+      const QString sub = folder ? QString("fw/") + file_name(f) + "/" : QString("fw/");
+      const QStringList files = folder ? folder_files(f) : expected;
+      if (folder) {
+        QCOMPARE(entries(gui_dir.filePath(sub)), files);
+        QCOMPARE(entries(cli_dir.filePath(sub)), files);
+      }
+      for (const QString& name : files) {
+        const QByteArray written = read_all(gui_dir.filePath(sub + name));
         QVERIFY(!written.isEmpty());
-        QCOMPARE(written, read_all(cli_dir.filePath("fw/" + name)));
+        QCOMPARE(written, read_all(cli_dir.filePath(sub + name)));
       }
       // The dialog reports the paths the command line prints, in its order.
       QString cli_lines;
@@ -129,9 +151,115 @@ class ExportDialogTest : public QObject {
         cli_lines += "wrote " + QString(p).replace(gui_dir.path(), cli_dir.path()) + "\n";
       }
       QCOMPARE(cli_lines, QString::fromStdString(r.out));
-      // The preview is what went into the output file (for c-header the parameter header).
-      QCOMPARE(dialog.preview()->toPlainText().toUtf8(), read_all(gui_path));
+      // ... and says so in its status line.
+      QCOMPARE(dialog.status_label()->text(),
+               dialog.written().size() == 1
+                   ? "Wrote " + dialog.written().front() + "."
+                   : QString("Wrote %1 files:\n").arg(dialog.written().size()) +
+                         QStringList(dialog.written().begin(), dialog.written().end()).join("\n"));
+      // The preview is what went into the output file (for c-header the parameter header; for
+      // a folder the file that names the parameters, module.yaml or AP_Decotune.cpp, written
+      // last).
+      QCOMPARE(dialog.preview()->toPlainText().toUtf8(), read_all(dialog.written().back()));
+      if (!folder) QCOMPARE(dialog.written().back(), gui_path);
     }
+  }
+
+  void theFolderFormatsAskForAFolder() {
+    QTemporaryDir dir;
+    QVERIFY(dir.isValid());
+    ExportDialog dialog(presets::load_preset("paper"), "paper");
+    dialog.path_edit()->setText(dir.filePath("decotune_params.h"));
+    dialog.set_format(ExportFormat::kPx4Module);
+    // The proposed name follows: the module's folder name in a PX4 tree.
+    QCOMPARE(dialog.path_edit()->text(), dir.filePath("decotune"));
+    QVERIFY(dialog.preview_label()->text().startsWith("Preview of module.yaml"));
+    QVERIFY(dialog.preview()->toPlainText().contains("module_name: decotune\n"));
+    QVERIFY(dialog.export_button()->isEnabled());
+    dialog.set_format(ExportFormat::kArduPilotLibrary);
+    QCOMPARE(dialog.path_edit()->text(), dir.filePath("AP_Decotune"));
+    QVERIFY(dialog.preview_label()->text().startsWith("Preview of AP_Decotune.cpp"));
+    QVERIFY(dialog.preview()->toPlainText().contains("AP_GROUPINFO(\"TS\", 1, AP_Decotune"));
+    // A file is not a folder: said, and Export is off.
+    const QString file = dir.filePath("afile");
+    {
+      QFile f(file);
+      QVERIFY(f.open(QIODevice::WriteOnly));
+      f.write("x\n");
+    }
+    dialog.path_edit()->setText(file);
+    QVERIFY(!dialog.export_button()->isEnabled());
+    QVERIFY2(dialog.status_label()->text().contains("Output folder: expected a folder"),
+             qPrintable(dialog.status_label()->text()));
+    // An existing folder takes the files.
+    dialog.path_edit()->setText(dir.path());
+    QVERIFY(dialog.export_button()->isEnabled());
+    QString error;
+    QVERIFY2(dialog.export_to(dir.path(), &error), qPrintable(error));
+    QCOMPARE(entries(dir.path()),
+             QStringList({"AP_Decotune.cpp", "AP_Decotune.h", "afile", "decotune_estimators.cpp",
+                          "decotune_estimators.h"}));
+  }
+
+  void thePx4ParamsFileIsForTheChosenVehicle() {
+    ExportDialog dialog(presets::load_preset("paper"), "paper");
+    QSpinBox* id = dialog.vehicle_id_box();
+    QCOMPARE(id->value(), 1);  // --vehicle-id's default
+    QCOMPARE(id->minimum(), 1);
+    QCOMPARE(id->maximum(), 255);
+    QVERIFY(id->isHidden());  // c-header: no vehicle
+    dialog.set_format(ExportFormat::kPx4Params);
+    QVERIFY(!id->isHidden());
+    QVERIFY(dialog.preview()->toPlainText().contains("\n1\t1\tDECO_TS\t"));
+    id->setValue(42);
+    QVERIFY(dialog.preview()->toPlainText().startsWith(
+        "# Onboard parameters for Vehicle 42, exported by decotune"));
+    QVERIFY(dialog.preview()->toPlainText().contains("\n42\t1\tDECO_TS\t"));
+
+    QTemporaryDir gui_dir, cli_dir;
+    QVERIFY(gui_dir.isValid() && cli_dir.isValid());
+    QString error;
+    QVERIFY2(dialog.export_to(gui_dir.filePath("v.params"), &error), qPrintable(error));
+    const CliRun r = run_cli({"export", "--preset", "paper", "--format", "px4-params", "--out",
+                              cli_dir.filePath("v.params").toStdString(), "--vehicle-id", "42"});
+    QVERIFY2(r.code == 0, r.err.c_str());
+    QCOMPARE(read_all(gui_dir.filePath("v.params")), read_all(cli_dir.filePath("v.params")));
+
+    // The other formats name no vehicle: the id is hidden and not passed (export_files refuses
+    // a --vehicle-id with them).
+    for (ExportFormat f : kFormats) {
+      if (f == ExportFormat::kPx4Params) continue;
+      dialog.set_format(f);
+      QVERIFY(id->isHidden());
+      QVERIFY(!dialog.preview()->toPlainText().isEmpty());
+      const QString out = gui_dir.filePath(QString("other/") + file_name(f));
+      QVERIFY2(dialog.export_to(out, &error), qPrintable(error));
+    }
+  }
+
+  void exportKeepsTheDialogOpenAndListsTheFilesWritten() {
+    QTemporaryDir dir;
+    QVERIFY(dir.isValid());
+    ExportDialog dialog(presets::load_preset("paper"), "paper");
+    dialog.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&dialog));
+    dialog.set_format(ExportFormat::kPx4Module);
+    const QString folder = dir.filePath("decotune");
+    dialog.path_edit()->setText(folder);
+    dialog.export_button()->click();
+    QVERIFY(dialog.isVisible());  // not closed: the status line says what was written
+    QCOMPARE(dialog.written().size(), std::size_t{6});
+    const QString status = dialog.status_label()->text();
+    QVERIFY2(status.startsWith("Wrote 6 files:\n"), qPrintable(status));
+    for (const QString& name : folder_files(ExportFormat::kPx4Module)) {
+      QVERIFY2(status.contains(QDir(folder).filePath(name)), qPrintable(status));
+    }
+    // The next export, the parameter file for the module, from the same dialog.
+    dialog.set_format(ExportFormat::kPx4Params);
+    dialog.path_edit()->setText(dir.filePath("decotune.params"));
+    dialog.export_button()->click();
+    QVERIFY(dialog.isVisible());
+    QCOMPARE(dialog.status_label()->text(), "Wrote " + dir.filePath("decotune.params") + ".");
   }
 
   void thePreviewFollowsTheFormatAndTheProposedNameToo() {
