@@ -219,6 +219,9 @@ class FirmwareSolver : public ::testing::Test {
     dir_.write("count.h", "float counted_powf(float x, float a);\n");
   }
   /// Builds the driver with the firmware under `flags`; false (with a failure) if it did not.
+  /// Builds the driver with the firmware under `flags`; false (with a failure) if it did not.
+  /// Both are compiled alike, so that the driver's exact roots are of the float equation the
+  /// firmware solves (contraction fuses the same expressions in both).
   bool build(const std::string& flags, const std::string& exe) {
     const std::string src =
         std::string(DECOTUNE_SOURCE_DIR) + "/tests/firmware_stress/solver_stress.c";
@@ -237,7 +240,7 @@ class FirmwareSolver : public ::testing::Test {
     return parse_families(read_all(dir_.path() / "out.txt"));
   }
   static void expect_within_bounds(const std::map<std::string, Family>& families,
-                                   const std::string& build) {
+                                   const std::string& build, bool check_roots = true) {
     ASSERT_FALSE(families.empty()) << build;
     for (const auto& [name, f] : families) {
       const bool other_dt = name.find("-dt-") != std::string::npos;
@@ -246,6 +249,7 @@ class FirmwareSolver : public ::testing::Test {
       EXPECT_LE(f.observer_max, kObserverBound) << build << " " << name;
       // Every root within the stop width 8 FLT_EPSILON S of the exact root of the same float
       // equation, plus rounding (11 in all, theory.md 4.2.1).
+      if (!check_roots) continue;
       EXPECT_LE(f.error_max, 11.0) << build << " " << name;
       EXPECT_LE(f.observer_error_max, 11.0) << build << " " << name;
     }
@@ -284,10 +288,15 @@ TEST_F(FirmwareSolver, FmaContractionAndOptimisationLevelsKeepTheBoundAndTheCost
   // FMA contraction, GNU C's default where the chip has FMA (x86 with -mfma here).
   const bool fma = read_all("/proc/cpuinfo").find(" fma") != std::string::npos;
   if (fma) builds.push_back({"-std=gnu11 -O2 -mfma -ffp-contract=fast", "fma"});
+  // PX4 builds its modules with -funsafe-math-optimizations. Reassociation changes the float
+  // equation itself (the rounding of e1(0) = xh1 - y1 + Ts y2, which near the position term's
+  // kink moves the root by far more than the solve's precision) differently in the driver's
+  // exact roots than in the step, so there only the bounds and the cost are held.
+  builds.push_back({"-std=gnu11 -O2 -funsafe-math-optimizations", "unsafe"});
   for (const auto& [flags, exe] : builds) {
     ASSERT_TRUE(build(flags, exe));
     const auto families = run(exe, "random 100000");
-    expect_within_bounds(families, flags);
+    expect_within_bounds(families, flags, exe != "unsafe");
     for (const auto& [name, f] : families) {
       // The mean cost under another contraction or optimisation: at most 1.5 times.
       EXPECT_LE(f.corrector_mean, 1.5 * plain.at(name).corrector_mean) << flags << " " << name;
