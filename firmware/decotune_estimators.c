@@ -7,8 +7,219 @@
 
 /* The power function; a build may substitute its own (the host tests count the calls). */
 #ifndef DECO_POWF
+#ifdef DECO_FAST_POW
+#define DECO_POWF deco_fast_powf /* defined in the block below */
+#else
 #define DECO_POWF powf
 #endif
+#endif
+
+#ifdef DECO_FAST_POW
+/* deco_fast_powf(x, a) = x^a without powf (docs/firmware.md section 2.2), for the estimators'
+ * |x|^a with x > 0 finite (subnormal to FLT_MAX) and any finite a. On an 8-bit target every float
+ * operation is a library call (on the ATmega2560 about 100 cycles an addition, 160 a
+ * multiplication), so the work is done in 32-bit fixed point instead, where a multiply-add costs
+ * about 120 and carries 8 bits more than float:
+ *   x = m 2^e, m in [1, 2); m r = 1 + u, u in [0, 1/4), r one of 1, 13/16, 11/16, 5/8 (exact in
+ *   integers); log2 m = u P(u) - log2 r, P of degree 5 (within 1.2e-9, over every m);
+ *   y = a (e + log2 m) as an integer part n and a 32-bit fraction f, with a e exact, so that no
+ *   precision is lost however large |y| (to 150) is; 2^y = 2^n (1 + f Q(f)), Q of degree 5
+ *   (within 6.5e-9 relative); the mantissa rounded to 24 bits and 2^n put into the exponent
+ *   field, subnormal results rounded, +inf above FLT_MAX and 0 below half the smallest subnormal,
+ *   as powf gives them.
+ * Relative error at most 7e-8 + 1.5e-9 |a| (1e-7 for |a| <= 20) where x^a is a normal float: the
+ * rounding (2^-24), 2^f's 6.5e-9 and ln 2 times y's error, |a| (1.2e-9 + 2^-30) + 2^-31. The
+ * coefficients come from scripts/fast_pow_coefficients.cpp (Remez fits rounded to the formats
+ * below). x = 0, +inf, NaN and a = 0, +-inf, NaN give what powf gives; a negative x gives NaN
+ * (powf gives a real result for an integer a). The products take only the high 32 bits of
+ * 32 x 32, as three 16 x 16 -> 32 bit multiplies (the low one dropped: 0 to 2 units below). */
+#include <string.h> /* memcpy: a float's bits */
+
+/* log2(1 + u) = u P(u), P(u) = P0 - u (P1 - u (P2 - u (P3 - u (P4 - u P5)))): P0 in Q31, the
+ * others in Q32 (units of 2^-31, 2^-32). */
+#define DECO_FP_P0 0xb8aa3988u /* 1.44269484665 */
+#define DECO_FP_P1 0xb8a935d0u /* 0.721331942846 */
+#define DECO_FP_P2 0x7b00b7b1u /* 0.480479698924 */
+#define DECO_FP_P3 0x5afd6601u /* 0.355429053427 */
+#define DECO_FP_P4 0x411b1933u /* 0.254319739298 */
+#define DECO_FP_P5 0x1f47a3b9u /* 0.122186882663 */
+/* 2^f = 1 + f Q(f), Q(f) = Q0 + f (Q1 + f (Q2 + f (Q3 + f (Q4 + f Q5)))): Q0 in Q31, the others
+ * in Q32. */
+#define DECO_FP_Q0 0x58b90ad8u /* 0.693147044443 */
+#define DECO_FP_Q1 0x3d7faaf3u /* 0.240229305552 */
+#define DECO_FP_Q2 0x0e34488au /* 0.0554852806187 */
+#define DECO_FP_Q3 0x027a1724u /* 0.0096754515669 */
+#define DECO_FP_Q4 0x0051b593u /* 0.00124678464464 */
+#define DECO_FP_Q5 0x000e2a0cu /* 0.000216129149533 */
+/* -log2 r for r = 13/16, 11/16, 5/8, Q32. */
+#define DECO_FP_LOG2_R1 0x4caffb8eu /* 0.299560281859 */
+#define DECO_FP_LOG2_R2 0x8a62b07fu /* 0.540568381363 */
+#define DECO_FP_LOG2_R3 0xad961ed1u /* 0.678071905113 */
+
+/* GCC: deco_fast_powf is unused when the build maps DECO_POWF to a function of its own, and the
+ * product below is worth inlining at each of its 13 uses (on the AVR its 16 x 16 bit multiplies
+ * then clobber few registers instead of all a call may). */
+#ifdef __GNUC__
+#define DECO_FP_MAYBE_UNUSED __attribute__((unused))
+#define DECO_FP_INLINE __attribute__((always_inline)) static inline
+#else
+#define DECO_FP_MAYBE_UNUSED
+#define DECO_FP_INLINE static inline
+#endif
+
+/* The high 32 bits of a b, less the low 16 x 16 bit partial product (0 to 2 below). */
+DECO_FP_INLINE uint32_t deco_fp_mulhi(uint32_t a, uint32_t b) {
+#ifdef __AVR__
+  /* The same sum; avr-gcc multiplies 16-bit halves read from memory with its 16 x 16 -> 32 bit
+   * routine, but halves made by shifts with its 32 x 32 one (three times slower). */
+  uint16_t x[2], y[2];
+  memcpy(x, &a, sizeof x);
+  memcpy(y, &b, sizeof y);
+  return (uint32_t)x[1] * y[1] + (((uint32_t)x[1] * y[0]) >> 16) + (((uint32_t)x[0] * y[1]) >> 16);
+#else
+  const uint32_t a1 = a >> 16, a0 = a & 0xffffu, b1 = b >> 16, b0 = b & 0xffffu;
+  return a1 * b1 + ((a1 * b0) >> 16) + ((a0 * b1) >> 16);
+#endif
+}
+
+/* v >> k and v << k for k >= 0, 0 for k >= 32, in steps of 16, 8 and single bits (an 8-bit
+ * target shifts a 32-bit word one bit at a time). */
+static uint32_t deco_fp_shr(uint32_t v, int16_t k) {
+  if (k >= 32) return 0;
+  if (k & 16) v >>= 16;
+  if (k & 8) v >>= 8;
+  return v >> (k & 7);
+}
+static uint32_t deco_fp_shl(uint32_t v, int16_t k) {
+  if (k >= 32) return 0;
+  if (k & 16) v <<= 16;
+  if (k & 8) v <<= 8;
+  return v << (k & 7);
+}
+
+/* v 2^-k as an integer part (v >> k) and a Q32 fraction, for k >= 0. */
+static uint32_t deco_fp_frac(uint32_t v, int16_t k) {
+  return k <= 32 ? deco_fp_shl(v, (int16_t)(32 - k)) : deco_fp_shr(v, (int16_t)(k - 32));
+}
+
+/* The biased exponent field of a float's bits (shifts by 16 are byte moves on an 8-bit target,
+ * a shift by 23 is 23 single ones). */
+static uint8_t deco_fp_exponent(uint32_t bits) { return (uint8_t)((uint16_t)(bits >> 16) >> 7); }
+
+/* x^a where x or a is 0, infinite or NaN, or x < 0. */
+static float deco_fp_special(float x, float a) {
+  if (isnan(a)) return x == 1.0f ? 1.0f : a;
+  if (isnan(x)) return a == 0.0f ? 1.0f : x;
+  if (x < 0.0f) return NAN;
+  if (x == 0.0f) return a > 0.0f ? 0.0f : (a < 0.0f ? INFINITY : 1.0f);
+  if (isinf(x)) return a > 0.0f ? INFINITY : (a < 0.0f ? 0.0f : 1.0f);
+  if (x == 1.0f) return 1.0f; /* a = +-inf from here */
+  return (x > 1.0f) == (a > 0.0f) ? INFINITY : 0.0f;
+}
+
+static DECO_FP_MAYBE_UNUSED float deco_fast_powf(float x, float a) {
+  uint32_t bx, ba, m, am, u, s, l, p1, p2, i1, f1, i2, f2, zf, bits;
+  int16_t e, ea, up = 0, n;
+  int32_t zi;
+  float r;
+  memcpy(&bx, &x, sizeof bx);
+  memcpy(&ba, &a, sizeof ba);
+  /* x = +-0, negative, infinite or NaN; a infinite or NaN. */
+  if (bx - 1u >= 0x7f7fffffu || (ba & 0x7f800000u) == 0x7f800000u) {
+    return deco_fp_special(x, a);
+  }
+  ea = deco_fp_exponent(ba);
+  if (ea == 0) return 1.0f; /* a = 0 or subnormal: |a log2 x| < 2^-118 */
+  ea = (int16_t)(ea - 127); /* |a| = am 2^(ea - 23), am in [2^23, 2^24) */
+  am = (ba & 0x7fffffu) | 0x800000u;
+  if (ea > 14) { /* |a| >= 2^15: y computed for a 2^-up, then doubled up times */
+    up = (int16_t)(ea - 14);
+    ea = 14;
+  }
+
+  /* x = m 2^(e - 23), m in [2^23, 2^24). */
+  e = deco_fp_exponent(bx);
+  m = bx & 0x7fffffu;
+  if (e == 0) { /* subnormal */
+    e = 1;
+    while (m < 0x8000u) {
+      m <<= 8;
+      e = (int16_t)(e - 8);
+    }
+    while (m < 0x800000u) {
+      m <<= 1;
+      e = (int16_t)(e - 1);
+    }
+  } else {
+    m |= 0x800000u;
+  }
+  e = (int16_t)(e - 127);
+
+  /* log2(m 2^-23) = log2(1 + u) - log2 r, u = m r 2^-23 - 1 in [0, 1/4) as Q32 (exact). */
+  {
+    const uint8_t j = (uint8_t)((uint8_t)(m >> 16) >> 5) & 3u;
+    /* u = m 32 r 2^-5 - 2^32 = (m r 2^-23 - 1) 2^32: the product wraps past 2^32 exactly once. */
+    const uint16_t r32 = j == 0 ? 512u : (j == 1 ? 416u : (j == 2 ? 352u : 320u));
+    u = m * r32;
+    s = DECO_FP_P5;
+    s = DECO_FP_P4 - deco_fp_mulhi(u, s);
+    s = DECO_FP_P3 - deco_fp_mulhi(u, s);
+    s = DECO_FP_P2 - deco_fp_mulhi(u, s);
+    s = DECO_FP_P1 - deco_fp_mulhi(u, s);
+    s = DECO_FP_P0 - (deco_fp_mulhi(u, s) >> 1); /* P(u), Q31 */
+    l = (deco_fp_mulhi(u << 2, s) + 1u) >> 1;    /* u P(u), Q32 */
+    l += j == 0 ? 0u : (j == 1 ? DECO_FP_LOG2_R1 : (j == 2 ? DECO_FP_LOG2_R2 : DECO_FP_LOG2_R3));
+  }
+
+  /* z = |a| (e + l 2^-32) = zi + zf 2^-32 (zf in [0, 2^32)): |a| |e| = p1 2^(ea - 23) exactly,
+   * |a| l 2^-32 = p2 2^(ea - 31) to 2 units of 2^(ea - 31). */
+  p1 = am * (uint8_t)(e < 0 ? -e : e); /* |e| <= 149 */
+  p2 = deco_fp_mulhi(am << 8, l);
+  i1 = deco_fp_shr(p1, (int16_t)(23 - ea));
+  f1 = deco_fp_frac(p1, (int16_t)(23 - ea));
+  i2 = deco_fp_shr(p2, (int16_t)(31 - ea));
+  f2 = deco_fp_frac(p2, (int16_t)(31 - ea));
+  if (e >= 0) {
+    zf = f1 + f2;
+    zi = (int32_t)(i1 + i2 + (zf < f2 ? 1u : 0u));
+  } else {
+    zf = f2 - f1;
+    zi = (int32_t)i2 - (int32_t)i1 - (f2 < f1 ? 1 : 0);
+  }
+  if (ba >> 31) { /* y = -z */
+    zi = zf ? -zi - 1 : -zi;
+    zf = 0u - zf;
+  }
+  for (; up > 0 && zi >= -256 && zi < 256; --up) { /* y = z 2^up */
+    zi = 2 * zi + (int32_t)(zf >> 31);
+    zf <<= 1;
+  }
+  if (zi >= 128) return INFINITY; /* 2^y >= 2^128 */
+  if (zi < -151) return 0.0f;     /* 2^y < 2^-151: below half the smallest subnormal */
+  n = (int16_t)zi;
+
+  /* 2^(zf 2^-32) = 1 + s 2^-31. */
+  s = DECO_FP_Q5;
+  s = DECO_FP_Q4 + deco_fp_mulhi(zf, s);
+  s = DECO_FP_Q3 + deco_fp_mulhi(zf, s);
+  s = DECO_FP_Q2 + deco_fp_mulhi(zf, s);
+  s = DECO_FP_Q1 + deco_fp_mulhi(zf, s);
+  s = DECO_FP_Q0 + (deco_fp_mulhi(zf, s) >> 1); /* Q(f), Q31 */
+  s = deco_fp_mulhi(zf, s);                     /* f Q(f), Q31 */
+  if (s > 0x7fffffffu) s = 0x7fffffffu;         /* 2^f < 2 */
+
+  n = (int16_t)(n + 127); /* the biased exponent */
+  if (n >= 1) {
+    /* The fraction rounded to 23 bits; a carry out of it raises the exponent (to +inf at 255). */
+    bits = ((uint32_t)(uint16_t)(n << 7) << 16) + ((s + 0x80u) >> 8);
+  } else {
+    /* Subnormal: (2^31 + s) 2^(n - 158) is (2^31 + s) 2^(n - 9) units of 2^-149, rounded. */
+    bits = (deco_fp_shr(0x80000000u + s, (int16_t)(8 - n)) + 1u) >> 1;
+  }
+  memcpy(&r, &bits, sizeof r);
+  return r;
+}
+#endif /* DECO_FAST_POW */
 
 /* m with the sign of s, for m >= 0 (the sign of a zero s does not matter here). */
 static float deco_with_sign(float m, float s) { return s < 0.0f ? -m : m; }
