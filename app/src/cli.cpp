@@ -173,6 +173,9 @@ int run(int argc, const char* const* argv, std::ostream& out, std::ostream& err)
       ->required();
   export_cmd->add_option("--vehicle-id", exp.vehicle_id,
                          "px4-params: the MAVLink system id of the vehicle, 1..255 (default 1)");
+  export_cmd->add_flag("--fast-pow", exp.fast_pow,
+                       "c-header, px4-module, ardupilot-library: the estimators' powers by "
+                       "deco_fast_powf instead of powf (docs/firmware.md section 2.2)");
   export_cmd->add_flag("--force", exp.force,
                        "Export a set that fails error-severity rules of check, recording them "
                        "in the file");

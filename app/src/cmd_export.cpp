@@ -40,6 +40,13 @@ int run_export(const ExportArgs& args, std::ostream& out, std::ostream& err) {
     }
     options.vehicle_id = id;
   }
+  if (args.fast_pow) {
+    if (!writes_c_code(*format)) {
+      throw UsageError("--fast-pow: expected no --fast-pow with --format " + args.format +
+                       " (it writes no C code; c-header, px4-module and ardupilot-library do)");
+    }
+    options.fast_pow = true;
+  }
   const fs::path target(args.out);
   if (const std::string problem = export_target_problem(*format, target); !problem.empty()) {
     throw UsageError("--out: " + problem);

@@ -119,6 +119,8 @@ struct ExportArgs {
   std::string out;     ///< the file; c-header writes decotune_estimators.h and .c beside it
   bool force{false};   ///< export a set that fails error-severity rules (recorded in the file)
   std::optional<std::string> vehicle_id;  ///< --vehicle-id as given: px4-params only, 1..255
+  /// --fast-pow: the C code with deco_fast_powf (c-header, px4-module, ardupilot-library only)
+  bool fast_pow{false};
 };
 int run_export(const ExportArgs& args, std::ostream& out, std::ostream& err);
 

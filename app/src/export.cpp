@@ -99,8 +99,10 @@ std::ostringstream classic_stream() {
   return o;
 }
 
+/// The provenance comment's lines; `pow`, when given, is a line on the power function the C code
+/// beside the file uses.
 void provenance_lines(std::ostream& o, const ExportProvenance& p, const EstimatorSet& set,
-                      const char* prefix) {
+                      const char* prefix, const char* pow = nullptr) {
   o << prefix << "decotune " << sanitise_comment(p.version) << '\n';
   o << prefix << "preset: " << sanitise_comment(p.preset_name) << " (from "
     << sanitise_comment(p.preset_source) << ", content hash FNV-1a 64 " << p.preset_hash << ")\n";
@@ -109,8 +111,15 @@ void provenance_lines(std::ostream& o, const ExportProvenance& p, const Estimato
   if (!p.tuning.empty()) o << prefix << "tuning: " << sanitise_comment(p.tuning) << '\n';
   o << prefix << "discretisation: " << to_string(set.discretisation)
     << ", Ts = " << text(set.sample_period_s) << " s\n";
+  if (pow != nullptr) o << prefix << "pow: " << pow << '\n';
   failed_rules_lines(o, p, prefix);
 }
+
+constexpr const char* kPowfLine =
+    "powf of the C library (decotune export --fast-pow writes the estimators with deco_fast_powf)";
+constexpr const char* kFastPowLine =
+    "deco_fast_powf (exported with --fast-pow: decotune_estimators.c defines DECO_FAST_POW; "
+    "relative error at most 7e-8 + 1.5e-9 |a|, docs/firmware.md section 2.2)";
 
 }  // namespace
 
@@ -143,6 +152,20 @@ std::string_view to_string(ExportFormat f) noexcept {
 
 bool writes_folder(ExportFormat f) noexcept {
   return f == ExportFormat::kPx4Module || f == ExportFormat::kArduPilotLibrary;
+}
+
+bool writes_c_code(ExportFormat f) noexcept {
+  return f == ExportFormat::kCHeader || writes_folder(f);
+}
+
+std::string exported_estimators_c_text(bool fast_pow) {
+  if (!fast_pow) return std::string(estimators_c_text());
+  return "/* Exported by decotune with --fast-pow: the estimators' powers are computed by\n"
+         " * deco_fast_powf below instead of powf (docs/firmware.md section 2.2). */\n"
+         "#ifndef DECO_FAST_POW\n"
+         "#define DECO_FAST_POW 1\n"
+         "#endif\n\n" +
+         std::string(estimators_c_text());
 }
 
 std::optional<ExportFormat> parse_export_format(std::string_view name) noexcept {
@@ -221,7 +244,8 @@ void require_float(double value, Channel ch, const char* estimator, const char* 
 
 }  // namespace
 
-std::string c_header_text(const EstimatorSet& set, const ExportProvenance& provenance) {
+std::string c_header_text(const EstimatorSet& set, const ExportProvenance& provenance,
+                          bool fast_pow) {
   std::ostringstream o = classic_stream();
   o << "/* decotune_params.h: estimator parameters exported by decotune (docs/firmware.md).\n"
        " * Use with decotune_estimators.h / .c, written beside this file:\n"
@@ -229,7 +253,7 @@ std::string c_header_text(const EstimatorSet& set, const ExportProvenance& prove
        " *   static deco_corrector_state_t sx = {0};\n"
        " *   deco_corrector_step(&cx, &sx, y1, y2, DECO_SAMPLE_PERIOD_S);\n"
        " *\n";
-  provenance_lines(o, provenance, set, " * ");
+  provenance_lines(o, provenance, set, " * ", fast_pow ? kFastPowLine : kPowfLine);
   o << " */\n"
        "#ifndef DECOTUNE_PARAMS_H\n"
        "#define DECOTUNE_PARAMS_H\n\n"
@@ -463,12 +487,19 @@ std::vector<ExportFile> export_files(const EstimatorSet& set, const ExportProven
                                 std::string(to_string(format)) +
                                 " (only a px4-params file names the vehicle)");
   }
+  if (options.fast_pow && !writes_c_code(format)) {
+    throw std::invalid_argument("fast pow: expected none with the format " +
+                                std::string(to_string(format)) +
+                                " (it writes no C code; c-header, px4-module and "
+                                "ardupilot-library do)");
+  }
+  const std::string estimators_c = exported_estimators_c_text(options.fast_pow);
   std::vector<ExportFile> files;
   switch (format) {
     case ExportFormat::kCHeader:
       files.push_back({target.parent_path() / kImplementationH, std::string(estimators_h_text())});
-      files.push_back({target.parent_path() / kImplementationC, std::string(estimators_c_text())});
-      files.push_back({target, c_header_text(set, provenance)});
+      files.push_back({target.parent_path() / kImplementationC, estimators_c});
+      files.push_back({target, c_header_text(set, provenance, options.fast_pow)});
       break;
     case ExportFormat::kJson:
       files.push_back({target, json_text(set, provenance)});
@@ -484,7 +515,7 @@ std::vector<ExportFile> export_files(const EstimatorSet& set, const ExportProven
       // time; the same check refuses a set whose constants overflow float.
       (void)c_header_text(set, provenance);
       files.push_back({target / kImplementationH, std::string(estimators_h_text())});
-      files.push_back({target / kImplementationC, std::string(estimators_c_text())});
+      files.push_back({target / kImplementationC, estimators_c});
       files.push_back({target / "CMakeLists.txt", px4_module_cmake_text()});
       files.push_back({target / "Kconfig", px4_module_kconfig_text()});
       files.push_back({target / "decotune_module.cpp", px4_module_cpp_text(set, provenance)});
@@ -495,7 +526,7 @@ std::vector<ExportFile> export_files(const EstimatorSet& set, const ExportProven
       // ArduPilot's build compiles a library's .cpp files only: the C99 source goes in as
       // C++ (it is written to compile as both).
       files.push_back({target / kImplementationH, std::string(estimators_h_text())});
-      files.push_back({target / "decotune_estimators.cpp", std::string(estimators_c_text())});
+      files.push_back({target / "decotune_estimators.cpp", estimators_c});
       files.push_back({target / "AP_Decotune.h", ardupilot_library_h_text(set, provenance)});
       files.push_back({target / "AP_Decotune.cpp", ardupilot_library_cpp_text(set, provenance)});
       break;

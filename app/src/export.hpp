@@ -34,12 +34,19 @@ std::optional<ExportFormat> parse_export_format(std::string_view name) noexcept;
 /// Whether `--out` names the folder the export writes its files into (px4-module,
 /// ardupilot-library) rather than a file.
 [[nodiscard]] bool writes_folder(ExportFormat f) noexcept;
+/// Whether the export writes the reference C implementation (decotune_estimators.h and .c, or
+/// .cpp for ardupilot-library): c-header, px4-module and ardupilot-library.
+[[nodiscard]] bool writes_c_code(ExportFormat f) noexcept;
 
 /// What an export writes beyond the set itself.
 struct ExportOptions {
   /// The MAVLink system id of the vehicle a px4-params file is for (its Vehicle-Id column),
   /// 1..255.
   int vehicle_id = 1;
+  /// The estimators' powers by deco_fast_powf instead of powf (docs/firmware.md section 2.2):
+  /// the decotune_estimators.c written starts with `#define DECO_FAST_POW 1`. For the formats
+  /// that write the C code only (writes_c_code).
+  bool fast_pow = false;
 };
 /// The MAVLink system ids: 1..255 (0 is the broadcast id, no vehicle has it).
 inline constexpr int kMinVehicleId = 1;
@@ -80,10 +87,13 @@ void failed_rules_lines(std::ostream& o, const ExportProvenance& p, const char* 
 /// with %.9g, with ".0" where it would otherwise be an integer, and the suffix f ("30.0f").
 std::string float_literal(double value);
 
-/// The parameter header: include guards, `#include "decotune_estimators.h"`, the provenance,
-/// DECO_SAMPLE_PERIOD_S and per channel DECO_<C>_CORRECTOR and DECO_<C>_OBSERVER (initialisers
-/// of deco_corrector_params_t and deco_observer_params_t, derived constants computed in double).
-std::string c_header_text(const EstimatorSet& set, const ExportProvenance& provenance);
+/// The parameter header: include guards, `#include "decotune_estimators.h"`, the provenance
+/// (with which power function the estimators beside it use: powf, or deco_fast_powf when
+/// `fast_pow`), DECO_SAMPLE_PERIOD_S and per channel DECO_<C>_CORRECTOR and DECO_<C>_OBSERVER
+/// (initialisers of deco_corrector_params_t and deco_observer_params_t, derived constants
+/// computed in double).
+std::string c_header_text(const EstimatorSet& set, const ExportProvenance& provenance,
+                          bool fast_pow = false);
 
 /// The set as one JSON document: provenance, Ts, discretisation and per channel the paper's
 /// parameters and the derived constants.
@@ -136,6 +146,10 @@ std::string ardupilot_library_cpp_text(const EstimatorSet& set, const ExportProv
 /// firmware/decotune_estimators.h and .c as compiled in.
 std::string_view estimators_h_text() noexcept;
 std::string_view estimators_c_text() noexcept;
+/// The decotune_estimators.c an export writes: estimators_c_text(), after a comment and
+/// `#define DECO_FAST_POW 1` when `fast_pow` (so the powers go to deco_fast_powf whatever the
+/// build's flags, unless the build maps DECO_POWF to a function of its own).
+std::string exported_estimators_c_text(bool fast_pow);
 
 // ---------------------------------------------------------------------------------------------
 // The export
@@ -170,7 +184,8 @@ void write_all_or_none(const std::vector<ExportFile>& files);
 /// header; for px4-module and ardupilot-library the files in the folder `target` (the
 /// estimators first, the file that names the parameters last); otherwise `target` alone. For a
 /// file format the last file is always `target`. Writes nothing; throws std::invalid_argument
-/// for a set the format cannot carry (a constant beyond float's range) or options it refuses.
+/// for a set the format cannot carry (a constant beyond float's range) or options it refuses
+/// (a vehicle id but for px4-params, fast_pow for a format without C code).
 std::vector<ExportFile> export_files(const EstimatorSet& set, const ExportProvenance& provenance,
                                      ExportFormat format, const std::filesystem::path& target,
                                      const ExportOptions& options = {});
