@@ -15,6 +15,18 @@ target_compile_definitions(decotune_tests PRIVATE
   DECOTUNE_CLI="$<TARGET_FILE:decotune>")
 add_dependencies(decotune_tests decotune)
 decotune_warnings(decotune_tests)
+# The reference C implementation under firmware/ built in twice, with powf and with DECO_FAST_POW
+# (fast_pow_firmware.c, for fast_pow_test.cpp): C99 with the warnings the firmware is held to.
+foreach(variant libm fast)
+  add_library(decotune_test_firmware_${variant} OBJECT fast_pow_firmware.c)
+  set_target_properties(decotune_test_firmware_${variant} PROPERTIES
+                        C_STANDARD 99 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF)
+  target_compile_options(decotune_test_firmware_${variant} PRIVATE
+                         -Wall -Wextra -Wpedantic -Wdouble-promotion
+                         $<$<BOOL:${DECOTUNE_WERROR}>:-Werror>)
+  target_link_libraries(decotune_tests PRIVATE decotune_test_firmware_${variant})
+endforeach()
+target_compile_definitions(decotune_test_firmware_fast PRIVATE DECO_TEST_FAST_POW=1)
 gtest_discover_tests(decotune_tests DISCOVERY_TIMEOUT 60 TEST_FILTER "-BadInput*"
                      PROPERTIES TIMEOUT 300 ${DECOTUNE_SANITIZER_TEST_PROPERTIES})
 # The bad-input table (tests/bad_input_test.cpp, some 590 cases, each a run of the real binary)
