@@ -207,15 +207,15 @@ int main(int argc, char** argv) {
   for (int j = 0; j < 4; ++j) cq[j] = to_fixed(-std::log2(r[j]), 32);
 
   for (int k = 0; k <= log_degree; ++k) {
-    std::printf("#define DECO_FP_P%d 0x%08" PRIx32 "UL /* %s%.12Lg, Q%d */\n", k, pq[k],
+    std::printf("#define DECO_FP_P%d 0x%08" PRIx32 "u /* %s%.12Lg, Q%d */\n", k, pq[k],
                 k % 2 ? "-" : "", k % 2 ? -lf.c[k] : lf.c[k], k == 0 ? 31 : 32);
   }
   for (int k = 0; k <= exp_degree; ++k) {
-    std::printf("#define DECO_FP_Q%d 0x%08" PRIx32 "UL /* %.12Lg, Q%d */\n", k, qq[k], ef.c[k],
+    std::printf("#define DECO_FP_Q%d 0x%08" PRIx32 "u /* %.12Lg, Q%d */\n", k, qq[k], ef.c[k],
                 k == 0 ? 31 : 32);
   }
   for (int j = 1; j < 4; ++j) {
-    std::printf("#define DECO_FP_LOG2_R%d 0x%08" PRIx32 "UL /* -log2(%.0Lf/16) = %.12Lg, Q32 */\n",
+    std::printf("#define DECO_FP_LOG2_R%d 0x%08" PRIx32 "u /* -log2(%.0Lf/16) = %.12Lg, Q32 */\n",
                 j, cq[j], r[j] * 16, -std::log2(r[j]));
   }
 
