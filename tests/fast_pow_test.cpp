@@ -360,10 +360,10 @@ TEST(FastPow, PaperPresetStepsWithFastPowStayNearPowf) {
     }
   }
   EXPECT_EQ(csl[0].flags, DECO_FLAG_BAD_INPUT);  // the NaN was skipped and flagged by both
-  // The semi-implicit step stops Newton within 4 FLT_EPSILON of its bracket, which after an 8 m
-  // jump reaches 800 m/s: a tolerance of 3.8e-4 m/s that a difference of an ulp in one power can
-  // move the stop across (docs/firmware.md section 6: AVR against host, 1.25e-4 of
-  // 1 + |value|). Measured 2.7e-5 of (1 + the estimate's largest value) (xh4 of x); bound 1e-4.
+  // The semi-implicit solve stops where its residual is at float precision or its bracket at
+  // 8 FLT_EPSILON of its scale (docs/theory.md 4.2.1), and an ulp of a power can move which
+  // evaluation stops it, as between AVR and host (tests/firmware_avr_test.cpp, bound 1e-4).
+  // Measured 2.1e-5 of (1 + the estimate's largest value) (xh4 of y); bound 1e-4.
   c = 0;
   for (Channel ch : kAllChannels) {
     const Gap& g = gap[c++];
@@ -402,7 +402,7 @@ TEST(FastPow, PaperPresetStepsWithFastPowStayNearPowf) {
   }
   EXPECT_EQ(xf.flags | yf.flags, 0);
   // The float library against the engine's double deviates by up to 3e-6 of the value here
-  // (docs/firmware.md section 2.1); the two powers differ by less: measured 6.5e-7 of
+  // (docs/firmware.md section 2.1); the two powers differ by less: measured 6.7e-7 of
   // (1 + the largest value), bound 3e-6.
   EXPECT_LE(g.relative(), 3e-6);
   std::printf(
