@@ -905,6 +905,8 @@ std::vector<Row> flag_rows() {
           {"--figure: expected all or one of"}, {"@/o.png"}),
       row("UnknownTarget_Check", {"check", "--target", "avr"},
           {"--target: expected one of atmega2560, cortex-m4f, host, got 'avr'"}),
+      row("FastPowWithoutTarget_Check", {"check", "--fast-pow"},
+          {"--fast-pow: expected --target with it"}),
 
       // Bad numbers on the command line.
       row("NaNDuration", {"simulate", "--duration", "nan"}, {"--duration: expected a finite"}),

@@ -261,5 +261,29 @@ TEST(CliCheck, TargetAddsTheStepTimeRule) {
   }
 }
 
+TEST(CliCheck, FastPowTargetIsTheExportWithDecoFastPowf) {
+  // With deco_fast_powf (export --fast-pow) forward Euler's six channels fit 80 % of 10 ms on
+  // the ATmega2560 at worst; with avr-libc's powf no scheme does (docs/firmware.md 6.1).
+  const Result r =
+      cli({"check", "--preset", "paper", "--target", "atmega2560", "--fast-pow", "--json"});
+  EXPECT_EQ(r.code, kExitNegative) << r.err;  // the set's own semi-implicit scheme still fails
+  const auto doc = nlohmann::json::parse(r.out);
+  EXPECT_TRUE(doc["target"]["fast_pow"].get<bool>());
+  EXPECT_NE(doc["target"]["name"].get<std::string>().find("deco_fast_powf"), std::string::npos);
+  const Result plain = cli({"check", "--preset", "paper", "--target", "atmega2560", "--json"});
+  const auto plain_doc = nlohmann::json::parse(plain.out);
+  EXPECT_FALSE(plain_doc["target"]["fast_pow"].get<bool>());
+  for (std::size_t i = 0; i < 3; ++i) {
+    const auto& fast = doc["target"]["schemes"][i];
+    const auto& slow = plain_doc["target"]["schemes"][i];
+    EXPECT_LT(fast["worst_s"].get<double>(), slow["worst_s"].get<double>()) << i;
+    if (fast["scheme"] == "forward-euler") {
+      EXPECT_TRUE(fast["fits_budget"].get<bool>());
+      EXPECT_FALSE(slow["fits_budget"].get<bool>());
+    }
+  }
+  EXPECT_NE(r.out.find("forward-euler fits 80 % of Ts"), std::string::npos);
+}
+
 }  // namespace
 }  // namespace decotune::cli

@@ -178,7 +178,8 @@ class FirmwareCost : public ::testing::Test {
     const auto r = run_cli(
         {"export", "--format", "c-header", "--out", (dir_.path() / "decotune_params.h").string()});
     ASSERT_EQ(r.code, 0) << r.err;
-    for (const char* f : {"cost_probe.c", "probe_counted.c", "m4_startup.c", "m4.ld"}) {
+    for (const char* f :
+         {"cost_probe.c", "probe_counted.c", "probe_fast_pow.c", "m4_startup.c", "m4.ld"}) {
       fs::copy_file(fs::path(DECOTUNE_SOURCE_DIR) / "tests" / "firmware_cost" / f, dir_.path() / f);
     }
     // The adversarial states: those of 50000 random ones per set with the most evaluations.
@@ -191,17 +192,24 @@ class FirmwareCost : public ::testing::Test {
   const std::string sources_ =
       " -Wall -Wextra -Werror -DPROBE_ADVERSARIAL -DPROBE_STATES=" + std::to_string(kStates) +
       " cost_probe.c probe_counted.c decotune_estimators.c";
+  // The same with the firmware built as `export --fast-pow` writes it.
+  const std::string fast_pow_sources_ =
+      sources_ + " probe_fast_pow.c -DDECO_FAST_POW -DPROBE_FAST_POW";
 };
 
 TEST_F(FirmwareCost, Atmega2560CostsAreWithinTheCompiledModel) {
   if (!have_tool("avr-gcc") || !have_tool("simavr")) {
     GTEST_SKIP() << "avr-gcc or simavr not found (scripts/setup.sh installs them)";
   }
-  ASSERT_TRUE(run_in_dir(dir_.path(),
-                         "avr-gcc -std=c99 -Os -mmcu=atmega2560" + sources_ + " -o probe.elf -lm"));
-  ASSERT_TRUE(run_in_dir(dir_.path(), "timeout 300 simavr -m atmega2560 -f 16000000 probe.elf",
-                         "simavr.txt"));
-  check_against(derive(read_all(dir_.path() / "simavr.txt"), 1.0), an::kAtmega2560, 1.0);
+  for (const bool fast : {false, true}) {
+    ASSERT_TRUE(run_in_dir(dir_.path(), "avr-gcc -std=c99 -Os -mmcu=atmega2560" +
+                                            (fast ? fast_pow_sources_ : sources_) +
+                                            " -o probe.elf -lm"));
+    ASSERT_TRUE(run_in_dir(dir_.path(), "timeout 300 simavr -m atmega2560 -f 16000000 probe.elf",
+                           "simavr.txt"));
+    check_against(derive(read_all(dir_.path() / "simavr.txt"), 1.0),
+                  fast ? an::kAtmega2560FastPow : an::kAtmega2560, 1.0);
+  }
 }
 
 TEST_F(FirmwareCost, CortexM4fInstructionCountsUnderQemuAreWithinTheCompiledModel) {
@@ -209,33 +217,40 @@ TEST_F(FirmwareCost, CortexM4fInstructionCountsUnderQemuAreWithinTheCompiledMode
     GTEST_SKIP() << "arm-none-eabi-gcc or qemu-system-arm not found (scripts/setup.sh installs "
                     "gcc-arm-none-eabi libnewlib-arm-none-eabi qemu-system-arm)";
   }
-  ASSERT_TRUE(run_in_dir(dir_.path(),
-                         "arm-none-eabi-gcc -std=c99 -O2 -mcpu=cortex-m4 -mthumb "
-                         "-mfloat-abi=hard -mfpu=fpv4-sp-d16 -DPROBE_M4 -nostartfiles "
-                         "-specs=nosys.specs -T m4.ld m4_startup.c" +
-                             sources_ + " -lm -o probe_m4.elf"));
-  // -icount shift=10: one instruction every 1024 ns of virtual time, which SysTick counts at
-  // the board's 25 MHz: 25.6 ticks an instruction, calibrated by a loop of known length.
-  ASSERT_TRUE(run_in_dir(dir_.path(),
-                         "timeout 300 qemu-system-arm -M mps2-an386 -cpu cortex-m4 -nographic "
-                         "-monitor none -serial none -semihosting-config enable=on,target=native "
-                         "-icount shift=10 -kernel probe_m4.elf",
-                         "qemu.txt"));
-  const std::string text = read_all(dir_.path() / "qemu.txt");
-  std::smatch calib;
-  ASSERT_TRUE(std::regex_search(text, calib, std::regex("calibration ([0-9]+) ticks for 8193")))
-      << text.substr(0, 500);
-  const double ticks_per_instruction = std::stod(calib[1]) / 8193.0;
-  EXPECT_NEAR(ticks_per_instruction, 25.6, 0.1);
-  check_against(derive(text, 1.0 / ticks_per_instruction), an::kCortexM4f, 1.0);
+  for (const bool fast : {false, true}) {
+    ASSERT_TRUE(run_in_dir(dir_.path(),
+                           "arm-none-eabi-gcc -std=c99 -O2 -mcpu=cortex-m4 -mthumb "
+                           "-mfloat-abi=hard -mfpu=fpv4-sp-d16 -DPROBE_M4 -nostartfiles "
+                           "-specs=nosys.specs -T m4.ld m4_startup.c" +
+                               (fast ? fast_pow_sources_ : sources_) + " -lm -o probe_m4.elf"));
+    // -icount shift=10: one instruction every 1024 ns of virtual time, which SysTick counts at
+    // the board's 25 MHz: 25.6 ticks an instruction, calibrated by a loop of known length.
+    ASSERT_TRUE(run_in_dir(dir_.path(),
+                           "timeout 300 qemu-system-arm -M mps2-an386 -cpu cortex-m4 -nographic "
+                           "-monitor none -serial none -semihosting-config "
+                           "enable=on,target=native -icount shift=10 -kernel probe_m4.elf",
+                           "qemu.txt"));
+    const std::string text = read_all(dir_.path() / "qemu.txt");
+    std::smatch calib;
+    ASSERT_TRUE(std::regex_search(text, calib, std::regex("calibration ([0-9]+) ticks for 8193")))
+        << text.substr(0, 500);
+    const double ticks_per_instruction = std::stod(calib[1]) / 8193.0;
+    EXPECT_NEAR(ticks_per_instruction, 25.6, 0.1);
+    check_against(derive(text, 1.0 / ticks_per_instruction),
+                  fast ? an::kCortexM4fFastPow : an::kCortexM4f, 1.0);
+  }
 }
 
 TEST_F(FirmwareCost, HostCostsAreNearTheModel) {
-  ASSERT_TRUE(run_in_dir(dir_.path(), "gcc -std=c99 -O2 -D_POSIX_C_SOURCE=199309L" + sources_ +
-                                          " -lm -o probe_host && ./probe_host > host.txt"));
-  // ns on a shared machine: the least of 7 tries of 64 runs of each timed block still moves
-  // with the load, so the compiled figures (from one run) are held only to half the measured.
-  check_against(derive(read_all(dir_.path() / "host.txt"), 1.0), an::kHost, 0.5);
+  for (const bool fast : {false, true}) {
+    ASSERT_TRUE(run_in_dir(dir_.path(), "gcc -std=c99 -O2 -D_POSIX_C_SOURCE=199309L" +
+                                            (fast ? fast_pow_sources_ : sources_) +
+                                            " -lm -o probe_host && ./probe_host > host.txt"));
+    // ns on a shared machine: the least of 7 tries of 64 runs of each timed block still moves
+    // with the load, so the compiled figures (from one run) are held only to half the measured.
+    check_against(derive(read_all(dir_.path() / "host.txt"), 1.0),
+                  fast ? an::kHostFastPow : an::kHost, 0.5);
+  }
 }
 
 }  // namespace

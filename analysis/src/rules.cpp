@@ -255,7 +255,8 @@ ExistenceExponents existence_exponents(const ChannelEstimators& e, Channel chann
 
 // The measured costs (docs/firmware.md section 6, test FirmwareCost.*): each operation's worst
 // measured cost times 1.1 (powf, sqrtf) and the other work's bound from the measured steps with
-// its per-evaluation slope times 1.25, rounded up.
+// its per-evaluation slope times 1.25, rounded up; the other work bounds both builds, with powf
+// and with deco_fast_powf.
 const TargetTiming kAtmega2560{"atmega2560",
                                "ATmega2560 at 16 MHz",
                                "cycles",
@@ -263,9 +264,9 @@ const TargetTiming kAtmega2560{"atmega2560",
                                16e6,
                                "",
                                6830.0,
-                               607.0,
-                               {{3430.0, 0.0}, {13700.0, 0.0}, {12900.0, 10700.0}},
-                               {{3290.0, 0.0}, {13500.0, 0.0}, {4930.0, 8600.0}}};
+                               615.0,
+                               {{3460.0, 0.0}, {13700.0, 0.0}, {13200.0, 10800.0}},
+                               {{3290.0, 0.0}, {13500.0, 0.0}, {5100.0, 8700.0}}};
 const TargetTiming kCortexM4f{"cortex-m4f",
                               "Cortex-M4F",
                               "instructions",
@@ -273,9 +274,9 @@ const TargetTiming kCortexM4f{"cortex-m4f",
                               168e6 / 2.0,
                               "assumed 168 MHz and 2 cycles per instruction, neither measured",
                               317.0,
-                              7.0,
-                              {{127.0, 0.0}, {327.0, 0.0}, {370.0, 228.0}},
-                              {{119.0, 0.0}, {297.0, 0.0}, {140.0, 182.0}}};
+                              8.0,
+                              {{127.0, 0.0}, {327.0, 0.0}, {373.0, 228.0}},
+                              {{119.0, 0.0}, {297.0, 0.0}, {142.0, 182.0}}};
 const TargetTiming kHost{"host",
                          "build machine",
                          "ns",
@@ -287,9 +288,31 @@ const TargetTiming kHost{"host",
                          {{27.5, 0.0}, {103.0, 0.0}, {73.8, 68.2}},
                          {{22.9, 0.0}, {121.0, 0.0}, {7.92, 45.7}}};
 
-const TargetTiming* find_target(std::string_view id) noexcept {
-  for (const TargetTiming* t : kTargets) {
-    if (id == t->id) return t;
+// deco_fast_powf's worst measured cost times 1.1, like powf's.
+const TargetTiming kAtmega2560FastPow = [] {
+  TargetTiming t = kAtmega2560;
+  t.name = "ATmega2560 at 16 MHz with deco_fast_powf";
+  t.pow = 2700.0;
+  return t;
+}();
+const TargetTiming kCortexM4fFastPow = [] {
+  TargetTiming t = kCortexM4f;
+  t.name = "Cortex-M4F with deco_fast_powf";
+  t.pow = 335.0;
+  return t;
+}();
+const TargetTiming kHostFastPow = [] {
+  TargetTiming t = kHost;
+  t.name = "build machine with deco_fast_powf";
+  t.pow = 46.0;
+  return t;
+}();
+
+const TargetTiming* find_target(std::string_view id, bool fast_pow) noexcept {
+  static constexpr std::array<const TargetTiming*, 3> kFastPow{&kAtmega2560FastPow,
+                                                               &kCortexM4fFastPow, &kHostFastPow};
+  for (std::size_t i = 0; i < kTargets.size(); ++i) {
+    if (id == kTargets[i]->id) return fast_pow ? kFastPow[i] : kTargets[i];
   }
   return nullptr;
 }

@@ -93,6 +93,9 @@ int run(int argc, const char* const* argv, std::ostream& out, std::ostream& err)
                         "Flight computer whose worst-case step time (the proved bound times "
                         "the measured cost of each operation) must fit 80 % of Ts "
                         "(firmware.step_time): atmega2560, cortex-m4f or host");
+  check_cmd->add_flag("--fast-pow", check.fast_pow,
+                      "With --target: the firmware as `export --fast-pow` writes it, with "
+                      "deco_fast_powf's measured cost instead of powf's (docs/firmware.md 2.2)");
   check_cmd->add_flag("--strict", check.strict, "Exit 1 when any rule fails, warnings included");
   check_cmd->add_flag("--json", check.json, "Print one JSON document on stdout");
 

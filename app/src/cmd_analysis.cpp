@@ -358,8 +358,13 @@ int run_check(const CheckArgs& args, std::ostream& out) {
   const presets::Preset preset = presets::load_preset(args.preset);
   const DoubleIntegratorScenario scenario = rules_scenario(preset, args.scenario);
   const an::TargetTiming* target = nullptr;
+  if (args.fast_pow && args.target.empty()) {
+    throw UsageError(
+        "--fast-pow: expected --target with it (the flight computer whose "
+        "deco_fast_powf cost to use)");
+  }
   if (!args.target.empty()) {
-    target = an::find_target(args.target);
+    target = an::find_target(args.target, args.fast_pow);
     if (target == nullptr) {
       throw UsageError("--target: expected one of " + an::target_ids() + ", got '" + args.target +
                        "'");
@@ -408,6 +413,7 @@ int run_check(const CheckArgs& args, std::ostream& out) {
                        {"unit", target->unit},
                        {"measured", target->measured_how},
                        {"assumption", target->assumption},
+                       {"fast_pow", args.fast_pow},
                        {"budget_share", an::kStepBudgetShare},
                        {"sample_period_s", ts},
                        {"schemes", schemes}};

@@ -78,6 +78,7 @@ struct CheckArgs {
   std::string scenario;  ///< default: the preset's
   std::string target;    ///< flight computer for firmware.step_time: "" (none), "atmega2560",
                          ///< "cortex-m4f" or "host"
+  bool fast_pow{false};  ///< the target's costs with deco_fast_powf (an export with --fast-pow)
   bool strict{false};
   bool json{false};
 };

@@ -175,6 +175,15 @@ static volatile float sink;
 /* The arguments of a timed call, read inside the timed block (a few loads, counted with it). */
 static volatile float arg_x, arg_a;
 
+/* The power function the steps call: powf, or with PROBE_FAST_POW (a build with DECO_FAST_POW)
+ * deco_fast_powf, exposed by probe_fast_pow.c. */
+#ifdef PROBE_FAST_POW
+float probe_fast_powf(float x, float a);
+#define PROBE_POW probe_fast_powf
+#else
+#define PROBE_POW powf
+#endif
+
 /* ---- recording wrappers of probe_counted.c ------------------------------------------------- */
 #define MAX_CALLS 64
 static float pw_x[MAX_CALLS], pw_a[MAX_CALLS], sq_x[MAX_CALLS];
@@ -185,7 +194,7 @@ float probe_powf(float x, float a) {
     pw_a[n_pw] = a;
   }
   ++n_pw;
-  return powf(x, a);
+  return PROBE_POW(x, a);
 }
 float probe_sqrtf(float x) {
   if (n_sq < MAX_CALLS) sq_x[n_sq] = x;
@@ -202,7 +211,7 @@ static uint32_t time_recorded_calls(void) {
     const float x = pw_x[i], a = pw_a[i];
     arg_x = x;
     arg_a = a;
-    TIME(t, sink = powf(arg_x, arg_a));
+    TIME(t, sink = PROBE_POW(arg_x, arg_a));
     if (t > powf_insitu) powf_insitu = t;
     sum += t;
   }
@@ -398,14 +407,14 @@ static void sweep(void) {
         const float x = powf(10.0f, (float)k * 0.1f) * (1.0f + 0.37f * uniform());
         arg_x = x;
         arg_a = a;
-        TIME(t, sink = powf(arg_x, arg_a));
+        TIME(t, sink = PROBE_POW(arg_x, arg_a));
         if (t > worst) worst = t, wx = x, wa = a;
       }
       for (k = 0; k < 64; ++k) { /* around 1 */
         const float x = 0.25f + (float)k * (3.75f / 64.0f);
         arg_x = x;
         arg_a = a;
-        TIME(t, sink = powf(arg_x, arg_a));
+        TIME(t, sink = PROBE_POW(arg_x, arg_a));
         if (t > worst) worst = t, wx = x, wa = a;
       }
     }

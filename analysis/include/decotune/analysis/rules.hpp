@@ -172,7 +172,7 @@ struct TargetTiming {
   EstimatorCosts observer;
 };
 
-/// The proved bound on the operations of one step (docs/theory.md 4.4, the header of
+/// The proved bound on the operations of one step (docs/theory.md 4.2.1, the header of
 /// firmware/decotune_estimators.h): evaluations of the semi-implicit equation, and powf and sqrtf
 /// calls, at dt = the exported Ts.
 struct StepBound {
@@ -192,10 +192,16 @@ extern const TargetTiming kAtmega2560;
 extern const TargetTiming kCortexM4f;
 /// This build machine: gcc -O2, glibc, measured in ns (FirmwareCost.HostCostsAreNearTheModel).
 extern const TargetTiming kHost;
+/// The same targets with the firmware exported with `--fast-pow` (deco_fast_powf instead of the C
+/// library's powf, docs/firmware.md 2.2): their own measured `pow`, the other work unchanged
+/// (the same code around the calls; FirmwareCost.* measures both builds).
+extern const TargetTiming kAtmega2560FastPow;
+extern const TargetTiming kCortexM4fFastPow;
+extern const TargetTiming kHostFastPow;
 /// Every target `check --target` takes, in the order the help names them.
 inline constexpr std::array<const TargetTiming*, 3> kTargets{&kAtmega2560, &kCortexM4f, &kHost};
-/// The target of that id, or null.
-const TargetTiming* find_target(std::string_view id) noexcept;
+/// The target of that id, or null; with `fast_pow`, its variant for a `--fast-pow` export.
+const TargetTiming* find_target(std::string_view id, bool fast_pow = false) noexcept;
 /// "atmega2560, cortex-m4f, host".
 std::string target_ids();
 
