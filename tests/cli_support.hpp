@@ -99,12 +99,18 @@ inline bool have(const char* compiler) {
   return std::system((std::string(compiler) + " --version > /dev/null 2>&1").c_str()) == 0;
 }
 
-/// Runs `command` in `dir`, its output to `dir`/log.txt; true when it exits 0 (a failure is
+/// Whether `tool` is on the PATH.
+inline bool have_tool(const std::string& tool) {
+  return std::system(("command -v " + tool + " > /dev/null 2>&1").c_str()) == 0;
+}
+
+/// Runs `command` in `dir`, its output to `dir`/`log`; true when it exits 0 (a failure is
 /// reported with the command and its log).
-inline bool run_in(const std::filesystem::path& dir, const std::string& command) {
-  const std::string full = "cd '" + dir.string() + "' && (" + command + ") > log.txt 2>&1";
+inline bool run_in(const std::filesystem::path& dir, const std::string& command,
+                   const std::string& log = "log.txt") {
+  const std::string full = "cd '" + dir.string() + "' && (" + command + ") > " + log + " 2>&1";
   const bool ok = std::system(full.c_str()) == 0;
-  if (!ok) ADD_FAILURE() << command << "\n" << read_all(dir / "log.txt");
+  if (!ok) ADD_FAILURE() << command << "\n" << read_all(dir / log);
   return ok;
 }
 

@@ -55,8 +55,10 @@ namespace decotune::cli {
 namespace {
 
 namespace fs = std::filesystem;
+using test_support::have_tool;
 using test_support::read_all;
 using test_support::run_cli;
+using test_support::run_in;
 using test_support::TempDir;
 
 /// The stated bound on deco_fast_powf's relative error where x^a is a normal float
@@ -416,19 +418,6 @@ TEST(FastPow, PaperPresetStepsWithFastPowStayNearPowf) {
 // ---------------------------------------------------------------------------------------------
 // The export
 
-bool have_tool(const std::string& tool) {
-  return std::system(("command -v " + tool + " > /dev/null 2>&1").c_str()) == 0;
-}
-
-/// Runs `command` in `dir`, its output to `dir`/`log`; true when it exits 0.
-bool run_in_dir(const fs::path& dir, const std::string& command,
-                const std::string& log = "log.txt") {
-  const std::string full = "cd '" + dir.string() + "' && (" + command + ") > " + log + " 2>&1";
-  const bool ok = std::system(full.c_str()) == 0;
-  if (!ok) ADD_FAILURE() << command << "\n" << read_all(dir / log);
-  return ok;
-}
-
 TEST(ExportFastPow, CHeaderWritesTheEstimatorsWithDecoFastPowfAndSaysSo) {
   TempDir dir;
   const auto r = run_cli({"export", "--format", "c-header", "--fast-pow", "--out",
@@ -469,15 +458,15 @@ TEST(ExportFastPow, CHeaderWritesTheEstimatorsWithDecoFastPowfAndSaysSo) {
   // needs from elsewhere), the plain one does; a build's own DECO_POWF still wins.
   const std::string c99 = "gcc -std=c99 -Wall -Wextra -Werror -pedantic -Wdouble-promotion ";
   dir.write("fast/count.h", "float counted_powf(float x, float a);\n");
-  ASSERT_TRUE(run_in_dir(
+  ASSERT_TRUE(run_in(
       dir.path() / "fast",
       c99 +
           "-c decotune_estimators.c -o est.o && g++ -std=c++17 -Wall "
           "-Wextra -Werror -x c++ -c decotune_estimators.c -o est_cxx.o && " +
           c99 + "-DDECO_POWF=counted_powf -include count.h -c decotune_estimators.c -o own.o"));
-  ASSERT_TRUE(run_in_dir(dir.path() / "fast", "nm -u est.o est_cxx.o own.o", "nm.txt"));
-  ASSERT_TRUE(run_in_dir(dir.path() / "libm", c99 + "-c decotune_estimators.c -o est.o"));
-  ASSERT_TRUE(run_in_dir(dir.path() / "libm", "nm -u est.o", "nm.txt"));
+  ASSERT_TRUE(run_in(dir.path() / "fast", "nm -u est.o est_cxx.o own.o", "nm.txt"));
+  ASSERT_TRUE(run_in(dir.path() / "libm", c99 + "-c decotune_estimators.c -o est.o"));
+  ASSERT_TRUE(run_in(dir.path() / "libm", "nm -u est.o", "nm.txt"));
   const std::string fast_nm = read_all(dir.path() / "fast" / "nm.txt");
   const std::string own = fast_nm.substr(fast_nm.find("own.o:"));
   EXPECT_EQ(fast_nm.substr(0, fast_nm.find("own.o:")).find("powf"), std::string::npos) << fast_nm;
@@ -754,23 +743,23 @@ TEST(FastPow, Atmega2560CyclesAndSizeAgainstAvrLibcPowf) {
   ASSERT_EQ(r.code, 0) << r.err;
   for (const char* v : {"fast", "libm"}) dir.write(std::string(v) + "/main.c", kProgram);
   const std::string avr = "avr-gcc -std=c99 -Os -mmcu=atmega2560 -Wall -Wextra -Werror ";
-  ASSERT_TRUE(run_in_dir(dir.path() / "fast",
-                         avr + "-DSWEEP main.c -o sweep.elf -lm && " + avr +
-                             "-DSTEPS main.c -o steps.elf -lm && " + avr +
-                             "-c decotune_estimators.c -o est.o && avr-size est.o steps.elf"));
+  ASSERT_TRUE(run_in(dir.path() / "fast",
+                     avr + "-DSWEEP main.c -o sweep.elf -lm && " + avr +
+                         "-DSTEPS main.c -o steps.elf -lm && " + avr +
+                         "-c decotune_estimators.c -o est.o && avr-size est.o steps.elf"));
   const std::string fast_size = read_all(dir.path() / "fast" / "log.txt");
-  ASSERT_TRUE(run_in_dir(dir.path() / "libm",
-                         avr + "-DSTEPS main.c -o steps.elf -lm && " + avr +
-                             "-c decotune_estimators.c -o est.o && avr-size est.o steps.elf"));
+  ASSERT_TRUE(run_in(dir.path() / "libm",
+                     avr + "-DSTEPS main.c -o steps.elf -lm && " + avr +
+                         "-c decotune_estimators.c -o est.o && avr-size est.o steps.elf"));
   const std::string libm_size = read_all(dir.path() / "libm" / "log.txt");
   std::printf("[ avr-size, --fast-pow ]\n%s[ avr-size, powf ]\n%s", fast_size.c_str(),
               libm_size.c_str());
   // The same sweep on the host: deco_fast_powf is integer arithmetic, so its bits must agree.
-  ASSERT_TRUE(run_in_dir(dir.path() / "fast",
-                         "gcc -std=c99 -O2 -Wall -Wextra -Werror -pedantic -DSWEEP main.c -lm -o "
-                         "host && ./host > host.txt"));
+  ASSERT_TRUE(run_in(dir.path() / "fast",
+                     "gcc -std=c99 -O2 -Wall -Wextra -Werror -pedantic -DSWEEP main.c -lm -o "
+                     "host && ./host > host.txt"));
   for (const char* image : {"fast/sweep.elf", "fast/steps.elf", "libm/steps.elf"}) {
-    ASSERT_TRUE(run_in_dir(
+    ASSERT_TRUE(run_in(
         dir.path(), std::string("timeout 120 simavr -m atmega2560 -f 16000000 ") + image,
         fs::path(image).parent_path().string() + "/" + fs::path(image).stem().string() + ".txt"));
   }

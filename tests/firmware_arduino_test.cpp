@@ -24,6 +24,7 @@ namespace decotune::cli {
 namespace {
 
 namespace fs = std::filesystem;
+using test_support::have_tool;
 using test_support::read_all;
 using test_support::run_cli;
 using test_support::run_in;
@@ -33,10 +34,6 @@ using test_support::TempDir;
 const fs::path kAvrPlatform = "/usr/share/arduino/hardware/arduino/avr";
 constexpr int kStopAfterS = 5;     // DECO_EXAMPLE_STOP_AFTER_S: simulated seconds of a run
 constexpr long kPeriodUs = 10000;  // the paper preset's Ts, 10 ms
-
-bool have_tool(const std::string& tool) {
-  return std::system(("command -v " + tool + " > /dev/null 2>&1").c_str()) == 0;
-}
 
 /// The Arduino IDE's compile flags for the Mega 2560 (the AVR core's platform.txt and boards.txt:
 /// compiler.c.flags, compiler.cpp.flags, mega.build.*), without -flto and the dependency files.

@@ -23,22 +23,11 @@ namespace decotune::cli {
 namespace {
 
 namespace fs = std::filesystem;
+using test_support::have_tool;
 using test_support::read_all;
 using test_support::run_cli;
+using test_support::run_in;
 using test_support::TempDir;
-
-bool have_tool(const std::string& tool) {
-  return std::system(("command -v " + tool + " > /dev/null 2>&1").c_str()) == 0;
-}
-
-/// Runs `command` in `dir`, its output to `dir`/`log`; true when it exits 0.
-bool run_in_dir(const fs::path& dir, const std::string& command,
-                const std::string& log = "log.txt") {
-  const std::string full = "cd '" + dir.string() + "' && (" + command + ") > " + log + " 2>&1";
-  const bool ok = std::system(full.c_str()) == 0;
-  if (!ok) ADD_FAILURE() << command << "\n" << read_all(dir / log);
-  return ok;
-}
 
 /// One program for both targets: the six channels of decotune_params.h stepped over 200 steps of
 /// inputs that are small integers times powers of two (so AVR and host see the same floats, a
@@ -235,19 +224,19 @@ TEST(FirmwareAvr, Atmega2560TraceMatchesTheHostAndSixChannelStepCyclesAreCounted
   dir.write("main.c", kProgram);
   // -Wdouble-promotion is left out for the AVR: there double is float, and avr-libc's INFINITY
   // and powf are double-typed, so it warns about conversions that do not exist on the target.
-  ASSERT_TRUE(run_in_dir(dir.path(),
-                         "avr-gcc -std=c99 -Os -mmcu=atmega2560 -Wall -Wextra -Werror main.c "
-                         "decotune_estimators.c -o fw.elf -lm "
-                         "&& avr-gcc -std=c99 -Os -mmcu=atmega2560 -c decotune_estimators.c "
-                         "-o est.o && avr-size fw.elf est.o"));
+  ASSERT_TRUE(run_in(dir.path(),
+                     "avr-gcc -std=c99 -Os -mmcu=atmega2560 -Wall -Wextra -Werror main.c "
+                     "decotune_estimators.c -o fw.elf -lm "
+                     "&& avr-gcc -std=c99 -Os -mmcu=atmega2560 -c decotune_estimators.c "
+                     "-o est.o && avr-size fw.elf est.o"));
   std::printf("[ avr-size ]\n%s", read_all(dir.path() / "log.txt").c_str());
-  ASSERT_TRUE(run_in_dir(dir.path(),
-                         "gcc -std=c99 -O2 -Wall -Wextra -Werror -pedantic main.c "
-                         "decotune_estimators.c -lm -o host && ./host > host.txt"));
+  ASSERT_TRUE(run_in(dir.path(),
+                     "gcc -std=c99 -O2 -Wall -Wextra -Werror -pedantic main.c "
+                     "decotune_estimators.c -lm -o host && ./host > host.txt"));
   // simavr prints the UART on stderr; it never exits by itself if the program spins, hence the
   // timeout (the program ends in cli(); sleep_cpu(), which simavr takes as the end).
   ASSERT_TRUE(
-      run_in_dir(dir.path(), "timeout 60 simavr -m atmega2560 -f 16000000 fw.elf", "simavr.txt"));
+      run_in(dir.path(), "timeout 60 simavr -m atmega2560 -f 16000000 fw.elf", "simavr.txt"));
   const Trace avr = parse(console_lines(read_all(dir.path() / "simavr.txt")));
   const Trace host = parse(console_lines(read_all(dir.path() / "host.txt")));
   ASSERT_TRUE(avr.done) << read_all(dir.path() / "simavr.txt").substr(0, 2000);

@@ -25,21 +25,11 @@ namespace {
 
 namespace fs = std::filesystem;
 namespace an = decotune::analysis;
+using test_support::have_tool;
 using test_support::read_all;
 using test_support::run_cli;
+using test_support::run_in;
 using test_support::TempDir;
-
-bool have_tool(const std::string& tool) {
-  return std::system(("command -v " + tool + " > /dev/null 2>&1").c_str()) == 0;
-}
-
-bool run_in_dir(const fs::path& dir, const std::string& command,
-                const std::string& log = "log.txt") {
-  const std::string full = "cd '" + dir.string() + "' && (" + command + ") > " + log + " 2>&1";
-  const bool ok = std::system(full.c_str()) == 0;
-  if (!ok) ADD_FAILURE() << command << "\n" << read_all(dir / log);
-  return ok;
-}
 
 // The margins (docs/firmware.md 6): powf's and sqrtf's worst over the sweep and over every call
 // the measured steps made, times 1.1, as the sweep is not every float; the other work's slope per
@@ -183,10 +173,10 @@ class FirmwareCost : public ::testing::Test {
       fs::copy_file(fs::path(DECOTUNE_SOURCE_DIR) / "tests" / "firmware_cost" / f, dir_.path() / f);
     }
     // The adversarial states: those of 50000 random ones per set with the most evaluations.
-    ASSERT_TRUE(run_in_dir(dir_.path(),
-                           "gcc -std=c99 -O2 -Wall -Wextra -Werror -D_POSIX_C_SOURCE=199309L "
-                           "cost_probe.c probe_counted.c decotune_estimators.c -lm -o search "
-                           "&& ./search search 50000 > adversarial.h"));
+    ASSERT_TRUE(run_in(dir_.path(),
+                       "gcc -std=c99 -O2 -Wall -Wextra -Werror -D_POSIX_C_SOURCE=199309L "
+                       "cost_probe.c probe_counted.c decotune_estimators.c -lm -o search "
+                       "&& ./search search 50000 > adversarial.h"));
   }
   TempDir dir_;
   const std::string sources_ =
@@ -202,11 +192,11 @@ TEST_F(FirmwareCost, Atmega2560CostsAreWithinTheCompiledModel) {
     GTEST_SKIP() << "avr-gcc or simavr not found (scripts/setup.sh installs them)";
   }
   for (const bool fast : {false, true}) {
-    ASSERT_TRUE(run_in_dir(dir_.path(), "avr-gcc -std=c99 -Os -mmcu=atmega2560" +
-                                            (fast ? fast_pow_sources_ : sources_) +
-                                            " -o probe.elf -lm"));
-    ASSERT_TRUE(run_in_dir(dir_.path(), "timeout 300 simavr -m atmega2560 -f 16000000 probe.elf",
-                           "simavr.txt"));
+    ASSERT_TRUE(run_in(dir_.path(), "avr-gcc -std=c99 -Os -mmcu=atmega2560" +
+                                        (fast ? fast_pow_sources_ : sources_) +
+                                        " -o probe.elf -lm"));
+    ASSERT_TRUE(run_in(dir_.path(), "timeout 300 simavr -m atmega2560 -f 16000000 probe.elf",
+                       "simavr.txt"));
     check_against(derive(read_all(dir_.path() / "simavr.txt"), 1.0),
                   fast ? an::kAtmega2560FastPow : an::kAtmega2560, 1.0);
   }
@@ -218,18 +208,18 @@ TEST_F(FirmwareCost, CortexM4fInstructionCountsUnderQemuAreWithinTheCompiledMode
                     "gcc-arm-none-eabi libnewlib-arm-none-eabi qemu-system-arm)";
   }
   for (const bool fast : {false, true}) {
-    ASSERT_TRUE(run_in_dir(dir_.path(),
-                           "arm-none-eabi-gcc -std=c99 -O2 -mcpu=cortex-m4 -mthumb "
-                           "-mfloat-abi=hard -mfpu=fpv4-sp-d16 -DPROBE_M4 -nostartfiles "
-                           "-specs=nosys.specs -T m4.ld m4_startup.c" +
-                               (fast ? fast_pow_sources_ : sources_) + " -lm -o probe_m4.elf"));
+    ASSERT_TRUE(run_in(dir_.path(),
+                       "arm-none-eabi-gcc -std=c99 -O2 -mcpu=cortex-m4 -mthumb "
+                       "-mfloat-abi=hard -mfpu=fpv4-sp-d16 -DPROBE_M4 -nostartfiles "
+                       "-specs=nosys.specs -T m4.ld m4_startup.c" +
+                           (fast ? fast_pow_sources_ : sources_) + " -lm -o probe_m4.elf"));
     // -icount shift=10: one instruction every 1024 ns of virtual time, which SysTick counts at
     // the board's 25 MHz: 25.6 ticks an instruction, calibrated by a loop of known length.
-    ASSERT_TRUE(run_in_dir(dir_.path(),
-                           "timeout 300 qemu-system-arm -M mps2-an386 -cpu cortex-m4 -nographic "
-                           "-monitor none -serial none -semihosting-config "
-                           "enable=on,target=native -icount shift=10 -kernel probe_m4.elf",
-                           "qemu.txt"));
+    ASSERT_TRUE(run_in(dir_.path(),
+                       "timeout 300 qemu-system-arm -M mps2-an386 -cpu cortex-m4 -nographic "
+                       "-monitor none -serial none -semihosting-config "
+                       "enable=on,target=native -icount shift=10 -kernel probe_m4.elf",
+                       "qemu.txt"));
     const std::string text = read_all(dir_.path() / "qemu.txt");
     std::smatch calib;
     ASSERT_TRUE(std::regex_search(text, calib, std::regex("calibration ([0-9]+) ticks for 8193")))
@@ -243,9 +233,9 @@ TEST_F(FirmwareCost, CortexM4fInstructionCountsUnderQemuAreWithinTheCompiledMode
 
 TEST_F(FirmwareCost, HostCostsAreNearTheModel) {
   for (const bool fast : {false, true}) {
-    ASSERT_TRUE(run_in_dir(dir_.path(), "gcc -std=c99 -O2 -D_POSIX_C_SOURCE=199309L" +
-                                            (fast ? fast_pow_sources_ : sources_) +
-                                            " -lm -o probe_host && ./probe_host > host.txt"));
+    ASSERT_TRUE(run_in(dir_.path(), "gcc -std=c99 -O2 -D_POSIX_C_SOURCE=199309L" +
+                                        (fast ? fast_pow_sources_ : sources_) +
+                                        " -lm -o probe_host && ./probe_host > host.txt"));
     // ns on a shared machine: the least of 7 tries of 64 runs of each timed block still moves
     // with the load, so the compiled figures (from one run) are held only to half the measured.
     check_against(derive(read_all(dir_.path() / "host.txt"), 1.0),

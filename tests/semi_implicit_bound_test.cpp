@@ -170,10 +170,6 @@ TEST(BoundedRoot, EngineCorrectorStepSolvesItsEquationOverAdversarialStates) {
 // ---------------------------------------------------------------------------------------------
 // The exported C steps (tests/firmware_stress/solver_stress.c).
 
-bool have(const std::string& tool) {
-  return std::system(("command -v " + tool + " > /dev/null 2>&1").c_str()) == 0;
-}
-
 struct Family {
   unsigned long steps = 0, corrector_max = 0, observer_max = 0;
   double corrector_mean = 0, observer_mean = 0, error_max = 0, observer_error_max = 0;
@@ -212,7 +208,7 @@ constexpr unsigned long kObserverBound = 22 + 1;
 class FirmwareSolver : public ::testing::Test {
  protected:
   void SetUp() override {
-    if (!have("gcc")) GTEST_SKIP() << "gcc not found";
+    if (!cli::test_support::have_tool("gcc")) GTEST_SKIP() << "gcc not found";
     const auto r = run_cli(
         {"export", "--format", "c-header", "--out", (dir_.path() / "decotune_params.h").string()});
     ASSERT_EQ(r.code, 0) << r.err;
