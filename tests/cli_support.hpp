@@ -14,6 +14,7 @@
 #include <filesystem>
 #include <fstream>
 #include <random>
+#include <regex>
 #include <sstream>
 #include <string>
 #include <system_error>
@@ -112,6 +113,19 @@ inline bool run_in(const std::filesystem::path& dir, const std::string& command,
   const bool ok = std::system(full.c_str()) == 0;
   if (!ok) ADD_FAILURE() << command << "\n" << read_all(dir / log);
   return ok;
+}
+
+/// simavr's UART console as lines: its colour codes removed, and the '.' it prints for each
+/// '\r' or '\n' the program sends.
+inline std::vector<std::string> simavr_console_lines(const std::string& text) {
+  const std::string plain = std::regex_replace(text, std::regex("\x1b\\[[0-9;]*m"), "");
+  std::vector<std::string> lines;
+  std::istringstream in(plain);
+  for (std::string line; std::getline(in, line);) {
+    while (!line.empty() && line.back() == '.') line.pop_back();
+    lines.push_back(line);
+  }
+  return lines;
 }
 
 /// The lines of `text`, without their newlines.

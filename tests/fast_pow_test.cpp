@@ -59,6 +59,7 @@ using test_support::have_tool;
 using test_support::read_all;
 using test_support::run_cli;
 using test_support::run_in;
+using test_support::simavr_console_lines;
 using test_support::TempDir;
 
 /// The stated bound on deco_fast_powf's relative error where x^a is a normal float
@@ -669,18 +670,6 @@ int main(void) {
 }
 )PROGRAM";
 
-/// The lines of simavr's UART console: colour codes removed, and the '.' it prints for '\n'.
-std::vector<std::string> console_lines(const std::string& text) {
-  const std::string plain = std::regex_replace(text, std::regex("\x1b\\[[0-9;]*m"), "");
-  std::vector<std::string> lines;
-  std::istringstream in(plain);
-  for (std::string line; std::getline(in, line);) {
-    if (!line.empty() && line.back() == '.') line.pop_back();
-    lines.push_back(line);
-  }
-  return lines;
-}
-
 struct PowSample {
   int exponent;
   std::uint32_t a, x, fast, libm;
@@ -763,10 +752,12 @@ TEST(FastPow, Atmega2560CyclesAndSizeAgainstAvrLibcPowf) {
         dir.path(), std::string("timeout 120 simavr -m atmega2560 -f 16000000 ") + image,
         fs::path(image).parent_path().string() + "/" + fs::path(image).stem().string() + ".txt"));
   }
-  const AvrRun sweep = parse_run(console_lines(read_all(dir.path() / "fast" / "sweep.txt")));
-  const AvrRun host = parse_run(console_lines(read_all(dir.path() / "fast" / "host.txt")));
-  const AvrRun fast_steps = parse_run(console_lines(read_all(dir.path() / "fast" / "steps.txt")));
-  const AvrRun libm_steps = parse_run(console_lines(read_all(dir.path() / "libm" / "steps.txt")));
+  const AvrRun sweep = parse_run(simavr_console_lines(read_all(dir.path() / "fast" / "sweep.txt")));
+  const AvrRun host = parse_run(simavr_console_lines(read_all(dir.path() / "fast" / "host.txt")));
+  const AvrRun fast_steps =
+      parse_run(simavr_console_lines(read_all(dir.path() / "fast" / "steps.txt")));
+  const AvrRun libm_steps =
+      parse_run(simavr_console_lines(read_all(dir.path() / "libm" / "steps.txt")));
   ASSERT_TRUE(sweep.done && host.done && fast_steps.done && libm_steps.done);
   ASSERT_EQ(sweep.pows.size(), 360u);
   ASSERT_EQ(host.pows.size(), sweep.pows.size());

@@ -28,6 +28,7 @@ using test_support::have_tool;
 using test_support::read_all;
 using test_support::run_cli;
 using test_support::run_in;
+using test_support::simavr_console_lines;
 using test_support::TempDir;
 
 /// Where the Debian package arduino-core-avr installs the AVR core (`dpkg -L arduino-core-avr`).
@@ -67,19 +68,6 @@ std::string core_commands() {
                 "' -o core/" + source.filename().string() + ".o";
   }
   return commands + " && avr-ar rcs core.a core/*.o";
-}
-
-/// simavr's UART console as lines: its colour codes removed, and the '.' it prints for each of
-/// the '\r' '\n' that Serial.println sends.
-std::vector<std::string> console_lines(const std::string& text) {
-  const std::string plain = std::regex_replace(text, std::regex("\x1b\\[[0-9;]*m"), "");
-  std::vector<std::string> lines;
-  std::istringstream in(plain);
-  for (std::string line; std::getline(in, line);) {
-    while (!line.empty() && line.back() == '.') line.pop_back();
-    lines.push_back(line);
-  }
-  return lines;
 }
 
 struct Overrun {
@@ -152,7 +140,7 @@ SketchRun build_and_run(const TempDir& dir, const std::string& preset) {
               "timeout 60 simavr -m atmega2560 -f 16000000 sketch.elf > simavr.txt 2>&1")) {
     return {};
   }
-  return parse(console_lines(read_all(dir.path() / "simavr.txt")));
+  return parse(simavr_console_lines(read_all(dir.path() / "simavr.txt")));
 }
 
 bool have_tools() {

@@ -27,6 +27,7 @@ using test_support::have_tool;
 using test_support::read_all;
 using test_support::run_cli;
 using test_support::run_in;
+using test_support::simavr_console_lines;
 using test_support::TempDir;
 
 /// One program for both targets: the six channels of decotune_params.h stepped over 200 steps of
@@ -168,18 +169,6 @@ float from_bits(const std::string& hex) {
   return f;
 }
 
-/// The lines of simavr's UART console: colour codes removed, and the '.' it prints for '\n'.
-std::vector<std::string> console_lines(const std::string& text) {
-  const std::string plain = std::regex_replace(text, std::regex("\x1b\\[[0-9;]*m"), "");
-  std::vector<std::string> lines;
-  std::istringstream in(plain);
-  for (std::string line; std::getline(in, line);) {
-    if (!line.empty() && line.back() == '.') line.pop_back();
-    lines.push_back(line);
-  }
-  return lines;
-}
-
 struct Trace {
   // states[scheme][step]: per channel x1, x2, x3, x4 and the flags.
   std::map<int, std::map<int, std::vector<std::string>>> states;
@@ -237,8 +226,8 @@ TEST(FirmwareAvr, Atmega2560TraceMatchesTheHostAndSixChannelStepCyclesAreCounted
   // timeout (the program ends in cli(); sleep_cpu(), which simavr takes as the end).
   ASSERT_TRUE(
       run_in(dir.path(), "timeout 60 simavr -m atmega2560 -f 16000000 fw.elf", "simavr.txt"));
-  const Trace avr = parse(console_lines(read_all(dir.path() / "simavr.txt")));
-  const Trace host = parse(console_lines(read_all(dir.path() / "host.txt")));
+  const Trace avr = parse(simavr_console_lines(read_all(dir.path() / "simavr.txt")));
+  const Trace host = parse(simavr_console_lines(read_all(dir.path() / "host.txt")));
   ASSERT_TRUE(avr.done) << read_all(dir.path() / "simavr.txt").substr(0, 2000);
   ASSERT_TRUE(host.done);
 
