@@ -7,6 +7,8 @@
 #include <functional>
 #include <limits>
 #include <memory>
+#include <optional>
+#include <sstream>
 #include <stdexcept>
 #include <thread>
 #include <utility>
@@ -842,8 +844,140 @@ TuneResult tune(const Scenario& scenario, const Candidate& start,
   result.final_cost = result.final_training.cost;
   result.initial_validation_cost = result.initial_validation.cost;
   result.final_validation_cost = result.final_validation.cost;
-  result.elapsed_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const auto t1 = std::chrono::steady_clock::now();
+  result.elapsed_s = std::chrono::duration<double>(t1 - t0).count();
+  if (options.sensitivity && !stopped && !evaluator.seeds(SeedRole::kValidation).empty()) {
+    result.sensitivity =
+        sensitivity(evaluator, tuned, spec.parameters, kSensitivityFactors, SeedRole::kValidation);
+    result.sensitivity_elapsed_s =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count();
+  }
   return result;
+}
+
+std::vector<SensitivityRow> sensitivity(const Evaluator& evaluator, const Candidate& tuned,
+                                        std::span<const FreeParameter> parameters,
+                                        std::span<const double> factors, SeedRole role) {
+  std::vector<SensitivityRow> rows;
+  rows.reserve(parameters.size() * factors.size());
+  for (std::size_t i = 0; i < parameters.size(); ++i) {
+    const FreeParameter& p = parameters[i];
+    const double at = get(tuned.estimators, tuned.control, p);
+    for (const double factor : factors) {
+      SensitivityRow row;
+      row.parameter = i;
+      row.factor = factor;
+      const double wanted = at * factor;
+      row.value = std::clamp(wanted, p.lower, p.upper);
+      row.clipped = row.value != wanted;
+      Candidate c = tuned;
+      set(c.estimators, c.control, p, row.value);
+      row.report = evaluator.evaluate(c, role, Part::kAll);
+      rows.push_back(std::move(row));
+    }
+  }
+  return rows;
+}
+
+namespace {
+
+// The validity limit beyond a bound of a quantity (k > 0; alpha and eps in (0, 1): the range
+// rules of `decotune check`, errors; a control gain >= 0, TuningSpec::is_valid), and why.
+struct Limit {
+  double value;
+  const char* why;
+};
+
+std::optional<Limit> validity_limit(Quantity q, bool upper) {
+  const bool fraction = q == Quantity::kAlphaC || q == Quantity::kAlphaO || q == Quantity::kEpsC ||
+                        q == Quantity::kEpsO;
+  if (upper) {
+    if (fraction) return Limit{1.0, "must be < 1, a range rule of check (paper section 4.3)"};
+    return std::nullopt;
+  }
+  if (is_control(q)) return Limit{0.0, "is a gain, >= 0"};
+  return Limit{0.0, "must be > 0, a range rule of check (paper section 4.3)"};
+}
+
+std::string number(double v) {
+  std::ostringstream s;
+  s.precision(6);
+  s << v;
+  return s.str();
+}
+
+}  // namespace
+
+std::vector<BoundFlag> bound_flags(std::span<const FreeParameter> parameters,
+                                   const Candidate& tuned) {
+  std::vector<BoundFlag> flags;
+  for (std::size_t i = 0; i < parameters.size(); ++i) {
+    const FreeParameter& p = parameters[i];
+    const double v = get(tuned.estimators, tuned.control, p);
+    const auto scaled = [&](double x) { return p.log_scale ? std::log(x) : x; };
+    const double width = scaled(p.upper) - scaled(p.lower);
+    if (!(width > 0.0) || !std::isfinite(v)) continue;
+    const double from_lower = (scaled(v) - scaled(p.lower)) / width;
+    const double from_upper = (scaled(p.upper) - scaled(v)) / width;
+    if (!(from_lower <= kBoundTolerance) && !(from_upper <= kBoundTolerance)) continue;
+    BoundFlag f;
+    f.parameter = i;
+    f.upper = from_upper < from_lower;
+    f.value = v;
+    f.limit = f.upper ? p.upper : p.lower;
+    const std::string name(to_string(p.quantity));
+    const std::optional<Limit> limit = validity_limit(p.quantity, f.upper);
+    // The room left between the bound and the validity limit, on the parameter's own scale: none
+    // on a linear scale within the tolerance of the range; on a log scale a lower bound > 0 can
+    // always go down a decade.
+    bool room = true;
+    if (limit) {
+      if (p.log_scale && !f.upper) {
+        room = f.limit > limit->value;
+      } else {
+        room = std::fabs(f.limit - limit->value) > kBoundTolerance * (p.upper - p.lower);
+      }
+    }
+    f.hard = !room;
+    if (f.hard) {
+      f.advice = "the bound is the validity limit: " + name + " " + limit->why +
+                 ", so it cannot be widened; the optimum lies at the edge of the valid set";
+    } else {
+      f.advice = std::string("widen the range: ") + (f.upper ? "raise " : "lower ") + name + "'s " +
+                 (f.upper ? "upper" : "lower") + " bound in the preset's tuning.parameters";
+      if (limit) {
+        f.advice += std::string(f.upper ? " (below " : " (above ") + number(limit->value) + ": " +
+                    name + " " + limit->why + ")";
+      }
+      f.advice += " and tune again; the optimum may lie beyond it";
+    }
+    flags.push_back(std::move(f));
+  }
+  return flags;
+}
+
+Spread spread(std::span<const double> values) {
+  constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+  if (values.empty() ||
+      std::any_of(values.begin(), values.end(), [](double v) { return std::isnan(v); })) {
+    return {kNaN, kNaN, kNaN, kNaN};
+  }
+  const double n = static_cast<double>(values.size());
+  double sum = 0.0;
+  for (const double v : values) sum += v;
+  Spread s;
+  s.mean = sum / n;
+  double ss = 0.0;
+  for (const double v : values) ss += (v - s.mean) * (v - s.mean);
+  s.std = std::sqrt(ss / n);
+  std::vector<double> sorted(values.begin(), values.end());
+  std::sort(sorted.begin(), sorted.end());
+  s.worst = sorted.back();
+  const double rank = 0.9 * (n - 1.0);
+  const auto lo = static_cast<std::size_t>(std::floor(rank));
+  const std::size_t hi = std::min(lo + 1, sorted.size() - 1);
+  s.p90 = sorted[lo] + (rank - static_cast<double>(lo)) * (sorted[hi] - sorted[lo]);
+  return s;
 }
 
 }  // namespace decotune::tuning

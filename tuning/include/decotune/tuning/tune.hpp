@@ -4,7 +4,9 @@
 // wrapper, validated on held-out seeds. No file formats and no printing here: the app writes the
 // preset, report and header from the result.
 
+#include <array>
 #include <atomic>
+#include <cstddef>
 #include <cstdint>
 #include <functional>
 #include <optional>
@@ -149,7 +151,68 @@ struct TuneOptions {
   /// CostReports empty. A stop through `progress` alone (Ctrl-C of `decotune tune`) still
   /// evaluates the best set.
   std::function<bool()> abandon;
+  /// After the before/after evaluations, evaluate the local sensitivity of the tuned set on the
+  /// validation seeds (TuneResult::sensitivity). Skipped for a stopped or abandoned run and when
+  /// there are no validation seeds.
+  bool sensitivity{false};
 };
+
+/// The factors of the local sensitivity: each tuned parameter times 1 - 0.5, 1 - 0.1, 1 + 0.1 and
+/// 1 + 0.5, one at a time.
+inline constexpr std::array<double, 4> kSensitivityFactors{0.5, 0.9, 1.1, 1.5};
+
+/// One point of the local sensitivity: parameters[parameter] of the tuned set times `factor`,
+/// clipped to its bounds, the other parameters at their tuned values.
+struct SensitivityRow {
+  std::size_t parameter{0};  ///< index into TuningSpec::parameters
+  double factor{1.0};
+  double value{0.0};    ///< the value evaluated: tuned value * factor, clipped to the bounds
+  bool clipped{false};  ///< tuned value * factor lay outside the bounds
+  CostReport report;    ///< Part::kAll on the seeds asked for
+};
+
+/// The local sensitivity of `tuned`: for each parameter (in order) and each factor (in order) one
+/// evaluation of Part::kAll on the seeds of `role`. The evaluations run one after the other, each
+/// on the evaluator's threads, so the rows do not depend on the thread count. A factor of 1 gives
+/// the tuned set's own report.
+std::vector<SensitivityRow> sensitivity(const Evaluator& evaluator, const Candidate& tuned,
+                                        std::span<const FreeParameter> parameters,
+                                        std::span<const double> factors,
+                                        SeedRole role = SeedRole::kValidation);
+
+/// A tuned parameter within 1 % of a bound: of the range's width for a linear parameter, of
+/// log(upper) - log(lower) for a log-scale one.
+struct BoundFlag {
+  std::size_t parameter{0};  ///< index into TuningSpec::parameters
+  bool upper{false};         ///< at the upper bound (else the lower)
+  double value{0.0};         ///< the tuned value
+  double limit{0.0};         ///< the bound
+  /// The bound is at the parameter's validity limit (k > 0, alpha and eps in (0, 1): the range
+  /// rules of `decotune check`, errors), so widening it is no option.
+  bool hard{false};
+  /// What to do: widen the bound (and how far it may go), or why it cannot be widened.
+  std::string advice;
+};
+
+/// The relative distance within which a tuned value counts as on its bound.
+inline constexpr double kBoundTolerance = 0.01;
+
+/// The parameters of `tuned` on (within kBoundTolerance of) a bound, in parameter order; a range
+/// so narrow that a value is near both bounds flags the nearer one.
+std::vector<BoundFlag> bound_flags(std::span<const FreeParameter> parameters,
+                                   const Candidate& tuned);
+
+/// The spread of one metric over seeds: mean, population standard deviation, worst (the
+/// largest: every metric and cost is better lower) and 90th percentile (linear interpolation
+/// between the order statistics: the value at rank 0.9 (n - 1) of the sorted values). NaN for
+/// no values.
+struct Spread {
+  double mean{0.0};
+  double std{0.0};
+  double worst{0.0};
+  double p90{0.0};
+};
+Spread spread(std::span<const double> values);
 
 struct TuneResult {
   Candidate initial;
@@ -171,6 +234,11 @@ struct TuneResult {
   /// TuneOptions::abandon asked to abandon the run: initial and tuned are set, the before/after
   /// evaluations were skipped (the costs are NaN, the CostReports empty).
   bool abandoned{false};
+  /// With TuneOptions::sensitivity: the local sensitivity of the tuned set on the validation
+  /// seeds, kSensitivityFactors for each parameter (empty when skipped), and the time it took
+  /// (not counted in elapsed_s).
+  std::vector<SensitivityRow> sensitivity;
+  double sensitivity_elapsed_s{0.0};
 };
 
 /// Tunes `start` on `scenario` as `spec` says. Throws std::invalid_argument for invalid input.
