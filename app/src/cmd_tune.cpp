@@ -65,6 +65,7 @@ int run_tune(const TuneArgs& args, std::ostream& out, std::ostream& err) {
   options.max_evaluations = args.max_evaluations;
   options.training_seeds = args.seeds;
   options.threads = args.threads.value_or(0);
+  options.sensitivity = true;
 
   const presets::Preset preset = presets::load_preset(args.preset);
   const presets::Scenario scenario =
@@ -114,6 +115,8 @@ int run_tune(const TuneArgs& args, std::ostream& out, std::ostream& err) {
         {dir / "report.md", markdown_report(job, r)},
         {dir / "cost_history.svg", cost_history_svg(r)},
     };
+    if (!result.sensitivity.empty())
+      files.push_back({dir / "sensitivity.svg", sensitivity_svg(job, r)});
     // The firmware header of the tuned set, with the reference implementation beside it, as
     // `decotune export --format c-header` writes them (docs/firmware.md).
     std::string tuning_line =
@@ -163,6 +166,9 @@ int run_tune(const TuneArgs& args, std::ostream& out, std::ostream& err) {
     if (folder)
       out << "  written: " << (folder->path() / "tuned.yaml").string() << " and the report\n";
   }
+  // After the result lines: the parameters the bounds decided rather than the problem.
+  out.flush();
+  err << bound_flag_lines(job, r);
   return r.negative() ? kExitNegative : kExitOk;
 }
 

@@ -452,4 +452,193 @@ std::string render_svg(const PlotSpec& spec) {
   return out;
 }
 
+std::string render_tornado_svg(const TornadoSpec& spec) {
+  constexpr double left = 110, width = 520, top = 50, row = 30;
+  const double rows = static_cast<double>(std::max<std::size_t>(spec.bars.size(), 1));
+  const double height = rows * row;
+  const double doc_height = top + height + 60;
+
+  // The range of every finite value, the centre included.
+  double lo = kMaxDouble, hi = -kMaxDouble;
+  auto extend = [&](double v) {
+    if (!std::isfinite(v)) return;
+    lo = std::min(lo, v);
+    hi = std::max(hi, v);
+  };
+  extend(spec.centre);
+  for (const TornadoBar& b : spec.bars) {
+    for (double v : {b.inner_low, b.inner_high, b.outer_low, b.outer_high}) extend(v);
+  }
+  if (lo > hi) {
+    lo = 0.0;
+    hi = 1.0;
+  }
+  const bool log = lo > 0.0 && hi / lo > 100.0;
+  const Axis xa = log ? log_axis(lo, hi) : linear_axis(lo, hi);
+  const auto px = [&](double v) {
+    const double a = log ? std::log10(v) : v;
+    return left + std::clamp(xa.fraction(a), 0.0, 1.0) * width;
+  };
+
+  std::string out;
+  out += "<svg xmlns=\"http://www.w3.org/2000/svg\"";
+  put_attr(out, "width", kSvgWidth);
+  put_attr(out, "height", doc_height);
+  out += " viewBox=\"0 0 ";
+  put_num(out, kSvgWidth);
+  out += ' ';
+  put_num(out, doc_height);
+  out += "\" font-family=\"sans-serif\" font-size=\"12\">\n";
+  out += "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n";
+  if (!spec.title.empty()) {
+    out += "<text class=\"title\"";
+    put_attr(out, "x", left + width / 2);
+    put_attr(out, "y", 24);
+    out += " text-anchor=\"middle\" font-size=\"16\">";
+    put_text(out, spec.title);
+    out += "</text>\n";
+  }
+
+  const double bottom = top + height;
+  out += "<g class=\"grid\" stroke=\"#e6e6e6\">\n";
+  for (double t : xa.ticks) {
+    const double x = left + xa.fraction(t) * width;
+    out += "<line";
+    put_attr(out, "x1", x);
+    put_attr(out, "y1", top);
+    put_attr(out, "x2", x);
+    put_attr(out, "y2", bottom);
+    out += "/>\n";
+  }
+  out += "</g>\n<g class=\"x-axis\" stroke=\"#333\" text-anchor=\"middle\">\n";
+  out += "<line";
+  put_attr(out, "x1", left);
+  put_attr(out, "y1", bottom);
+  put_attr(out, "x2", left + width);
+  put_attr(out, "y2", bottom);
+  out += "/>\n";
+  for (std::size_t i = 0; i < xa.ticks.size(); ++i) {
+    const double x = left + xa.fraction(xa.ticks[i]) * width;
+    out += "<line";
+    put_attr(out, "x1", x);
+    put_attr(out, "y1", bottom);
+    put_attr(out, "x2", x);
+    put_attr(out, "y2", bottom + 5);
+    out += "/><text";
+    put_attr(out, "x", x);
+    put_attr(out, "y", bottom + 19);
+    out += " stroke=\"none\">";
+    put_text(out, xa.labels[i]);
+    out += "</text>\n";
+  }
+  out += "</g>\n";
+  if (!spec.x_label.empty()) {
+    out += "<text class=\"x-label\"";
+    put_attr(out, "x", left + width / 2);
+    put_attr(out, "y", bottom + 40);
+    out += " text-anchor=\"middle\">";
+    put_text(out, spec.x_label);
+    out += "</text>\n";
+  }
+
+  // A bar spanning the centre and the finite values of one change.
+  auto bar = [&](const char* cls, double y, double h, double a, double b, const char* fill) {
+    double from = spec.centre, to = spec.centre;
+    for (double v : {a, b}) {
+      if (!std::isfinite(v)) continue;
+      from = std::min(from, v);
+      to = std::max(to, v);
+    }
+    out += "<rect class=\"";
+    out += cls;
+    out += "\"";
+    put_attr(out, "x", px(from));
+    put_attr(out, "y", y - h / 2);
+    put_attr(out, "width", std::max(px(to) - px(from), 1.0));
+    put_attr(out, "height", h);
+    out += " fill=\"";
+    out += fill;
+    out += "\"/>\n";
+  };
+  out += "<g class=\"bars\">\n";
+  for (std::size_t k = 0; k < spec.bars.size(); ++k) {
+    const TornadoBar& b = spec.bars[k];
+    const double y = top + row * (static_cast<double>(k) + 0.5);
+    out += "<text class=\"bar-label\"";
+    put_attr(out, "x", left - 8);
+    put_attr(out, "y", y);
+    out += " dy=\"0.35em\" text-anchor=\"end\">";
+    put_text(out, b.label);
+    out += "</text>\n";
+    bar("bar-outer", y, 6, b.outer_low, b.outer_high, "#9ecae1");
+    bar("bar-inner", y, 16, b.inner_low, b.inner_high, kPalette[0]);
+    for (int side = 0; side < 2; ++side) {
+      const double v = side == 0 ? b.inner_low : b.inner_high;
+      if (!std::isfinite(v)) continue;
+      out += "<circle class=\"";
+      out += side == 0 ? "marker-low" : "marker-high";
+      out += "\"";
+      put_attr(out, "cx", px(v));
+      put_attr(out, "cy", y);
+      out += " r=\"3.5\" stroke=\"#333\" fill=\"";
+      out += side == 0 ? "#333" : "white";
+      out += "\"/>\n";
+    }
+  }
+  out += "</g>\n";
+  if (std::isfinite(spec.centre)) {
+    out += "<line class=\"centre\"";
+    put_attr(out, "x1", px(spec.centre));
+    put_attr(out, "y1", top - 5);
+    put_attr(out, "x2", px(spec.centre));
+    put_attr(out, "y2", bottom);
+    out += " stroke=\"#d62728\" stroke-width=\"1.5\"/>\n";
+  }
+
+  // The legend, right of the plot.
+  const double lx = left + width + 15;
+  out += "<g class=\"legend\">\n";
+  const std::array<std::pair<std::string, std::string>, 5> entries{{
+      {"rect-inner", spec.inner_label},
+      {"rect-outer", spec.outer_label},
+      {"low", "- side"},
+      {"high", "+ side"},
+      {"centre", "tuned"},
+  }};
+  for (std::size_t k = 0; k < entries.size(); ++k) {
+    const double y = top + 10 + 20 * static_cast<double>(k);
+    const std::string& kind = entries[k].first;
+    if (kind == "rect-inner" || kind == "rect-outer") {
+      const double h = kind == "rect-inner" ? 12 : 5;
+      out += "<rect";
+      put_attr(out, "x", lx);
+      put_attr(out, "y", y - h / 2);
+      put_attr(out, "width", 20);
+      put_attr(out, "height", h);
+      out += kind == "rect-inner" ? " fill=\"#1f77b4\"/>" : " fill=\"#9ecae1\"/>";
+    } else if (kind == "centre") {
+      out += "<line";
+      put_attr(out, "x1", lx);
+      put_attr(out, "y1", y);
+      put_attr(out, "x2", lx + 20);
+      put_attr(out, "y2", y);
+      out += " stroke=\"#d62728\" stroke-width=\"1.5\"/>";
+    } else {
+      out += "<circle";
+      put_attr(out, "cx", lx + 10);
+      put_attr(out, "cy", y);
+      out += kind == "low" ? " r=\"3.5\" stroke=\"#333\" fill=\"#333\"/>"
+                           : " r=\"3.5\" stroke=\"#333\" fill=\"white\"/>";
+    }
+    out += "<text";
+    put_attr(out, "x", lx + 26);
+    put_attr(out, "y", y);
+    out += " dy=\"0.35em\">";
+    put_text(out, entries[k].second);
+    out += "</text>\n";
+  }
+  out += "</g>\n</svg>\n";
+  return out;
+}
+
 }  // namespace decotune::cli

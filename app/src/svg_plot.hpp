@@ -51,4 +51,27 @@ std::vector<double> nice_ticks(double lo, double hi, int target);
 /// when a series' x and y lengths differ.
 std::string render_svg(const PlotSpec& spec);
 
+/// One bar of a tornado plot: the values at the small (inner) and the large (outer) change of one
+/// input, below and above it. A non-finite value leaves its side out.
+struct TornadoBar {
+  std::string label;
+  double inner_low, inner_high;  ///< e.g. the cost at -10 % and +10 %
+  double outer_low, outer_high;  ///< e.g. the cost at -50 % and +50 %
+};
+
+struct TornadoSpec {
+  std::string title, x_label;
+  std::string inner_label, outer_label;  ///< the legend's names of the two changes
+  double centre{0.0};                    ///< the value at no change: the vertical line
+  std::vector<TornadoBar> bars;          ///< drawn top to bottom in this order
+};
+
+/// A tornado plot as a standalone SVG document, kSvgWidth wide and as tall as its bars need: one
+/// row per bar, top to bottom in the spec's order, with its label on the left; a thin bar (class
+/// "bar-outer") spanning the centre and both outer values and a thick one (class "bar-inner")
+/// spanning the centre and both inner values; a vertical line at the centre, a marker at each
+/// inner value ("-" side filled, "+" side open), a linear x axis with nice ticks (base-10 log when
+/// every value is > 0 and they span more than two decades) and a legend. Text is XML-escaped.
+std::string render_tornado_svg(const TornadoSpec& spec);
+
 }  // namespace decotune::cli

@@ -5,13 +5,16 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <array>
 #include <atomic>
 #include <cmath>
 #include <csignal>
 #include <cstdio>
 #include <iostream>
+#include <limits>
 #include <sstream>
 #include <utility>
+#include <variant>
 
 #include "commands.hpp"
 #include "decotune/engine/number_format.hpp"
@@ -68,6 +71,75 @@ nlohmann::json metrics_json(const tuning::CostReport& r) {
           {"diverged_runs", m.diverged}};
 }
 
+// Every metric of a run, with its weight in the objective.
+struct MetricField {
+  const char* key;
+  const char* label;
+  double tuning::RunMetrics::*value;
+  double tuning::ObjectiveWeights::*weight;
+  bool flight_only;
+};
+constexpr std::array<MetricField, 7> kMetricFields{{
+    {"position_rms", "position RMS (m)", &tuning::RunMetrics::position_rms,
+     &tuning::ObjectiveWeights::position_rms, false},
+    {"position_max", "position max (m)", &tuning::RunMetrics::position_max,
+     &tuning::ObjectiveWeights::position_max, false},
+    {"velocity_rms", "velocity RMS (m/s)", &tuning::RunMetrics::velocity_rms,
+     &tuning::ObjectiveWeights::velocity_rms, false},
+    {"settling_time", "settling time (s)", &tuning::RunMetrics::settling_time,
+     &tuning::ObjectiveWeights::settling_time, false},
+    {"uncertainty_rms", "uncertainty RMS", &tuning::RunMetrics::uncertainty_rms,
+     &tuning::ObjectiveWeights::uncertainty_rms, false},
+    {"tracking_rms", "tracking RMS (m)", &tuning::RunMetrics::tracking_rms,
+     &tuning::ObjectiveWeights::tracking_rms, true},
+    {"control_effort", "control effort (N m)", &tuning::RunMetrics::control_effort,
+     &tuning::ObjectiveWeights::control_effort, true},
+}};
+
+std::vector<double> metric_values(const tuning::CostReport& r, double tuning::RunMetrics::*m) {
+  std::vector<double> v;
+  v.reserve(r.runs.size());
+  for (const auto& run : r.runs) v.push_back(run.*m);
+  return v;
+}
+
+nlohmann::json spread_json(const tuning::Spread& s) {
+  return {{"mean", json_number(s.mean)},
+          {"std", json_number(s.std)},
+          {"worst", json_number(s.worst)},
+          {"p90", json_number(s.p90)}};
+}
+
+/// {"cost": {mean, std, worst, p90}, "position_rms": {...}, ...} over the seeds of a report.
+nlohmann::json spreads_json(const tuning::CostReport& r) {
+  nlohmann::json out = {{"cost", spread_json(tuning::spread(r.seed_costs))}};
+  for (const MetricField& f : kMetricFields) {
+    out[f.key] = spread_json(tuning::spread(metric_values(r, f.value)));
+  }
+  return out;
+}
+
+/// The mean metrics of a report without its cost: the "metrics" of a sensitivity row.
+nlohmann::json run_metrics_json(const tuning::CostReport& r) {
+  nlohmann::json m = metrics_json(r);
+  m.erase("cost");
+  return m;
+}
+
+std::string percent_change(double factor) {
+  const long pct = std::lround((factor - 1.0) * 100.0);
+  return (pct > 0 ? "+" : "") + std::to_string(pct) + " %";
+}
+
+std::string bound_sentence(const tuning::FreeParameter& p, const tuning::BoundFlag& f) {
+  std::ostringstream s;
+  s.precision(6);
+  s << parameter_name(p) << " = " << f.value << " is "
+    << (f.value == f.limit ? "on its " : "within 1 % of its ") << (f.upper ? "upper" : "lower")
+    << " bound " << f.limit << " (" << (p.log_scale ? "log" : "linear") << " scale): " << f.advice;
+  return s.str();
+}
+
 /// The ids of the constraints a report violates (g above the optimiser's feasibility slack).
 std::vector<std::string> violated(const tuning::CostReport& r,
                                   const std::vector<std::string>& ids) {
@@ -78,10 +150,14 @@ std::vector<std::string> violated(const tuning::CostReport& r,
   return out;
 }
 
-std::string markdown_text(const presets::Preset& preset, const std::string& scenario_name,
-                          const tuning::TuningSpec& spec, const tuning::TuneResult& r,
-                          const std::vector<std::string>& before,
-                          const std::vector<std::string>& after) {
+std::string markdown_text(const TuneJob& job, const TuneJobResult& out) {
+  const presets::Preset& preset = job.preset;
+  const std::string& scenario_name = out.scenario_name;
+  const tuning::TuningSpec& spec = job.spec;
+  const tuning::TuneResult& r = out.result;
+  const std::vector<std::string>& before = out.violated_before;
+  const std::vector<std::string>& after = out.violated_after;
+  const bool flight = std::holds_alternative<QuadrotorScenario>(job.scenario);
   std::ostringstream md;
   md.precision(6);
   md << "# Tuning report: preset '" << preset.name << "' on scenario '" << scenario_name << "'\n\n";
@@ -92,13 +168,31 @@ std::string markdown_text(const presets::Preset& preset, const std::string& scen
                        "metrics)."
                      : "All free parameters were tuned as one problem.")
      << "\n\n";
-  md << "## Free parameters\n\n| parameter | lower | upper | scale | start | tuned |\n"
-        "|---|---|---|---|---|---|\n";
-  for (const auto& p : spec.parameters) {
+  md << "## Free parameters\n\n| parameter | lower | upper | scale | start | tuned | on a bound |\n"
+        "|---|---|---|---|---|---|---|\n";
+  for (std::size_t i = 0; i < spec.parameters.size(); ++i) {
+    const auto& p = spec.parameters[i];
+    std::string flag;
+    for (const tuning::BoundFlag& f : out.bounds) {
+      if (f.parameter == i) flag = f.upper ? "**upper**" : "**lower**";
+    }
     md << "| " << parameter_name(p) << " | " << p.lower << " | " << p.upper << " | "
        << (p.log_scale ? "log" : "linear") << " | "
        << tuning::get(r.initial.estimators, r.initial.control, p) << " | "
-       << tuning::get(r.tuned.estimators, r.tuned.control, p) << " |\n";
+       << tuning::get(r.tuned.estimators, r.tuned.control, p) << " | " << flag << " |\n";
+  }
+  md << "\n";
+  if (out.bounds.empty()) {
+    md << "No tuned parameter is within 1 % of a bound (of the range's width, in log(value) for "
+          "a log-scale parameter).\n";
+  } else {
+    md << "**" << out.bounds.size() << " of " << spec.parameters.size()
+       << " tuned parameters are within 1 % of a bound** (of the range's width, in log(value) "
+          "for a log-scale parameter): the optimum may lie beyond it, and the result is the "
+          "bound's rather than the problem's.\n\n";
+    for (const tuning::BoundFlag& f : out.bounds) {
+      md << "- " << bound_sentence(spec.parameters[f.parameter], f) << ".\n";
+    }
   }
   const auto& w = spec.objective.weights;
   md << "\n## Objective\n\nPer run: " << w.position_rms << " position_rms + " << w.position_max
@@ -138,7 +232,83 @@ std::string markdown_text(const presets::Preset& preset, const std::string& scen
   row("tracking RMS (m)", [&](int i) { return m[i].tracking_rms; });
   row("diverged runs", [&](int i) { return m[i].diverged; });
   md << "\nA validation cost far above the training cost means the tuning fitted the training "
-        "seeds' noise.\n\n## Constraints\n\n";
+        "seeds' noise.\n\n";
+
+  md << "## Spread over the seeds\n\nMean, standard deviation, worst (largest) and 90th "
+        "percentile of each run's cost and metrics over the seeds, before and after.\n\n";
+  const std::pair<const char*, const tuning::CostReport*> sets[2][2] = {
+      {{"training", &r.initial_training}, {"training", &r.final_training}},
+      {{"validation", &r.initial_validation}, {"validation", &r.final_validation}}};
+  for (const auto& set : sets) {
+    md << "### " << (set[0].first[0] == 't' ? "Training" : "Validation") << " seeds ("
+       << set[0].second->runs.size() << ")\n\n"
+       << "| | before mean | std | worst | p90 | after mean | std | worst | p90 |\n"
+          "|---|---|---|---|---|---|---|---|---|\n";
+    auto spread_row = [&](const char* name, const tuning::Spread& b, const tuning::Spread& a) {
+      md << "| " << name << " | " << b.mean << " | " << b.std << " | " << b.worst << " | " << b.p90
+         << " | " << a.mean << " | " << a.std << " | " << a.worst << " | " << a.p90 << " |\n";
+    };
+    spread_row("cost", tuning::spread(set[0].second->seed_costs),
+               tuning::spread(set[1].second->seed_costs));
+    for (const MetricField& f : kMetricFields) {
+      if (f.flight_only && !flight) continue;
+      spread_row(f.label, tuning::spread(metric_values(*set[0].second, f.value)),
+                 tuning::spread(metric_values(*set[1].second, f.value)));
+    }
+    md << "\n";
+  }
+
+  md << "## Local sensitivity\n\n";
+  if (r.sensitivity.empty()) {
+    md << "Not evaluated ("
+       << (r.termination == tuning::Termination::kStopped ? "the run was stopped"
+           : spec.validation_seeds == 0                   ? "there are no validation seeds"
+                                                          : "not asked for")
+       << ").\n\n";
+  } else {
+    std::vector<const MetricField*> weighted;
+    for (const MetricField& f : kMetricFields) {
+      if (w.*f.weight != 0.0) weighted.push_back(&f);
+    }
+    md << "The cost and the objective's metrics (mean over the " << spec.validation_seeds
+       << " validation seeds) with one tuned parameter at a time changed by -50 %, -10 %, +10 % "
+          "and +50 % (clipped to its bounds), the others at their tuned values. The tuned set's "
+          "validation cost is "
+       << r.final_validation.cost << ". " << r.sensitivity.size() << " evaluations ("
+       << r.sensitivity.size() * static_cast<std::size_t>(spec.validation_seeds) << " runs) in "
+       << format_seconds(r.sensitivity_elapsed_s) << ", not counted in the time above.\n\n";
+    md << "| parameter | change | value | cost | cost change";
+    for (const MetricField* f : weighted) md << " | " << f->label;
+    md << " |\n|---|---|---|---|---";
+    for (std::size_t i = 0; i < weighted.size(); ++i) md << "|---";
+    md << "|\n";
+    for (const tuning::SensitivityRow& point : r.sensitivity) {
+      const double base = r.final_validation.cost;
+      const double change = base != 0.0 ? (point.report.cost - base) / base * 100.0 : 0.0;
+      char pct[32];
+      decotune::c_snprintf(pct, sizeof pct, "%+.2f %%", change);
+      md << "| " << parameter_name(spec.parameters[point.parameter]) << " | "
+         << percent_change(point.factor) << " | " << point.value
+         << (point.clipped ? " (clipped)" : "") << " | " << point.report.cost << " | " << pct;
+      const nlohmann::json mj = run_metrics_json(point.report);
+      for (const MetricField* f : weighted) {
+        const nlohmann::json& v = mj[f->key];
+        md << " | ";
+        if (v.is_number()) {
+          md << v.get<double>();
+        } else {
+          md << "n/a";
+        }
+      }
+      md << " |\n";
+    }
+    md << "\n![tornado plot of the cost](sensitivity.svg)\n\nEach bar spans the tuned "
+          "validation cost and the costs at the two changes of one parameter: thick -10 % and "
+          "+10 %, thin -50 % and +50 %; the widest at the top. A wide bar is a parameter the "
+          "result is sensitive to; a flat one could be left at any value nearby. A clipped "
+          "change (a parameter on its bound) evaluates the bound itself.\n\n";
+  }
+  md << "## Constraints\n\n";
   auto list = [&md](const char* when, const std::vector<std::string>& ids) {
     md << when << ": ";
     if (ids.empty()) {
@@ -272,6 +442,7 @@ TuneJobResult run_tune_job(const TuneJob& job, const tuning::TuneOptions& option
   out.violated_before = violated(result.initial_training, result.constraint_ids);
   out.violated_after = violated(result.final_training, result.constraint_ids);
   out.stopped = result.termination == tuning::Termination::kStopped;
+  out.bounds = tuning::bound_flags(spec.parameters, result.tuned);
   const std::vector<std::string>& before = out.violated_before;
   const std::vector<std::string>& after = out.violated_after;
 
@@ -322,6 +493,36 @@ TuneJobResult run_tune_job(const TuneJob& job, const tuning::TuneOptions& option
                     {"feasible", s.summary.feasible}});
   }
   doc["sub_problems"] = subs;
+  nlohmann::json bounds = nlohmann::json::array();
+  for (const tuning::BoundFlag& f : out.bounds) {
+    const tuning::FreeParameter& p = spec.parameters[f.parameter];
+    bounds.push_back({{"param", parameter_name(p)},
+                      {"value", json_number(f.value)},
+                      {"bound", f.upper ? "upper" : "lower"},
+                      {"limit", json_number(f.limit)},
+                      {"scale", p.log_scale ? "log" : "linear"},
+                      {"hard", f.hard},
+                      {"advice", f.advice}});
+  }
+  doc["bounds"] = bounds;
+  doc["spread"] = {
+      {"training",
+       {{"before", spreads_json(result.initial_training)},
+        {"after", spreads_json(result.final_training)}}},
+      {"validation",
+       {{"before", spreads_json(result.initial_validation)},
+        {"after", spreads_json(result.final_validation)}}},
+  };
+  nlohmann::json sensitivity = nlohmann::json::array();
+  for (const tuning::SensitivityRow& row : result.sensitivity) {
+    sensitivity.push_back({{"param", parameter_name(spec.parameters[row.parameter])},
+                           {"factor", row.factor},
+                           {"value", json_number(row.value)},
+                           {"clipped", row.clipped},
+                           {"cost", json_number(row.report.cost)},
+                           {"metrics", run_metrics_json(row.report)}});
+  }
+  doc["sensitivity"] = sensitivity;
   out.document = std::move(doc);
   return out;
 }
@@ -334,10 +535,66 @@ std::string params_json_text(const TuneJob& job, const TuneJobResult& r) {
 }
 
 std::string markdown_report(const TuneJob& job, const TuneJobResult& r) {
-  return markdown_text(job.preset, r.scenario_name, job.spec, r.result, r.violated_before,
-                       r.violated_after);
+  return markdown_text(job, r);
 }
 
 std::string cost_history_svg(const TuneJobResult& r) { return render_svg(history_plot(r.result)); }
+
+std::string sensitivity_svg(const TuneJob& job, const TuneJobResult& r) {
+  const tuning::TuneResult& result = r.result;
+  TornadoSpec spec{"Cost on the validation seeds, one parameter changed at a time",
+                   "cost",
+                   "-10 % .. +10 %",
+                   "-50 % .. +50 %",
+                   result.final_validation.cost,
+                   {}};
+  constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+  struct Row {
+    TornadoBar bar;
+    double inner, outer;  // widths, for the order
+    std::size_t index;
+  };
+  std::vector<Row> rows;
+  for (std::size_t i = 0; i < job.spec.parameters.size(); ++i) {
+    TornadoBar bar{parameter_name(job.spec.parameters[i]), kNaN, kNaN, kNaN, kNaN};
+    bool any = false;
+    for (const tuning::SensitivityRow& s : result.sensitivity) {
+      if (s.parameter != i) continue;
+      any = true;
+      const double c = s.report.cost;
+      if (s.factor == 0.9) bar.inner_low = c;
+      if (s.factor == 1.1) bar.inner_high = c;
+      if (s.factor == 0.5) bar.outer_low = c;
+      if (s.factor == 1.5) bar.outer_high = c;
+    }
+    if (!any) continue;
+    auto width = [&](double a, double b) {
+      double lo = spec.centre, hi = spec.centre;
+      for (double v : {a, b}) {
+        if (!std::isfinite(v)) continue;
+        lo = std::min(lo, v);
+        hi = std::max(hi, v);
+      }
+      return hi - lo;
+    };
+    rows.push_back(
+        {bar, width(bar.inner_low, bar.inner_high), width(bar.outer_low, bar.outer_high), i});
+  }
+  // Widest first (the inner change, then the outer), parameter order on ties.
+  std::stable_sort(rows.begin(), rows.end(), [](const Row& a, const Row& b) {
+    if (a.inner != b.inner) return a.inner > b.inner;
+    return a.outer > b.outer;
+  });
+  for (Row& row : rows) spec.bars.push_back(std::move(row.bar));
+  return render_tornado_svg(spec);
+}
+
+std::string bound_flag_lines(const TuneJob& job, const TuneJobResult& r) {
+  std::string lines;
+  for (const tuning::BoundFlag& f : r.bounds) {
+    lines += "decotune tune: " + bound_sentence(job.spec.parameters[f.parameter], f) + "\n";
+  }
+  return lines;
+}
 
 }  // namespace decotune::cli

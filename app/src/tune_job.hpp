@@ -80,9 +80,11 @@ struct TuneJobResult {
   std::vector<std::string> violated_before;  ///< constraint ids, on the training seeds
   std::vector<std::string> violated_after;
   bool stopped{false};  ///< the search was stopped (the best set so far is in `tuned`)
+  std::vector<tuning::BoundFlag> bounds;  ///< the tuned parameters on (within 1 % of) a bound
   /// report.json: {"preset", "scenario", "initial_cost", "final_cost", "validation",
   /// "evaluations", "termination", "decoupled", "params", "initial_params", "training_seeds",
-  /// "elapsed_s", "constraints", "metrics", "sub_problems"}. Only elapsed_s depends on timing.
+  /// "elapsed_s", "constraints", "metrics", "sub_problems", "bounds", "spread", "sensitivity"}.
+  /// Only elapsed_s depends on timing.
   nlohmann::json document;
 
   /// Exit 1: stopped, or a constraint fails after tuning.
@@ -99,6 +101,12 @@ std::string params_json_text(const TuneJob& job, const TuneJobResult& r);
 std::string markdown_report(const TuneJob& job, const TuneJobResult& r);
 /// cost_history.svg.
 std::string cost_history_svg(const TuneJobResult& r);
+/// sensitivity.svg: the tornado plot of the local sensitivity (the cost at -10 %/+10 % and
+/// -50 %/+50 % of each parameter, widest first, around the tuned validation cost).
+std::string sensitivity_svg(const TuneJob& job, const TuneJobResult& r);
+/// The stderr lines of the parameters on a bound: "tune: k1 = 0.01 is on its lower bound 0.01
+/// (log scale): widen the range: ...", one per flag.
+std::string bound_flag_lines(const TuneJob& job, const TuneJobResult& r);
 
 /// The name of a free parameter in params.json, the report and the workbench: "k1" when tied,
 /// "x.k1" for a channel's own, "kp1" for a control gain.
