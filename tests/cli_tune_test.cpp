@@ -82,7 +82,7 @@ TEST(CliTune, OutWritesAPresetEveryCommandLoads) {
   ASSERT_TRUE(r.code == kExitOk || r.code == kExitNegative) << r.err;
   for (const char* file :
        {"tuned.yaml", "report.json", "report.md", "params.json", "cost_history.svg",
-        "decotune_params.h", "decotune_estimators.h", "decotune_estimators.c"}) {
+        "sensitivity.svg", "decotune_params.h", "decotune_estimators.h", "decotune_estimators.c"}) {
     EXPECT_TRUE(fs::exists(out / file)) << file;
   }
   const presets::Preset tuned = presets::load_preset((out / "tuned.yaml").string());
@@ -114,6 +114,50 @@ TEST(CliTune, OutWritesAPresetEveryCommandLoads) {
   const std::string md = read_all(out / "report.md");
   EXPECT_NE(md.find("## Before and after"), std::string::npos);
   EXPECT_NE(md.find("validation after"), std::string::npos);
+  // Bounds, spread and sensitivity.
+  ASSERT_TRUE(report["bounds"].is_array());
+  for (const auto& f : report["bounds"]) {
+    EXPECT_TRUE(f["bound"] == "lower" || f["bound"] == "upper") << f;
+    EXPECT_EQ(f["value"], report["params"][f["param"].get<std::string>()]) << f;
+    EXPECT_NE(r.err.find(f["param"].get<std::string>() + " = "), std::string::npos) << r.err;
+  }
+  EXPECT_NE(md.find("| on a bound |"), std::string::npos);
+  EXPECT_NE(md.find("## Spread over the seeds"), std::string::npos);
+  for (const char* set : {"training", "validation"}) {
+    for (const char* when : {"before", "after"}) {
+      const auto& s = report["spread"][set][when];
+      for (const char* m : {"cost", "position_rms", "uncertainty_rms", "control_effort"}) {
+        for (const char* k : {"mean", "std", "worst", "p90"}) {
+          EXPECT_TRUE(s[m][k].is_number()) << set << " " << when << " " << m << " " << k;
+        }
+        EXPECT_LE(s[m]["mean"].get<double>(), s[m]["worst"].get<double>());
+        EXPECT_LE(s[m]["p90"].get<double>(), s[m]["worst"].get<double>());
+      }
+    }
+  }
+  EXPECT_NEAR(report["spread"]["validation"]["after"]["cost"]["mean"].get<double>(),
+              report["validation"]["final_cost"].get<double>(), 1e-12);
+  EXPECT_NEAR(report["spread"]["training"]["before"]["cost"]["mean"].get<double>(),
+              report["initial_cost"].get<double>(), 1e-12);
+  const auto& sens = report["sensitivity"];
+  ASSERT_EQ(sens.size(), 4u * report["params"].size());
+  for (const auto& row : sens) {
+    EXPECT_TRUE(row["cost"].is_number()) << row;
+    EXPECT_TRUE(row["metrics"]["position_rms"].is_number()) << row;
+    const double f = row["factor"].get<double>();
+    EXPECT_TRUE(f == 0.5 || f == 0.9 || f == 1.1 || f == 1.5) << row;
+  }
+  EXPECT_NE(md.find("## Local sensitivity"), std::string::npos);
+  EXPECT_NE(md.find("![tornado plot of the cost](sensitivity.svg)"), std::string::npos);
+  const std::string svg = read_all(out / "sensitivity.svg");
+  EXPECT_EQ(svg.rfind("<svg", 0), 0u);
+  EXPECT_TRUE(svg.ends_with("</svg>\n"));
+  std::size_t bars = 0;
+  for (std::size_t at = svg.find("class=\"bar-inner\""); at != std::string::npos;
+       at = svg.find("class=\"bar-inner\"", at + 1)) {
+    ++bars;
+  }
+  EXPECT_EQ(bars, report["params"].size());
   for (const auto& e : fs::directory_iterator(out)) {
     EXPECT_NE(e.path().filename().string().front(), '.') << "temporary file left behind";
   }

@@ -415,5 +415,35 @@ TEST(SvgPlotDegenerate, OnePointIsADotAndAFlatLineSitsInsideAPaddedRange) {
   EXPECT_LT(lines[0][0].y, kPlotTop + kPlotHeight);
 }
 
+TEST(SvgTornado, WellFormedWithOneBarOfEachKindPerRowInOrder) {
+  TornadoSpec spec{"Cost <sensitivity>", "cost", "-10 % .. +10 %", "-50 % .. +50 %", 1.0, {}};
+  spec.bars = {{"k1", 1.5, 1.2, 3.0, 2.0}, {"alpha_c", 0.9, 1.1, 0.8, kNaN}, {"eps_o", 1, 1, 1, 1}};
+  const std::string svg = render_tornado_svg(spec);
+  EXPECT_EQ(xml_problem(svg), "");
+  EXPECT_EQ(count(svg, "class=\"bar-inner\""), 3u);
+  EXPECT_EQ(count(svg, "class=\"bar-outer\""), 3u);
+  EXPECT_EQ(count(svg, "class=\"centre\""), 1u);
+  EXPECT_NE(svg.find("Cost &lt;sensitivity&gt;"), std::string::npos);
+  EXPECT_EQ(svg.find("nan"), std::string::npos);
+  // The labels in the spec's order, top to bottom.
+  const std::size_t k1 = svg.find(">k1<"), alpha = svg.find(">alpha_c<"), eps = svg.find(">eps_o<");
+  ASSERT_NE(k1, std::string::npos);
+  EXPECT_LT(k1, alpha);
+  EXPECT_LT(alpha, eps);
+  // Two markers per bar with finite inner values.
+  EXPECT_EQ(count(svg, "class=\"marker-low\""), 3u);
+  EXPECT_EQ(count(svg, "class=\"marker-high\""), 3u);
+}
+
+TEST(SvgTornado, WideRangesUseALogAxisAndEmptySpecsStillRender) {
+  TornadoSpec spec{"", "cost", "inner", "outer", 0.1, {{"k3", 0.2, 0.3, 1e6, 0.5}}};
+  const std::string svg = render_tornado_svg(spec);
+  EXPECT_EQ(xml_problem(svg), "");
+  EXPECT_NE(svg.find(">1e6<"), std::string::npos);  // a power-of-ten tick
+  const std::string empty = render_tornado_svg(TornadoSpec{});
+  EXPECT_EQ(xml_problem(empty), "");
+  EXPECT_EQ(count(empty, "class=\"bar-inner\""), 0u);
+}
+
 }  // namespace
 }  // namespace decotune::cli

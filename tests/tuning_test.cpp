@@ -7,6 +7,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cmath>
 #include <fstream>
@@ -516,9 +517,9 @@ TEST(TuningEvaluator, AnAttitudeScenarioKeepsItsScenarioRulesAsConstraints) {
   s.channel = Channel::kTheta;
   const Evaluator ev(s, paper(), DesignTolerances{}, small_spec(1, 0), 1);
   const std::vector<std::string> ids = ev.constraint_ids(Part::kAll);
-  const auto rules = analysis::check_channel(
-      paper().estimators[Channel::kTheta], Channel::kTheta, Discretisation::kSemiImplicit, 0.01,
-      DesignTolerances{}, analysis::rule_context(s));
+  const auto rules = analysis::check_channel(paper().estimators[Channel::kTheta], Channel::kTheta,
+                                             Discretisation::kSemiImplicit, 0.01,
+                                             DesignTolerances{}, analysis::rule_context(s));
   ASSERT_EQ(ids.size(), rules.size());
   for (std::size_t i = 0; i < ids.size(); ++i) EXPECT_EQ(ids[i], "theta:" + rules[i].id);
   for (std::string_view id : analysis::kScenarioRuleIds) {
@@ -841,6 +842,181 @@ TEST(TuningTune, FlightSmoke) {
   // Tied k1 touches all six channels' correctors: their error rules.
   EXPECT_EQ(r.constraint_ids.front(), "x:corrector.range.k1");
   EXPECT_EQ(r.constraint_ids.back().substr(0, 4), "phi:");
+}
+
+// ---------------------------------------------------------------------------------------------
+// Bounds, sensitivity and spread
+
+TEST(TuningBounds, FlagsWithinOnePercentOnTheParametersOwnScale) {
+  // The paper's set lies inside the default bounds, none within 1 % of one.
+  EXPECT_TRUE(bound_flags(default_parameters(), paper()).empty());
+
+  Candidate c = paper();
+  const std::vector<FreeParameter> params = {
+      {Quantity::kK1, std::nullopt, 0.01, 1000.0, true},  // log: 1 % is a factor 1.122
+      {Quantity::kK2, std::nullopt, 0.01, 1000.0, true},
+      {Quantity::kAlphaC, std::nullopt, 0.05, 0.995, false},  // 1 is 0.005 away: hard
+      {Quantity::kEpsC, std::nullopt, 0.05, 0.99, false},
+      {Quantity::kAlphaO, std::nullopt, 0.0, 0.5, false},  // 0 is the validity limit: hard
+      {Quantity::kEpsO, std::nullopt, 0.05, 0.95, false},
+  };
+  set(c.estimators, c.control, params[0], 0.0112);  // log distance 0.99 %: flagged, lower
+  set(c.estimators, c.control, params[1], 0.0113);  // 1.06 %: not flagged
+  set(c.estimators, c.control, params[2], 0.99);    // (0.995 - 0.99)/0.945 = 0.53 %: upper
+  set(c.estimators, c.control, params[3], 0.99);    // on the bound; 1 is 1.06 % away: soft
+  set(c.estimators, c.control, params[4], 0.004);   // 0.8 %: lower, at the limit 0
+  set(c.estimators, c.control, params[5], 0.9);     // 5.6 %: not flagged
+  const std::vector<BoundFlag> flags = bound_flags(params, c);
+  ASSERT_EQ(flags.size(), 4u);
+  EXPECT_EQ(flags[0].parameter, 0u);
+  EXPECT_FALSE(flags[0].upper);
+  EXPECT_EQ(flags[0].limit, 0.01);
+  EXPECT_EQ(flags[0].value, 0.0112);
+  EXPECT_FALSE(flags[0].hard);
+  EXPECT_NE(flags[0].advice.find("widen the range: lower k1's lower bound"), std::string::npos)
+      << flags[0].advice;
+  EXPECT_EQ(flags[1].parameter, 2u);
+  EXPECT_TRUE(flags[1].upper);
+  EXPECT_TRUE(flags[1].hard);
+  EXPECT_NE(flags[1].advice.find("alpha_c must be < 1"), std::string::npos) << flags[1].advice;
+  EXPECT_EQ(flags[2].parameter, 3u);
+  EXPECT_TRUE(flags[2].upper);
+  EXPECT_FALSE(flags[2].hard);
+  EXPECT_NE(flags[2].advice.find("raise eps_c's upper bound"), std::string::npos);
+  EXPECT_NE(flags[2].advice.find("below 1"), std::string::npos) << flags[2].advice;
+  EXPECT_EQ(flags[3].parameter, 4u);
+  EXPECT_FALSE(flags[3].upper);
+  EXPECT_TRUE(flags[3].hard);
+  EXPECT_NE(flags[3].advice.find("alpha_o must be > 0"), std::string::npos) << flags[3].advice;
+}
+
+TEST(TuningBounds, ATuneWhoseOptimumLiesBelowTheRangeIsFlaggedAndOneInsideIsNot) {
+  // On gps-large-error the corrector's position error falls with k1 well below 2 (the main job
+  // ends at 0.01): in [2, 5] the search ends on the lower bound.
+  TuningSpec spec = small_spec(2, 1);
+  spec.max_evaluations = 30;
+  spec.parameters = {{Quantity::kK1, std::nullopt, 2.0, 5.0, true}};
+  const TuneResult r = tune(short_gps(), paper(), DesignTolerances{}, spec, {.threads = 2});
+  const std::vector<BoundFlag> flags = bound_flags(spec.parameters, r.tuned);
+  ASSERT_EQ(flags.size(), 1u) << r.tuned.estimators[Channel::kX].corrector.k1;
+  EXPECT_EQ(flags[0].parameter, 0u);
+  EXPECT_FALSE(flags[0].upper);
+  EXPECT_EQ(flags[0].limit, 2.0);
+  EXPECT_FALSE(flags[0].hard);
+
+  // One evaluation: the search ends at the start, the paper's k1 = 1, inside [0.01, 100].
+  spec.parameters = {{Quantity::kK1, std::nullopt, 0.01, 100.0, true}};
+  spec.max_evaluations = 1;
+  const TuneResult inside = tune(short_gps(), paper(), DesignTolerances{}, spec, {.threads = 2});
+  EXPECT_EQ(inside.tuned.estimators[Channel::kX].corrector.k1, 1.0);
+  EXPECT_TRUE(bound_flags(spec.parameters, inside.tuned).empty());
+}
+
+TEST(TuningSpread, HandComputedNumbers) {
+  const std::vector<double> v = {4.0, 1.0, 10.0, 2.0, 3.0};
+  const Spread s = spread(v);
+  EXPECT_DOUBLE_EQ(s.mean, 4.0);
+  EXPECT_DOUBLE_EQ(s.std, std::sqrt(10.0));  // (0 + 9 + 36 + 4 + 1) / 5
+  EXPECT_EQ(s.worst, 10.0);
+  EXPECT_DOUBLE_EQ(s.p90, 7.6);  // rank 0.9 * 4 = 3.6: 4 + 0.6 (10 - 4)
+  const Spread one = spread(std::vector<double>{2.5});
+  EXPECT_EQ(one.mean, 2.5);
+  EXPECT_EQ(one.std, 0.0);
+  EXPECT_EQ(one.worst, 2.5);
+  EXPECT_EQ(one.p90, 2.5);
+  EXPECT_TRUE(std::isnan(spread(std::vector<double>{}).mean));
+}
+
+// A two-parameter tune of gps-large-error with the sensitivity.
+TuneResult sensitivity_run(int threads) {
+  TuningSpec spec = small_spec(2, 3);
+  spec.max_evaluations = 15;
+  spec.parameters = {{Quantity::kK1, std::nullopt, 0.01, 100.0, true},
+                     {Quantity::kAlphaO, std::nullopt, 0.05, 0.95, false}};
+  TuneOptions options;
+  options.threads = threads;
+  options.sensitivity = true;
+  return tune(short_gps(), paper(), DesignTolerances{}, spec, options);
+}
+
+TEST(TuningSensitivity, FourRowsPerParameterOnTheValidationSeedsAndFactorOneIsTheTunedCost) {
+  const TuneResult r = sensitivity_run(2);
+  TuningSpec spec = small_spec(2, 3);
+  spec.max_evaluations = 15;
+  spec.parameters = {{Quantity::kK1, std::nullopt, 0.01, 100.0, true},
+                     {Quantity::kAlphaO, std::nullopt, 0.05, 0.95, false}};
+  ASSERT_EQ(r.sensitivity.size(), 8u);
+  EXPECT_GE(r.sensitivity_elapsed_s, 0.0);
+  for (std::size_t i = 0; i < r.sensitivity.size(); ++i) {
+    const SensitivityRow& row = r.sensitivity[i];
+    const FreeParameter& p = spec.parameters[i / 4];
+    EXPECT_EQ(row.parameter, i / 4);
+    EXPECT_EQ(row.factor, kSensitivityFactors[i % 4]);
+    const double wanted = get(r.tuned.estimators, r.tuned.control, p) * row.factor;
+    EXPECT_EQ(row.value, std::clamp(wanted, p.lower, p.upper));
+    EXPECT_EQ(row.clipped, wanted < p.lower || wanted > p.upper);
+    EXPECT_EQ(row.report.runs.size(), 3u);  // the validation seeds
+    EXPECT_TRUE(std::isfinite(row.report.cost));
+  }
+  // The check row: factor 1 on the same seeds gives the tuned set's validation cost, exactly,
+  // and a row re-evaluated by hand gives the row.
+  const Evaluator evaluator(short_gps(), paper(), DesignTolerances{}, spec, 1);
+  const std::vector<double> one = {1.0};
+  const auto base = sensitivity(evaluator, r.tuned, spec.parameters, one);
+  ASSERT_EQ(base.size(), 2u);
+  for (const SensitivityRow& row : base) {
+    EXPECT_EQ(row.report.cost, r.final_validation.cost);
+    EXPECT_EQ(row.report.seed_costs, r.final_validation.seed_costs);
+    EXPECT_FALSE(row.clipped);
+  }
+  Candidate c = r.tuned;
+  set(c.estimators, c.control, spec.parameters[1], r.sensitivity[6].value);
+  EXPECT_EQ(evaluator.evaluate(c, SeedRole::kValidation, Part::kAll).cost,
+            r.sensitivity[6].report.cost);
+  // Without the option there is none.
+  EXPECT_TRUE(
+      tune(short_gps(), paper(), DesignTolerances{}, spec, {.threads = 1}).sensitivity.empty());
+}
+
+TEST(TuningSensitivity, RowsDoNotDependOnTheThreadCount) {
+  const TuneResult one = sensitivity_run(1);
+  const TuneResult two = sensitivity_run(2);
+  ASSERT_EQ(one.sensitivity.size(), two.sensitivity.size());
+  for (std::size_t i = 0; i < one.sensitivity.size(); ++i) {
+    EXPECT_EQ(one.sensitivity[i].value, two.sensitivity[i].value);
+    EXPECT_EQ(one.sensitivity[i].report.cost, two.sensitivity[i].report.cost);
+    EXPECT_EQ(one.sensitivity[i].report.seed_costs, two.sensitivity[i].report.seed_costs);
+  }
+}
+
+TEST(TuningSpread, EqualsADirectComputationOverThePerSeedMetrics) {
+  const TuneResult r = sensitivity_run(2);
+  for (const CostReport* report :
+       {&r.initial_training, &r.final_training, &r.initial_validation, &r.final_validation}) {
+    std::vector<double> v;
+    for (const RunMetrics& m : report->runs) v.push_back(m.position_rms);
+    ASSERT_GE(v.size(), 2u);
+    double sum = 0.0, worst = v[0];
+    for (double x : v) {
+      sum += x;
+      worst = std::max(worst, x);
+    }
+    const double mean = sum / static_cast<double>(v.size());
+    double ss = 0.0;
+    for (double x : v) ss += (x - mean) * (x - mean);
+    std::vector<double> sorted = v;
+    std::sort(sorted.begin(), sorted.end());
+    const double rank = 0.9 * static_cast<double>(v.size() - 1);
+    const auto k = static_cast<std::size_t>(rank);
+    const double p90 = sorted[k] + (rank - static_cast<double>(k)) * (sorted[k + 1] - sorted[k]);
+    const Spread s = spread(v);
+    EXPECT_DOUBLE_EQ(s.mean, mean);
+    EXPECT_DOUBLE_EQ(s.std, std::sqrt(ss / static_cast<double>(v.size())));
+    EXPECT_EQ(s.worst, worst);
+    EXPECT_DOUBLE_EQ(s.p90, p90);
+    // The mean of the seed costs is the (mean-aggregated) cost.
+    EXPECT_DOUBLE_EQ(spread(report->seed_costs).mean, report->cost);
+  }
 }
 
 }  // namespace
