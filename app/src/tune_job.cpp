@@ -135,8 +135,10 @@ std::string bound_sentence(const tuning::FreeParameter& p, const tuning::BoundFl
   std::ostringstream s;
   s.precision(6);
   s << parameter_name(p) << " = " << f.value << " is "
-    << (f.value == f.limit ? "on its " : "within 1 % of its ") << (f.upper ? "upper" : "lower")
-    << " bound " << f.limit << " (" << (p.log_scale ? "log" : "linear") << " scale): " << f.advice;
+    << (std::fabs(f.value - f.limit) <= 1e-9 * std::fabs(f.limit) ? "on its "
+                                                                  : "within 1 % of its ")
+    << (f.upper ? "upper" : "lower") << " bound " << f.limit << " ("
+    << (p.log_scale ? "log" : "linear") << " scale): " << f.advice;
   return s.str();
 }
 

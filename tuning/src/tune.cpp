@@ -892,11 +892,11 @@ std::optional<Limit> validity_limit(Quantity q, bool upper) {
   const bool fraction = q == Quantity::kAlphaC || q == Quantity::kAlphaO || q == Quantity::kEpsC ||
                         q == Quantity::kEpsO;
   if (upper) {
-    if (fraction) return Limit{1.0, "must be < 1, a range rule of check (paper section 4.3)"};
+    if (fraction) return Limit{1.0, "must be < 1, a range rule of check, paper section 4.3"};
     return std::nullopt;
   }
   if (is_control(q)) return Limit{0.0, "is a gain, >= 0"};
-  return Limit{0.0, "must be > 0, a range rule of check (paper section 4.3)"};
+  return Limit{0.0, "must be > 0, a range rule of check, paper section 4.3"};
 }
 
 std::string number(double v) {
