@@ -645,6 +645,7 @@ int run_batch(const BatchArgs& args, std::ostream& out, std::ostream& err) {
       ProgressReporter reporter(err, terminal, job.spec.max_evaluations, label);
       tuning::TuneOptions options;
       options.threads = threads;
+      options.sensitivity = true;  // the job's document is the one `decotune tune` writes
       options.progress = [&reporter](Part part, const tuning::Progress& p) {
         return reporter(part, p);
       };
