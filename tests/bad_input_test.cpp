@@ -1087,8 +1087,10 @@ std::vector<Row> flag_rows() {
     r.limits = l;
     return r;
   };
-  // tuned.yaml and the reports fit in 8 KiB, decotune_estimators.c (12 KB) does not: the files
-  // put in place before it must go again.
+  const ChildLimits full_at_25k{rlim_t{25} << 10};
+  // tuned.yaml and the reports fit in 25 KiB (report.json, with its sensitivity rows and spread,
+  // is about 23 KB), decotune_estimators.c (27 KB) does not: the files put in place before it
+  // must go again.
   rows.push_back(limited(row("FullDisk_Tune", {"tune", "--preset", "@/p.yaml", "--out", "@/out"},
                              {"cannot write '@/out/", "File too large",
                               "@/out not written; the tuned parameters: alpha_c = "},
@@ -1097,7 +1099,7 @@ std::vector<Row> flag_rows() {
   rows.push_back(limited(
       row("FullDisk_TuneIntoAnExistingFolder", {"tune", "--preset", "@/p.yaml", "--out", "@/dir"},
           {"cannot write '@/dir/decotune_estimators.c': File too large"}, {"@/dir/tuned.yaml"}),
-      full_at_8k));
+      full_at_25k));
   rows.push_back(limited(row("FullDisk_ExportCHeaderIntoAnExistingFolder",
                              {"export", "--format", "c-header", "--out", "@/dir/p.h"},
                              {"cannot write '@/dir/decotune_estimators.c': File too large"},
