@@ -87,6 +87,14 @@ std::string format(const char* fmt, double a, double b) {
 }
 
 /// {"step", "t_s", "state": {name: value}} of a diverged run (a non-finite value is null).
+/// The uncertain numbers as run `seed` drew them: {"seed", "values": {path: value}}.
+template <class S>
+nlohmann::json draws_json(const S& scenario, std::uint64_t seed) {
+  nlohmann::json values = nlohmann::json::object();
+  for (const auto& [path, v] : draw_values(scenario, seed)) values[path] = json_number(v);
+  return {{"seed", seed}, {"values", values}};
+}
+
 nlohmann::json divergence_json(const Divergence& d) {
   nlohmann::json state = nlohmann::json::object();
   for (const auto& [name, value] : d.state) state[name] = json_number(value);
@@ -146,6 +154,7 @@ int simulate_double_integrator(const Run& run, DoubleIntegratorScenario scenario
   };
   if (diverged) doc["message"] = result.message;
   if (result.divergence) doc["diverged_at"] = divergence_json(*result.divergence);
+  if (!scenario.uncertain.empty()) doc["draws"] = draws_json(scenario, options.seed);
 
   if (trace_file) {
     presets::AtomicFile metrics(folder->path() / "metrics.json");
@@ -458,6 +467,7 @@ int simulate_quadrotor(const Run& run, const QuadrotorScenario& scenario, std::o
   };
   if (failed) doc["message"] = result.message;
   if (result.divergence) doc["diverged_at"] = divergence_json(*result.divergence);
+  if (!scenario.uncertain.empty()) doc["draws"] = draws_json(scenario, options.seed);
 
   if (folder) {
     // Each file is written whole or not at all, and the run's files all or none

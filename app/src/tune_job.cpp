@@ -12,9 +12,11 @@
 #include <iostream>
 #include <sstream>
 #include <utility>
+#include <variant>
 
 #include "commands.hpp"
 #include "decotune/engine/number_format.hpp"
+#include "decotune/tuning/seeds.hpp"
 #include "json_output.hpp"
 #include "svg_plot.hpp"
 
@@ -53,6 +55,30 @@ MeanMetrics mean_metrics(const tuning::CostReport& r) {
     m.diverged += run.diverged ? 1 : 0;
   }
   return m;
+}
+
+/// [{"seed", "role", "values": {path: value}}] for every training and validation seed of
+/// `spec`; empty when the scenario has no uncertain numbers.
+nlohmann::json draws_json(const presets::Scenario& scenario, const tuning::TuningSpec& spec) {
+  nlohmann::json out = nlohmann::json::array();
+  std::visit(
+      [&](const auto& s) {
+        if (s.uncertain.empty()) return;
+        const std::pair<tuning::SeedRole, int> roles[] = {
+            {tuning::SeedRole::kTraining, spec.training_seeds},
+            {tuning::SeedRole::kValidation, spec.validation_seeds}};
+        for (const auto& [role, count] : roles) {
+          for (const std::uint64_t seed : tuning::make_seeds(spec.base_seed, role, count)) {
+            nlohmann::json values = nlohmann::json::object();
+            for (const auto& [path, v] : draw_values(s, seed)) values[path] = json_number(v);
+            out.push_back({{"seed", seed},
+                           {"role", role == tuning::SeedRole::kTraining ? "training" : "validation"},
+                           {"values", values}});
+          }
+        }
+      },
+      scenario);
+  return out;
 }
 
 nlohmann::json metrics_json(const tuning::CostReport& r) {
@@ -309,6 +335,9 @@ TuneJobResult run_tune_job(const TuneJob& job, const tuning::TuneOptions& option
         {"validation_before", metrics_json(result.initial_validation)},
         {"validation_after", metrics_json(result.final_validation)}}},
   };
+  // The scenario's uncertain numbers as each training and validation run drew them.
+  const nlohmann::json draws = draws_json(job.scenario, spec);
+  if (!draws.empty()) doc["draws"] = draws;
   nlohmann::json subs = nlohmann::json::array();
   for (const auto& s : result.sub_problems) {
     subs.push_back({{"part", to_string(s.part)},

@@ -73,7 +73,7 @@ bool is_valid(const QuadrotorScenario& s, std::string* why) {
     return fail(why, "sensors.imu_acceleration_coupling must lie in [0, 1]");
   }
   if (s.baseline && !s.baseline->is_valid(&reason)) return fail(why, "baseline." + reason);
-  return true;
+  return uncertain_is_valid(s, why);
 }
 
 double flight_events(const QuadrotorScenario& s, double sample_period_s, double duration_s) {
@@ -86,6 +86,10 @@ FlightResult simulate_flight(const QuadrotorScenario& scenario, const EstimatorS
                              const ControlGains& gains, const FlightOptions& options) {
   std::string why;
   if (!is_valid(scenario, &why)) throw std::invalid_argument("scenario: " + why);
+  // A flight with uncertain numbers flies its own draw of them.
+  if (!scenario.uncertain.empty()) {
+    return simulate_flight(drawn(scenario, options.seed), set, gains, options);
+  }
   if (!positive_finite(set.sample_period_s)) {
     throw std::invalid_argument("estimators: sample_period_s must be a finite number > 0");
   }

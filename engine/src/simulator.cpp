@@ -56,6 +56,7 @@ bool is_valid(const DoubleIntegratorScenario& s, std::string* why) {
     return false;
   }
   if (s.baseline && !s.baseline->is_valid(why)) return false;
+  if (!uncertain_is_valid(s, why)) return false;
   return valid_sensor(s.position_sensor, "position_sensor", why) &&
          valid_sensor(s.velocity_sensor, "velocity_sensor", why);
 }
@@ -70,6 +71,8 @@ SimulationResult simulate(const DoubleIntegratorScenario& scenario, const Estima
                           const SimulationOptions& options) {
   std::string why;
   if (!is_valid(scenario, &why)) throw std::invalid_argument("scenario: " + why);
+  // A run with uncertain numbers simulates its own draw of them.
+  if (!scenario.uncertain.empty()) return simulate(drawn(scenario, options.seed), set, options);
   if (!positive_finite(set.sample_period_s)) {
     throw std::invalid_argument("estimators: sample_period_s must be a finite number > 0");
   }

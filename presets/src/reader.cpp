@@ -53,10 +53,145 @@ std::vector<std::string_view> typed_keys(std::span<const Field> fields,
   return keys;
 }
 
+// ---------------------------------------------------------------------------------------------
+// Uncertain scenario numbers
+
+/// Where the scenario being read collects its distributions: its `uncertain` list, and the
+/// prefix of the document paths ("scenario." in a preset) that the scenario's own paths lack.
+struct UncertainSink {
+  std::vector<UncertainNumber>* list{nullptr};
+  std::string prefix;
+};
+thread_local UncertainSink* current_sink = nullptr;
+
+/// Collects the distributions read while it lives into `list` (nullptr: a number must be a
+/// value, as outside a scenario).
+class SinkScope {
+ public:
+  SinkScope(std::vector<UncertainNumber>* list, std::string prefix)
+      : sink_{list, std::move(prefix)}, previous_(current_sink) {
+    current_sink = list ? &sink_ : nullptr;
+  }
+  ~SinkScope() { current_sink = previous_; }
+  SinkScope(const SinkScope&) = delete;
+  SinkScope& operator=(const SinkScope&) = delete;
+
+ private:
+  UncertainSink sink_;
+  UncertainSink* previous_;
+};
+
+std::string scenario_path(const Value& v) {
+  const std::string& path = v.path();
+  if (current_sink && path.starts_with(current_sink->prefix)) {
+    return path.substr(current_sink->prefix.size());
+  }
+  return path;
+}
+
+/// Drops the distributions of `path` and of everything under it (`path.` and `path[`): a
+/// value, a list or a map given anew replaces the base's.
+void forget(const std::string& path) {
+  if (!current_sink) return;
+  std::erase_if(*current_sink->list, [&](const UncertainNumber& u) {
+    return u.path == path || u.path.starts_with(path + ".") || u.path.starts_with(path + "[");
+  });
+}
+
+inline constexpr std::array<std::string_view, 4> kDistributionKeys{"uniform", "normal",
+                                                                   "log-uniform", "choice"};
+inline constexpr std::array<std::string_view, 4> kNormalKeys{"mean", "std", "min", "max"};
+
+std::string support_text(Range range) {
+  return "within the field's range (" + std::string(range_expectation(range)) + ")";
+}
+
+/// A lower or upper end of a distribution's support: refused outside the field's range.
+void check_support(const Value& at, double v, Range range, std::string_view which) {
+  if (!within(v, range)) at.fail(std::string(which) + " " + support_text(range));
+}
+
+/// `{uniform: [a, b]}`, `{normal: {mean, std[, min][, max]}}`, `{log-uniform: [a, b]}` or
+/// `{choice: [a, ...]}`, whose every draw `range` allows.
+Distribution read_distribution(const Value& value, Range range) {
+  const std::string field_expects = std::string(range_expectation(range)) +
+                                    " or a distribution (" + join(kDistributionKeys) + ")";
+  const Map m(value, "distributions", kDistributionKeys);
+  if (m.entries().size() != 1) value.fail(field_expects + ": a map with exactly one key");
+  const Map::Entry& e = m.entries().front();
+  Distribution d;
+  const auto pair = [&](std::string_view name, Range element_range, std::string_view expects) {
+    const std::vector<Value> bounds = list(e.value, std::string(name) + " bounds");
+    if (bounds.size() != 2) {
+      e.value.fail("a list of two bounds [lower, upper] of the " + std::string(name) +
+                   " distribution");
+    }
+    for (const Value& b : bounds) {
+      if (!within(number(b, Range::kAny), element_range)) b.fail(expects);
+    }
+    d.a = number(bounds[0], Range::kAny);
+    d.b = number(bounds[1], Range::kAny);
+    if (d.b < d.a) {
+      bounds[1].fail("an upper bound >= the lower bound (" + describe(bounds[0].node()) + ")");
+    }
+    check_support(bounds[0], d.a, range, "a lower bound");
+    check_support(bounds[1], d.b, range, "an upper bound");
+  };
+  if (e.key == "uniform") {
+    d.kind = Distribution::Kind::kUniform;
+    pair("uniform", Range::kAny, "a finite number");
+  } else if (e.key == "log-uniform") {
+    d.kind = Distribution::Kind::kLogUniform;
+    pair("log-uniform", Range::kPositive, "a finite number > 0 (a log-uniform bound)");
+  } else if (e.key == "normal") {
+    d.kind = Distribution::Kind::kNormal;
+    const Map n(e.value, "normal distribution fields", kNormalKeys);
+    d.a = number(n.require("mean", "a finite number (the mean)"), Range::kAny);
+    d.b = number(n.require("std", "a finite number >= 0 (the standard deviation)"),
+                 Range::kNonNegative);
+    const RangeBounds r = range_bounds(range);
+    const std::optional<Value> lo = n.find("min");
+    const std::optional<Value> hi = n.find("max");
+    if (lo) d.min = number(*lo, Range::kAny);
+    if (hi) d.max = number(*hi, Range::kAny);
+    if (lo && hi && d.max < d.min) hi->fail("a max >= min (" + describe(lo->node()) + ")");
+    if (!lo && std::isfinite(r.lowest)) {
+      n.missing("min", "a truncation min " + support_text(range) +
+                           " (a normal reaches every value: give min and max)");
+    }
+    if (!hi && std::isfinite(r.highest)) {
+      n.missing("max", "a truncation max " + support_text(range) +
+                           " (a normal reaches every value: give min and max)");
+    }
+    if (lo) check_support(*lo, d.min, range, "a truncation min");
+    if (hi) check_support(*hi, d.max, range, "a truncation max");
+  } else {
+    d.kind = Distribution::Kind::kChoice;
+    const std::vector<Value> values = list(e.value, "choices");
+    if (values.empty()) e.value.fail("a non-empty list of values to choose from", "an empty list");
+    for (const Value& c : values) d.choices.push_back(number(c, range));
+  }
+  std::string why;
+  if (!d.is_valid(&why)) e.value.fail("a distribution the simulator accepts", why);
+  return d;
+}
+
+/// A scenario number: a value, or, inside a scenario, a distribution whose draws `range`
+/// allows (collected in the scenario's `uncertain` list; the field gets its nominal value).
+double scenario_number(const Value& value, Range range) {
+  if (!current_sink) return number(value, range);
+  const std::string path = scenario_path(value);
+  forget(path);
+  if (!value.node().IsMap()) return number(value, range);
+  const Distribution d = read_distribution(value, range);
+  current_sink->list->push_back({path, d});
+  return d.nominal();
+}
+
 template <class T, class Fields>
 void read_fields(const Map& m, const Fields& fields, T& target) {
   for (const auto& f : fields) {
-    if (auto v = m.find(f.key)) target.*f.member = number(*v, f.range);
+    if (auto v = m.find(f.key)) target.*f.member = scenario_number(*v, f.range);
   }
 }
 
@@ -423,6 +558,7 @@ SignalComponent read_signal_component(const Value& value) {
 }
 
 std::vector<SignalComponent> read_signal(const Value& value) {
+  forget(scenario_path(value));
   std::vector<SignalComponent> out;
   for (const Value& v : list(value, "signal components")) out.push_back(read_signal_component(v));
   return out;
@@ -455,26 +591,38 @@ void apply_noise(const Value& value, NoiseModel& noise) {
   for (const NoiseField& f : fields) merged.*f.member = noise.*f.member;
   read_fields(m, fields, merged);
   noise = merged;
+  if (current_sink) {  // a field the kind does not use has no distribution either
+    const std::string prefix = scenario_path(value) + ".";
+    std::erase_if(*current_sink->list, [&](const UncertainNumber& u) {
+      if (!u.path.starts_with(prefix)) return false;
+      const std::string_view key = std::string_view(u.path).substr(prefix.size());
+      return std::none_of(fields.begin(), fields.end(),
+                          [&](const NoiseField& f) { return f.key == key; });
+    });
+  }
 }
 
 void apply_sensor(const Value& value, SensorSpec& sensor) {
   const Map m(value, "sensor fields", kSensorKeys);
   if (auto v = m.find("rate_hz")) sensor.rate_hz = number(*v, Range::kPositive);
-  if (auto v = m.find("bias")) sensor.bias = number(*v, Range::kAny);
+  if (auto v = m.find("bias")) sensor.bias = scenario_number(*v, Range::kAny);
   if (auto v = m.find("noise")) apply_noise(*v, sensor.noise);
   if (auto v = m.find("dropout")) {
     const Map d(*v, "dropout fields", kDropoutKeys);
-    if (auto p = d.find("probability")) sensor.dropout.probability = number(*p, Range::kUnit);
+    if (auto p = d.find("probability")) {
+      sensor.dropout.probability = scenario_number(*p, Range::kUnit);
+    }
     if (auto p = d.find("mean_duration_s")) {
-      sensor.dropout.mean_duration_s = number(*p, Range::kPositive);
+      sensor.dropout.mean_duration_s = scenario_number(*p, Range::kPositive);
     }
   }
 }
 
 void apply_measurement_error(const Value& value, MeasurementErrorSpec& error) {
   const Map e(value, "measurement error fields", kMeasurementErrorKeys);
-  if (auto b = e.find("bound_m")) error.bound_m = number(*b, Range::kNonNegative);
+  if (auto b = e.find("bound_m")) error.bound_m = scenario_number(*b, Range::kNonNegative);
   if (auto c = e.find("components")) {
+    forget(scenario_path(*c));
     std::vector<ErrorComponent> components;
     for (const Value& x : list(*c, "measurement error components")) {
       components.push_back(read_error_component(x));
@@ -536,8 +684,10 @@ void apply_scenario(const Map& m, DoubleIntegratorScenario& s) {
   }
   if (auto v = m.find("initial_state")) {
     const Map init(*v, "initial state fields", kInitialStateKeys);
-    if (auto x = init.find("x1_m")) s.x1_initial_m = number(*x, Range::kAny);
-    if (auto x = init.find("x2_m_per_s")) s.x2_initial_m_per_s = number(*x, Range::kAny);
+    if (auto x = init.find("x1_m")) s.x1_initial_m = scenario_number(*x, Range::kAny);
+    if (auto x = init.find("x2_m_per_s")) {
+      s.x2_initial_m_per_s = scenario_number(*x, Range::kAny);
+    }
   }
   if (auto v = m.find("known_input")) s.known_input.components = read_signal(*v);
   if (auto v = m.find("uncertainty")) s.uncertainty.components = read_signal(*v);
@@ -556,6 +706,7 @@ void apply_scenario(const Map& m, QuadrotorScenario& s) {
   }
   if (auto v = m.find("trajectory")) {
     const Map trajectory(*v, "trajectory fields", kTrajectoryKeys);
+    const SinkScope values_only(nullptr, "");  // the desired trajectory is known exactly
     read_fields(trajectory, kTrajectoryFields, s.trajectory);
     if (auto x = trajectory.find(kClockwiseKey)) {
       s.trajectory.clockwise = choice(*x, "true or false", kYesNo) == 1;
@@ -577,7 +728,7 @@ void apply_scenario(const Map& m, QuadrotorScenario& s) {
     if (auto x = sensors.find("imu")) apply_sensor(*x, f.imu);
     if (auto x = sensors.find("imu_error")) apply_measurement_error(*x, f.imu_error);
     if (auto x = sensors.find("imu_acceleration_coupling")) {
-      f.imu_acceleration_coupling = number(*x, Range::kUnit);
+      f.imu_acceleration_coupling = scenario_number(*x, Range::kUnit);
     }
     if (auto x = sensors.find("gyro")) apply_sensor(*x, f.gyro);
   }
@@ -760,7 +911,10 @@ Preset read_preset(const std::string& source, std::string_view yaml) {
     check_scenario_keys(*overrides, plant, true);
     std::visit(
         [&](auto& s) {
-          apply_scenario(*overrides, s);
+          {
+            const SinkScope sink(&s.uncertain, "scenario.");
+            apply_scenario(*overrides, s);
+          }
           check_engine(*overrides, "scenario", s);
         },
         p.scenario);
@@ -781,12 +935,18 @@ Scenario read_scenario(const std::string& source, std::string_view yaml) {
   check_scenario_keys(top, plant, false);
   if (plant == 1) {
     QuadrotorScenario s;
-    apply_scenario(top, s);
+    {
+      const SinkScope sink(&s.uncertain, "");
+      apply_scenario(top, s);
+    }
     check_engine(top, "", s);
     return s;
   }
   DoubleIntegratorScenario s;
-  apply_scenario(top, s);
+  {
+    const SinkScope sink(&s.uncertain, "");
+    apply_scenario(top, s);
+  }
   check_engine(top, "", s);
   return s;
 }

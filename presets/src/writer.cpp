@@ -7,6 +7,7 @@
 #include <optional>
 #include <stdexcept>
 #include <string>
+#include <vector>
 #include <variant>
 
 #include "builtins.hpp"
@@ -37,8 +38,18 @@ class Writer {
   /// `key: value  # note`
   void number(std::string_view k, double v, std::string_view note = {}) {
     key(k);
-    out_ << number_text(v);
+    if (const Distribution* d = distribution_at(k)) {
+      write_distribution(*d);
+    } else {
+      out_ << number_text(v);
+    }
     if (!note.empty()) comment(note);
+  }
+  /// From here on, a number whose path below the current map is in `uncertain` is written as
+  /// its distribution.
+  void uncertain(const std::vector<UncertainNumber>* uncertain) {
+    uncertain_ = uncertain;
+    uncertain_depth_ = path_.size();
   }
   void integer(std::string_view k, int v, std::string_view note = {}) {
     key(k);
@@ -68,6 +79,8 @@ class Writer {
   }
   /// `key:  # note` followed by the map the caller writes.
   void begin_map(std::string_view k, std::string_view note = {}, bool flow = false) {
+    path_.emplace_back(k);
+    index_.push_back(-1);
     out_ << YAML::Key << std::string(k);
     if (!note.empty()) comment(note);
     out_ << YAML::Value;
@@ -75,6 +88,8 @@ class Writer {
     out_ << YAML::BeginMap;
   }
   void begin_list(std::string_view k, std::string_view note, bool flow) {
+    path_.emplace_back(k);
+    index_.push_back(-1);
     out_ << YAML::Key << std::string(k);
     if (!note.empty()) comment(note);
     out_ << YAML::Value;
@@ -82,10 +97,70 @@ class Writer {
     out_ << YAML::BeginSeq;
   }
   void element(const std::string& v) { out_ << v; }
-  void begin_flow_map() { out_ << YAML::Flow << YAML::BeginMap; }
-  void begin_document_map() { out_ << YAML::BeginMap; }
-  void end_map() { out_ << YAML::EndMap; }
-  void end_list() { out_ << YAML::EndSeq; }
+  /// A map element of the list being written.
+  void begin_flow_map() {
+    const long i = index_.empty() ? 0 : ++index_.back();
+    path_.push_back("[" + std::to_string(i) + "]");
+    index_.push_back(-1);
+    out_ << YAML::Flow << YAML::BeginMap;
+  }
+  void begin_document_map() {
+    path_.emplace_back();
+    index_.push_back(-1);
+    out_ << YAML::BeginMap;
+  }
+  void end_map() {
+    pop();
+    out_ << YAML::EndMap;
+  }
+  void end_list() {
+    pop();
+    out_ << YAML::EndSeq;
+  }
+
+  /// The path of `k` in the current map below the depth uncertain() was called at.
+  [[nodiscard]] const Distribution* distribution_at(std::string_view k) const {
+    if (uncertain_ == nullptr || uncertain_->empty()) return nullptr;
+    std::string path;
+    for (std::size_t i = uncertain_depth_; i < path_.size(); ++i) {
+      if (path_[i].empty()) continue;
+      if (!path.empty() && path_[i].front() != '[') path += '.';
+      path += path_[i];
+    }
+    if (!path.empty()) path += '.';
+    path += k;
+    for (const UncertainNumber& u : *uncertain_) {
+      if (u.path == path) return &u.distribution;
+    }
+    return nullptr;
+  }
+  /// `{uniform: [a, b]}`, `{normal: {mean: m, std: s, min: lo, max: hi}}`,
+  /// `{log-uniform: [a, b]}`, `{choice: [a, b, ...]}`.
+  void write_distribution(const Distribution& d) {
+    out_ << YAML::Flow << YAML::BeginMap << YAML::Key << std::string(to_string(d.kind))
+         << YAML::Value;
+    switch (d.kind) {
+      case Distribution::Kind::kNormal:
+        out_ << YAML::Flow << YAML::BeginMap;
+        out_ << YAML::Key << "mean" << YAML::Value << number_text(d.a);
+        out_ << YAML::Key << "std" << YAML::Value << number_text(d.b);
+        if (d.min > -kUnbounded) out_ << YAML::Key << "min" << YAML::Value << number_text(d.min);
+        if (d.max < kUnbounded) out_ << YAML::Key << "max" << YAML::Value << number_text(d.max);
+        out_ << YAML::EndMap;
+        break;
+      case Distribution::Kind::kChoice:
+        out_ << YAML::Flow << YAML::BeginSeq;
+        for (const double c : d.choices) out_ << number_text(c);
+        out_ << YAML::EndSeq;
+        break;
+      case Distribution::Kind::kUniform:
+      case Distribution::Kind::kLogUniform:
+        out_ << YAML::Flow << YAML::BeginSeq << number_text(d.a) << number_text(d.b)
+             << YAML::EndSeq;
+        break;
+    }
+    out_ << YAML::EndMap;
+  }
 
   std::string finish() {
     if (!out_.good()) throw std::logic_error("presets::to_yaml: " + out_.GetLastError());
@@ -95,7 +170,17 @@ class Writer {
   }
 
  private:
+  void pop() {
+    if (!path_.empty()) path_.pop_back();
+    if (!index_.empty()) index_.pop_back();
+  }
+  static constexpr double kUnbounded = 1e308;
+
   YAML::Emitter out_;
+  std::vector<std::string> path_;  ///< the keys and list indices of the maps being written
+  std::vector<long> index_;        ///< per open map or list: the last element index written
+  const std::vector<UncertainNumber>* uncertain_{nullptr};
+  std::size_t uncertain_depth_{0};
 };
 
 template <class Params>
@@ -321,6 +406,7 @@ void write_baseline(Writer& w, const std::optional<KalmanBaselineParams>& baseli
 
 /// Every field of a double-integrator scenario, in the order of the shipped files.
 void write_scenario_fields(Writer& w, const DoubleIntegratorScenario& s) {
+  w.uncertain(&s.uncertain);
   w.string("name", s.name);
   w.string("description", s.description);
   w.string("plant", std::string(kPlantDoubleIntegrator));
@@ -348,6 +434,7 @@ void write_scenario_fields(Writer& w, const DoubleIntegratorScenario& s) {
 
 /// Every field of a quadrotor scenario, in the order of the shipped files.
 void write_scenario_fields(Writer& w, const QuadrotorScenario& s) {
+  w.uncertain(&s.uncertain);
   w.string("name", s.name);
   w.string("description", s.description);
   w.string("plant", std::string(kPlantQuadrotor));

@@ -516,6 +516,25 @@ double number(const Value& value, Range range) {
   return v;
 }
 
+bool within(double v, Range range) noexcept { return std::isfinite(v) && in_range(v, range); }
+std::string_view range_expectation(Range range) noexcept { return range_text(range); }
+RangeBounds range_bounds(Range range) noexcept {
+  constexpr double inf = std::numeric_limits<double>::infinity();
+  switch (range) {
+    case Range::kAny:
+      return {-inf, false, inf, false};
+    case Range::kPositive:
+      return {0.0, false, inf, false};
+    case Range::kNonNegative:
+      return {0.0, true, inf, false};
+    case Range::kUnit:
+      return {0.0, true, 1.0, true};
+    case Range::kPositiveUnit:
+      return {0.0, false, 1.0, true};
+  }
+  return {-inf, false, inf, false};
+}
+
 int integer(const Value& value, int lo, int hi) {
   const YAML::Node& node = value.node();
   const bool unbounded = hi == std::numeric_limits<int>::max();

@@ -131,6 +131,19 @@ enum class Range {
 /// An unquoted YAML number (core schema: 3, -1.5, .5, 2e-3), finite, within the range of a
 /// double (1e400 and 1e-400 are refused) and within `range`.
 double number(const Value& value, Range range);
+/// Whether `v` satisfies `range`, and how a message says what it requires ("a finite number
+/// >= 0").
+bool within(double v, Range range) noexcept;
+std::string_view range_expectation(Range range) noexcept;
+/// The lowest and highest values `range` allows, and whether it allows them itself.
+struct RangeBounds {
+  double lowest;
+  bool lowest_included;
+  double highest;
+  bool highest_included;
+};
+RangeBounds range_bounds(Range range) noexcept;
+
 /// An unquoted integer in [lo, hi]; with hi the largest int, the message reads "an integer
 /// >= lo".
 int integer(const Value& value, int lo, int hi);

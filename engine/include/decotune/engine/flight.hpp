@@ -32,6 +32,7 @@
 #include "decotune/engine/signals.hpp"
 #include "decotune/engine/simulator.hpp"
 #include "decotune/engine/trajectory.hpp"
+#include "decotune/engine/uncertain.hpp"
 
 namespace decotune {
 
@@ -79,6 +80,9 @@ struct QuadrotorScenario {
   EstimatorStart estimator_start{EstimatorStart::kZero};
   /// The Kalman baseline per position axis, on the GPS and radar readings, when set.
   std::optional<KalmanBaselineParams> baseline;
+  /// The numbers given as distributions: each flight draws them from its seed (uncertain.hpp);
+  /// the fields hold their nominal values. Empty: every flight flies the values above.
+  std::vector<UncertainNumber> uncertain;
   friend bool operator==(const QuadrotorScenario&, const QuadrotorScenario&) = default;
 };
 

@@ -4,12 +4,14 @@
 
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "decotune/engine/kalman.hpp"
 
 #include "decotune/engine/parameters.hpp"
 #include "decotune/engine/sensors.hpp"
 #include "decotune/engine/signals.hpp"
+#include "decotune/engine/uncertain.hpp"
 
 namespace decotune {
 
@@ -42,6 +44,9 @@ struct DoubleIntegratorScenario {
   SensorSpec velocity_sensor;              ///< gives y2 (m/s)
   /// The Kalman-filter baseline, run beside the estimators on the same readings when set.
   std::optional<KalmanBaselineParams> baseline;
+  /// The numbers given as distributions: each run draws them from its seed (uncertain.hpp);
+  /// the fields hold their nominal values. Empty: every run simulates the values above.
+  std::vector<UncertainNumber> uncertain;
 
   friend bool operator==(const DoubleIntegratorScenario&,
                          const DoubleIntegratorScenario&) = default;

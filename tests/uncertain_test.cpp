@@ -1,0 +1,162 @@
+// Scenario numbers given as distributions: parsing, the draws per seed, their ranges, the
+// independence of the thread count, and scenarios without distributions left as they were.
+#include "decotune/engine/uncertain.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <set>
+#include <string>
+#include <variant>
+
+#include "decotune/engine/simulator.hpp"
+#include "decotune/presets/presets.hpp"
+#include "decotune/tuning/tune.hpp"
+
+namespace decotune {
+namespace {
+
+const char* const kUncertainStep =
+    "name: u\n"
+    "duration_s: 3\n"
+    "initial_state: {x1_m: {normal: {mean: 0, std: 0.1}}, x2_m_per_s: {choice: [-1, 0, 1]}}\n"
+    "uncertainty: [{type: sine, amplitude: {uniform: [0.1, 0.3]}, frequency_hz: 0.2}]\n"
+    "measurement_error: {bound_m: 5, components: [{type: gauss-markov, std: {log-uniform: [0.5, "
+    "2]}, tau_s: 10}]}\n"
+    "position_sensor: {noise: {type: gaussian, std: {normal: {mean: 0.01, std: 0.01, min: 0, "
+    "max: 0.05}}}}\n"
+    "velocity_sensor: {bias: {uniform: [-0.005, 0.005]}, noise: {type: laplace, std: 0.05}}\n";
+
+DoubleIntegratorScenario uncertain_step() {
+  return std::get<DoubleIntegratorScenario>(presets::parse_scenario(kUncertainStep, "u.yaml"));
+}
+
+TEST(Uncertain, ParsesEveryDistribution) {
+  const DoubleIntegratorScenario s = uncertain_step();
+  ASSERT_EQ(s.uncertain.size(), 6U);
+  EXPECT_EQ(s.uncertain[0].path, "initial_state.x1_m");
+  EXPECT_EQ(s.uncertain[0].distribution.kind, Distribution::Kind::kNormal);
+  EXPECT_EQ(s.uncertain[1].path, "initial_state.x2_m_per_s");
+  EXPECT_EQ(s.uncertain[1].distribution.kind, Distribution::Kind::kChoice);
+  EXPECT_EQ(s.uncertain[2].path, "uncertainty[0].amplitude");
+  EXPECT_EQ(s.uncertain[3].path, "measurement_error.components[0].std");
+  EXPECT_EQ(s.uncertain[3].distribution.kind, Distribution::Kind::kLogUniform);
+  EXPECT_EQ(s.uncertain[4].path, "position_sensor.noise.std");
+  EXPECT_EQ(s.uncertain[4].distribution.min, 0.0);
+  EXPECT_EQ(s.uncertain[4].distribution.max, 0.05);
+  EXPECT_EQ(s.uncertain[5].path, "velocity_sensor.bias");
+  // The fields hold the nominal values.
+  EXPECT_EQ(s.x1_initial_m, 0.0);
+  EXPECT_EQ(s.x2_initial_m_per_s, -1.0);
+  EXPECT_DOUBLE_EQ(s.uncertainty.components[0].amplitude, 0.2);
+  EXPECT_DOUBLE_EQ(s.measurement_error.components[0].std, 1.0);
+  EXPECT_EQ(s.velocity_sensor.bias, 0.0);
+}
+
+TEST(Uncertain, WrittenAndReadBack) {
+  const DoubleIntegratorScenario s = uncertain_step();
+  const auto back =
+      std::get<DoubleIntegratorScenario>(presets::parse_scenario(presets::to_yaml(s), "back.yaml"));
+  EXPECT_EQ(back, s);
+}
+
+TEST(Uncertain, APresetValueReplacesTheBaseDistribution) {
+  const std::string base = std::string(kUncertainStep);
+  (void)base;
+  DoubleIntegratorScenario s = uncertain_step();
+  presets::Preset p = presets::load_preset("paper");
+  p.scenario = s;
+  std::string text = presets::to_yaml(p);
+  const std::string bias = "bias: {uniform: [-0.005, 0.005]}";
+  const std::size_t at = text.find(bias);
+  ASSERT_NE(at, std::string::npos) << text;
+  text.replace(at, bias.size(), "bias: 0.002");
+  const presets::Preset q = presets::parse_preset(text, "p.yaml");
+  const auto& t = std::get<DoubleIntegratorScenario>(q.scenario);
+  EXPECT_EQ(t.velocity_sensor.bias, 0.002);
+  EXPECT_EQ(t.uncertain.size(), 5U);
+  for (const UncertainNumber& u : t.uncertain) EXPECT_NE(u.path, "velocity_sensor.bias");
+}
+
+TEST(Uncertain, DrawsAreReproduciblePerSeedAndDifferAcrossSeeds) {
+  const DoubleIntegratorScenario s = uncertain_step();
+  EXPECT_EQ(draw_values(s, 7), draw_values(s, 7));
+  EXPECT_EQ(drawn(s, 7), drawn(s, 7));
+  std::set<double> biases;
+  for (std::uint64_t seed = 1; seed <= 16; ++seed)
+    biases.insert(drawn(s, seed).velocity_sensor.bias);
+  EXPECT_EQ(biases.size(), 16U);
+  // A field's draw depends on its seed and path only, not on the other uncertain numbers.
+  DoubleIntegratorScenario fewer = s;
+  fewer.uncertain.erase(fewer.uncertain.begin());
+  EXPECT_EQ(drawn(fewer, 3).velocity_sensor.bias, drawn(s, 3).velocity_sensor.bias);
+  EXPECT_TRUE(drawn(s, 3).uncertain.empty());
+}
+
+TEST(Uncertain, DrawsStayInTheSupport) {
+  const DoubleIntegratorScenario s = uncertain_step();
+  for (std::uint64_t seed = 0; seed < 20000; ++seed) {
+    for (const auto& u : s.uncertain) {
+      const double v = draw(u.distribution, seed, u.path);
+      ASSERT_TRUE(std::isfinite(v));
+      ASSERT_GE(v, u.distribution.lowest()) << u.path;
+      ASSERT_LE(v, u.distribution.highest()) << u.path;
+    }
+    const DoubleIntegratorScenario d = drawn(s, seed);
+    ASSERT_GE(d.position_sensor.noise.std, 0.0);
+    ASSERT_GT(d.measurement_error.components[0].std, 0.0);
+  }
+}
+
+TEST(Uncertain, ARunSimulatesItsSeedsDraw) {
+  const DoubleIntegratorScenario s = uncertain_step();
+  const EstimatorSet set = presets::load_preset("paper").estimators;
+  for (std::uint64_t seed : {1U, 2U}) {
+    SimulationOptions o;
+    o.seed = seed;
+    const SimulationResult a = simulate(s, set, o);
+    const SimulationResult b = simulate(drawn(s, seed), set, o);
+    EXPECT_EQ(a.metrics.position_error.rms, b.metrics.position_error.rms);
+    EXPECT_EQ(a.metrics.uncertainty_error.rms, b.metrics.uncertainty_error.rms);
+  }
+}
+
+TEST(Uncertain, AScenarioWithoutDistributionsIsUnchanged) {
+  for (const char* name : {"step", "gps-large-error"}) {
+    const auto s = std::get<DoubleIntegratorScenario>(presets::load_scenario(name));
+    EXPECT_TRUE(s.uncertain.empty());
+    EXPECT_EQ(drawn(s, 5), s);
+    EXPECT_TRUE(draw_values(s, 5).empty());
+  }
+  for (const char* name : {"paper-flight", "paper-uncertainty"}) {
+    const auto s = std::get<QuadrotorScenario>(presets::load_scenario(name));
+    EXPECT_TRUE(s.uncertain.empty());
+    EXPECT_EQ(drawn(s, 5), s);
+  }
+}
+
+TEST(Uncertain, TheSameDrawsWithOneAndTwoThreads) {
+  const presets::Preset p = presets::load_preset("paper");
+  tuning::TuningSpec spec;
+  spec.training_seeds = 3;
+  spec.validation_seeds = 2;
+  const tuning::Candidate c{p.estimators, p.control};
+  const tuning::Evaluator one(uncertain_step(), c, DesignTolerances{}, spec, 1);
+  const tuning::Evaluator two(uncertain_step(), c, DesignTolerances{}, spec, 2);
+  for (const tuning::SeedRole role : {tuning::SeedRole::kTraining, tuning::SeedRole::kValidation}) {
+    const tuning::CostReport a = one.evaluate(c, role, tuning::Part::kAll);
+    const tuning::CostReport b = two.evaluate(c, role, tuning::Part::kAll);
+    EXPECT_EQ(a.seed_costs, b.seed_costs);
+  }
+}
+
+TEST(Uncertain, TheShippedUncertainScenariosLoad) {
+  const auto gps =
+      std::get<DoubleIntegratorScenario>(presets::load_scenario("gps-large-error-uncertain"));
+  EXPECT_FALSE(gps.uncertain.empty());
+  const auto flight = std::get<QuadrotorScenario>(presets::load_scenario("paper-flight-uncertain"));
+  EXPECT_FALSE(flight.uncertain.empty());
+}
+
+}  // namespace
+}  // namespace decotune
