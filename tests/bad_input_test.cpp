@@ -596,37 +596,44 @@ std::vector<BadFile> bad_scenarios() {
       // Distributions of uncertain numbers.
       {"UnknownDistribution",
        with(good, "x1_m: 0", "x1_m: {uniformm: [0, 1]}"),
-       {":15:", "initial_state.x1_m.uniformm: expected one of the distributions (uniform, normal, "
-                "log-uniform, choice)",
+       {":15:",
+        "initial_state.x1_m.uniformm: expected one of the distributions (uniform, normal, "
+        "log-uniform, choice)",
         "(did you mean 'uniform'?)"}},
       {"DistributionBoundsInWrongOrder",
        with(good, "x1_m: 0", "x1_m: {uniform: [1, -1]}"),
-       {":15:", "initial_state.x1_m.uniform[1]: expected an upper bound >= the lower bound ('1'), "
-                "got '-1'"}},
+       {":15:",
+        "initial_state.x1_m.uniform[1]: expected an upper bound >= the lower bound ('1'), "
+        "got '-1'"}},
       {"DistributionNegativeStd",
        with(good, "x1_m: 0", "x1_m: {normal: {mean: 0, std: -0.1}}"),
        {":15:", "initial_state.x1_m.normal.std: expected a finite number >= 0, got '-0.1'"}},
       {"DistributionLogUniformNotPositive",
        with(good, "std: 0.01", "std: {log-uniform: [0, 0.1]}"),
-       {":28:", "position_sensor.noise.std.log-uniform[0]: expected a finite number > 0 (a "
-                "log-uniform bound), got '0'"}},
+       {":28:",
+        "position_sensor.noise.std.log-uniform[0]: expected a finite number > 0 (a "
+        "log-uniform bound), got '0'"}},
       {"DistributionOutsideRange",
        with(good, "std: 0.01", "std: {uniform: [-0.01, 0.01]}"),
-       {":28:", "position_sensor.noise.std.uniform[0]: expected a lower bound within the field's "
-                "range (a finite number >= 0), got '-0.01'"}},
+       {":28:",
+        "position_sensor.noise.std.uniform[0]: expected a lower bound within the field's "
+        "range (a finite number >= 0), got '-0.01'"}},
       {"DistributionNormalUnbounded",
        with(good, "std: 0.01", "std: {normal: {mean: 0.01, std: 0.002}}"),
-       {":28:", "position_sensor.noise.std.normal.min: expected a truncation min within the field's "
-                "range (a finite number >= 0)",
+       {":28:",
+        "position_sensor.noise.std.normal.min: expected a truncation min within the field's "
+        "range (a finite number >= 0)",
         "got no value (the field is required)"}},
       {"DistributionEmptyChoice",
        with(good, "x1_m: 0", "x1_m: {choice: []}"),
-       {":15:", "initial_state.x1_m.choice: expected a non-empty list of values to choose from, "
-                "got an empty list"}},
+       {":15:",
+        "initial_state.x1_m.choice: expected a non-empty list of values to choose from, "
+        "got an empty list"}},
       {"DistributionTwoKinds",
        with(good, "x1_m: 0", "x1_m: {uniform: [0, 1], choice: [1]}"),
-       {":15:", "initial_state.x1_m: expected a finite number or a distribution (uniform, normal, "
-                "log-uniform, choice): a map with exactly one key"}},
+       {":15:",
+        "initial_state.x1_m: expected a finite number or a distribution (uniform, normal, "
+        "log-uniform, choice): a map with exactly one key"}},
       {"DistributionOfAKnownNumber",
        with(good, "duration_s: 3", "duration_s: {uniform: [2, 3]}"),
        {"duration_s: expected a finite number > 0, got a map"}},

@@ -68,15 +68,14 @@ Channel scenario_channel_flag(const std::string& name, const char* flag,
   const Channel c = parse_channel_flag(name, flag);
   if (is_angular(c) == is_angular(scenario.channel)) return c;
   const bool angle = is_angular(scenario.channel);
-  throw UsageError(std::string(flag) + ": expected " + (angle ? "psi, theta or phi" : "x, y or z") +
-                   " with the scenario '" + scenario.name + "' (its channel is " +
-                   std::string(to_string(scenario.channel)) +
-                   ": its error bound, noise and trajectory are in " +
-                   std::string(position_unit(scenario.channel)) + "), got '" + name + "', " +
-                   (angle ? "a position channel in m" : "an attitude channel in rad") +
-                   "; for " + name + " give --scenario a file whose channel: is " +
-                   (angle ? "x, y or z" : "psi, theta or phi") +
-                   (flight_too ? ", or fly the quadrotor scenario paper-flight" : ""));
+  throw UsageError(
+      std::string(flag) + ": expected " + (angle ? "psi, theta or phi" : "x, y or z") +
+      " with the scenario '" + scenario.name + "' (its channel is " +
+      std::string(to_string(scenario.channel)) + ": its error bound, noise and trajectory are in " +
+      std::string(position_unit(scenario.channel)) + "), got '" + name + "', " +
+      (angle ? "a position channel in m" : "an attitude channel in rad") + "; for " + name +
+      " give --scenario a file whose channel: is " + (angle ? "x, y or z" : "psi, theta or phi") +
+      (flight_too ? ", or fly the quadrotor scenario paper-flight" : ""));
 }
 
 namespace {

@@ -71,9 +71,10 @@ nlohmann::json draws_json(const presets::Scenario& scenario, const tuning::Tunin
           for (const std::uint64_t seed : tuning::make_seeds(spec.base_seed, role, count)) {
             nlohmann::json values = nlohmann::json::object();
             for (const auto& [path, v] : draw_values(s, seed)) values[path] = json_number(v);
-            out.push_back({{"seed", seed},
-                           {"role", role == tuning::SeedRole::kTraining ? "training" : "validation"},
-                           {"values", values}});
+            out.push_back(
+                {{"seed", seed},
+                 {"role", role == tuning::SeedRole::kTraining ? "training" : "validation"},
+                 {"values", values}});
           }
         }
       },

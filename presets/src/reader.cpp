@@ -114,8 +114,8 @@ void check_support(const Value& at, double v, Range range, std::string_view whic
 /// `{uniform: [a, b]}`, `{normal: {mean, std[, min][, max]}}`, `{log-uniform: [a, b]}` or
 /// `{choice: [a, ...]}`, whose every draw `range` allows.
 Distribution read_distribution(const Value& value, Range range) {
-  const std::string field_expects = std::string(range_expectation(range)) +
-                                    " or a distribution (" + join(kDistributionKeys) + ")";
+  const std::string field_expects = std::string(range_expectation(range)) + " or a distribution (" +
+                                    join(kDistributionKeys) + ")";
   const Map m(value, "distributions", kDistributionKeys);
   if (m.entries().size() != 1) value.fail(field_expects + ": a map with exactly one key");
   const Map::Entry& e = m.entries().front();

@@ -7,8 +7,8 @@
 #include <optional>
 #include <stdexcept>
 #include <string>
-#include <vector>
 #include <variant>
+#include <vector>
 
 #include "builtins.hpp"
 #include "decotune/presets/presets.hpp"

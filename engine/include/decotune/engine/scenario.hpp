@@ -7,7 +7,6 @@
 #include <vector>
 
 #include "decotune/engine/kalman.hpp"
-
 #include "decotune/engine/parameters.hpp"
 #include "decotune/engine/sensors.hpp"
 #include "decotune/engine/signals.hpp"
