@@ -19,6 +19,7 @@ namespace {
 const char* const kUncertainStep =
     "name: u\n"
     "duration_s: 3\n"
+    "settle_after_s: 1\n"
     "initial_state: {x1_m: {normal: {mean: 0, std: 0.1}}, x2_m_per_s: {choice: [-1, 0, 1]}}\n"
     "uncertainty: [{type: sine, amplitude: {uniform: [0.1, 0.3]}, frequency_hz: 0.2}]\n"
     "measurement_error: {bound_m: 5, components: [{type: gauss-markov, std: {log-uniform: [0.5, "
@@ -116,8 +117,8 @@ TEST(Uncertain, ARunSimulatesItsSeedsDraw) {
     o.seed = seed;
     const SimulationResult a = simulate(s, set, o);
     const SimulationResult b = simulate(drawn(s, seed), set, o);
-    EXPECT_EQ(a.metrics.position_error.rms, b.metrics.position_error.rms);
-    EXPECT_EQ(a.metrics.uncertainty_error.rms, b.metrics.uncertainty_error.rms);
+    EXPECT_EQ(a.metrics.position_error.rms(), b.metrics.position_error.rms());
+    EXPECT_EQ(a.metrics.uncertainty_error.rms(), b.metrics.uncertainty_error.rms());
   }
 }
 
