@@ -68,15 +68,14 @@ Channel scenario_channel_flag(const std::string& name, const char* flag,
   const Channel c = parse_channel_flag(name, flag);
   if (is_angular(c) == is_angular(scenario.channel)) return c;
   const bool angle = is_angular(scenario.channel);
-  throw UsageError(std::string(flag) + ": expected " + (angle ? "psi, theta or phi" : "x, y or z") +
-                   " with the scenario '" + scenario.name + "' (its channel is " +
-                   std::string(to_string(scenario.channel)) +
-                   ": its error bound, noise and trajectory are in " +
-                   std::string(position_unit(scenario.channel)) + "), got '" + name + "', " +
-                   (angle ? "a position channel in m" : "an attitude channel in rad") +
-                   "; for " + name + " give --scenario a file whose channel: is " +
-                   (angle ? "x, y or z" : "psi, theta or phi") +
-                   (flight_too ? ", or fly the quadrotor scenario paper-flight" : ""));
+  throw UsageError(
+      std::string(flag) + ": expected " + (angle ? "psi, theta or phi" : "x, y or z") +
+      " with the scenario '" + scenario.name + "' (its channel is " +
+      std::string(to_string(scenario.channel)) + ": its error bound, noise and trajectory are in " +
+      std::string(position_unit(scenario.channel)) + "), got '" + name + "', " +
+      (angle ? "a position channel in m" : "an attitude channel in rad") + "; for " + name +
+      " give --scenario a file whose channel: is " + (angle ? "x, y or z" : "psi, theta or phi") +
+      (flight_too ? ", or fly the quadrotor scenario paper-flight" : ""));
 }
 
 namespace {
@@ -87,6 +86,14 @@ std::string format(const char* fmt, double a, double b) {
 }
 
 /// {"step", "t_s", "state": {name: value}} of a diverged run (a non-finite value is null).
+/// The uncertain numbers as run `seed` drew them: {"seed", "values": {path: value}}.
+template <class S>
+nlohmann::json draws_json(const S& scenario, std::uint64_t seed) {
+  nlohmann::json values = nlohmann::json::object();
+  for (const auto& [path, v] : draw_values(scenario, seed)) values[path] = json_number(v);
+  return {{"seed", seed}, {"values", values}};
+}
+
 nlohmann::json divergence_json(const Divergence& d) {
   nlohmann::json state = nlohmann::json::object();
   for (const auto& [name, value] : d.state) state[name] = json_number(value);
@@ -146,6 +153,7 @@ int simulate_double_integrator(const Run& run, DoubleIntegratorScenario scenario
   };
   if (diverged) doc["message"] = result.message;
   if (result.divergence) doc["diverged_at"] = divergence_json(*result.divergence);
+  if (!scenario.uncertain.empty()) doc["draws"] = draws_json(scenario, options.seed);
 
   if (trace_file) {
     presets::AtomicFile metrics(folder->path() / "metrics.json");
@@ -458,6 +466,7 @@ int simulate_quadrotor(const Run& run, const QuadrotorScenario& scenario, std::o
   };
   if (failed) doc["message"] = result.message;
   if (result.divergence) doc["diverged_at"] = divergence_json(*result.divergence);
+  if (!scenario.uncertain.empty()) doc["draws"] = draws_json(scenario, options.seed);
 
   if (folder) {
     // Each file is written whole or not at all, and the run's files all or none
