@@ -130,8 +130,9 @@ const an::StepCost& compiled(const an::TargetTiming& t, int estimator, int schem
 }
 
 /// Prints the measured constants beside the compiled ones and checks the compiled ones are at
-/// least `share` of the measured ones (1 on the simulators, whose counts repeat exactly).
-void check_against(const Measured& m, const an::TargetTiming& t, double share) {
+/// least the measured ones: on the simulators, whose counts repeat exactly. A host's are wall
+/// times, which move with the machine's load, so there (`hold` false) they are only printed.
+void check_against(const Measured& m, const an::TargetTiming& t, bool hold = true) {
   ASSERT_TRUE(m.done);
   EXPECT_EQ(m.mismatches, 0) << "the recording build gave other results";
   EXPECT_GE(m.steps, 3000ul);
@@ -140,17 +141,19 @@ void check_against(const Measured& m, const an::TargetTiming& t, double share) {
   EXPECT_GE(m.max_evaluations[1], 22);
   std::printf("[ %s ] %s, %lu steps; measured (compiled):\n", t.id, t.measured_how, m.steps);
   std::printf("  pow %.4g (%.4g) %s, sqrtf %.4g (%.4g)\n", m.pow, t.pow, t.unit, m.sqrtf, t.sqrtf);
-  EXPECT_GE(t.pow, share * m.pow) << t.id;
-  EXPECT_GE(t.sqrtf, share * m.sqrtf) << t.id;
+  if (hold) {
+    EXPECT_GE(t.pow, m.pow) << t.id;
+    EXPECT_GE(t.sqrtf, m.sqrtf) << t.id;
+  }
   for (int e = 0; e < 2; ++e) {
     for (int s = 0; s < 3; ++s) {
       const an::StepCost& c = compiled(t, e, s);
       std::printf("  %-9s %-13s other work fixed %.4g (%.4g) + per evaluation %.4g (%.4g)\n",
                   e == 0 ? "corrector" : "observer", kSchemeNames[s], m.cost[e][s].fixed, c.fixed,
                   m.cost[e][s].per_evaluation, c.per_evaluation);
-      EXPECT_GE(c.fixed, share * m.cost[e][s].fixed) << t.id << " " << e << " " << s;
-      EXPECT_GE(c.per_evaluation, share * m.cost[e][s].per_evaluation)
-          << t.id << " " << e << " " << s;
+      if (!hold) continue;
+      EXPECT_GE(c.fixed, m.cost[e][s].fixed) << t.id << " " << e << " " << s;
+      EXPECT_GE(c.per_evaluation, m.cost[e][s].per_evaluation) << t.id << " " << e << " " << s;
     }
   }
   for (int s = 0; s < 3; ++s) {
@@ -198,7 +201,7 @@ TEST_F(FirmwareCost, Atmega2560CostsAreWithinTheCompiledModel) {
     ASSERT_TRUE(run_in(dir_.path(), "timeout 300 simavr -m atmega2560 -f 16000000 probe.elf",
                        "simavr.txt"));
     check_against(derive(read_all(dir_.path() / "simavr.txt"), 1.0),
-                  fast ? an::kAtmega2560FastPow : an::kAtmega2560, 1.0);
+                  fast ? an::kAtmega2560FastPow : an::kAtmega2560);
   }
 }
 
@@ -227,19 +230,20 @@ TEST_F(FirmwareCost, CortexM4fInstructionCountsUnderQemuAreWithinTheCompiledMode
     const double ticks_per_instruction = std::stod(calib[1]) / 8193.0;
     EXPECT_NEAR(ticks_per_instruction, 25.6, 0.1);
     check_against(derive(text, 1.0 / ticks_per_instruction),
-                  fast ? an::kCortexM4fFastPow : an::kCortexM4f, 1.0);
+                  fast ? an::kCortexM4fFastPow : an::kCortexM4f);
   }
 }
 
-TEST_F(FirmwareCost, HostCostsAreNearTheModel) {
+TEST_F(FirmwareCost, HostProbeRunsAndAgreesWithTheRecordingBuild) {
   for (const bool fast : {false, true}) {
     ASSERT_TRUE(run_in(dir_.path(), "gcc -std=c99 -O2 -D_POSIX_C_SOURCE=199309L" +
                                         (fast ? fast_pow_sources_ : sources_) +
                                         " -lm -o probe_host && ./probe_host > host.txt"));
-    // ns on a shared machine: the least of 7 tries of 64 runs of each timed block still moves
-    // with the load, so the compiled figures (from one run) are held only to half the measured.
+    // ns on a shared machine move with its load: the run proves the probe builds and agrees
+    // with the recording build and prints the figures (docs/performance.md has the measured
+    // ones); timings are not held in a test.
     check_against(derive(read_all(dir_.path() / "host.txt"), 1.0),
-                  fast ? an::kHostFastPow : an::kHost, 0.5);
+                  fast ? an::kHostFastPow : an::kHost, false);
   }
 }
 
