@@ -32,6 +32,10 @@ constexpr std::array<std::pair<Aggregation, std::string_view>, 4> kAggregationNa
     {Aggregation::kMeanPlusKStd, "mean-plus-k-std"},
     {Aggregation::kCvar, "cvar"},
 }};
+constexpr std::array<std::pair<ScenarioAggregation, std::string_view>, 2> kScenarioAggregationNames{{
+    {ScenarioAggregation::kMean, "mean"},
+    {ScenarioAggregation::kWorst, "worst"},
+}};
 
 using decotune::detail::name_of;
 using decotune::detail::value_of;
@@ -130,6 +134,47 @@ std::optional<Aggregation> parse_aggregation(std::string_view name) noexcept {
   return value_of(kAggregationNames, name);
 }
 
+std::string_view to_string(ScenarioAggregation a) noexcept {
+  return name_of(kScenarioAggregationNames, a);
+}
+std::optional<ScenarioAggregation> parse_scenario_aggregation(std::string_view name) noexcept {
+  return value_of(kScenarioAggregationNames, name);
+}
+
+namespace {
+
+bool weights_valid(const ObjectiveWeights& w, const std::string& field, std::string* why) {
+  const std::pair<const char*, double> weights[] = {
+      {"position_rms", w.position_rms}, {"position_max", w.position_max},
+      {"velocity_rms", w.velocity_rms}, {"settling_time", w.settling_time},
+      {"chatter", w.chatter},           {"uncertainty_rms", w.uncertainty_rms},
+      {"tracking_rms", w.tracking_rms}, {"control_effort", w.control_effort}};
+  bool any_weight = false;
+  for (const auto& [name, value] : weights) {
+    if (!finite_non_negative(value)) {
+      return fail(why, field + "." + name + " must be a finite number >= 0");
+    }
+    any_weight = any_weight || value > 0.0;
+  }
+  if (!any_weight) return fail(why, field + ": at least one weight must be > 0");
+  return true;
+}
+
+bool refs_valid(const std::vector<ScenarioRef>& refs, const std::string& field,
+                std::string* why) {
+  for (std::size_t i = 0; i < refs.size(); ++i) {
+    const std::string name = field + "[" + std::to_string(i) + "]";
+    if (refs[i].scenario.empty()) return fail(why, name + ".scenario must name a scenario");
+    for (const auto& [path, value] : refs[i].set) {
+      if (path.empty()) return fail(why, name + ".set: a field path must not be empty");
+      if (!std::isfinite(value)) return fail(why, name + ".set." + path + " must be finite");
+    }
+  }
+  return true;
+}
+
+}  // namespace
+
 bool TuningSpec::is_valid(std::string* why) const {
   if (parameters.empty()) return fail(why, "parameters must name at least one free parameter");
   for (std::size_t i = 0; i < parameters.size(); ++i) {
@@ -160,20 +205,8 @@ bool TuningSpec::is_valid(std::string* why) const {
     }
   }
 
-  const ObjectiveWeights& w = objective.weights;
-  const std::pair<const char*, double> weights[] = {
-      {"position_rms", w.position_rms}, {"position_max", w.position_max},
-      {"velocity_rms", w.velocity_rms}, {"settling_time", w.settling_time},
-      {"chatter", w.chatter},           {"uncertainty_rms", w.uncertainty_rms},
-      {"tracking_rms", w.tracking_rms}, {"control_effort", w.control_effort}};
-  bool any_weight = false;
-  for (const auto& [name, value] : weights) {
-    if (!finite_non_negative(value)) {
-      return fail(why, std::string("objective.weights.") + name + " must be a finite number >= 0");
-    }
-    any_weight = any_weight || value > 0.0;
-  }
-  if (!any_weight) return fail(why, "objective.weights: at least one weight must be > 0");
+  if (!weights_valid(objective.weights, "objective.weights", why)) return false;
+  if (!weights_valid(objective.flight_weights, "objective.flight_weights", why)) return false;
   if (!finite_non_negative(objective.k)) {
     return fail(why, "objective.k must be a finite number >= 0");
   }
@@ -198,6 +231,12 @@ bool TuningSpec::is_valid(std::string* why) const {
     }
   }
 
+  if (training_scenarios && !refs_valid(*training_scenarios, "scenarios.training", why)) {
+    return false;
+  }
+  if (validation_scenarios && !refs_valid(*validation_scenarios, "scenarios.validation", why)) {
+    return false;
+  }
   if (training_seeds < 1) return fail(why, "training_seeds must be >= 1");
   if (validation_seeds < 0) return fail(why, "validation_seeds must be >= 0");
   if (!is_local(local_algorithm)) {

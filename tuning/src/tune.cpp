@@ -183,6 +183,10 @@ struct Evaluator::Impl {
         pool(threads) {}
 
   [[nodiscard]] double duration() const { return open ? open->duration_s : flight->duration_s; }
+  /// The weights of this scenario's runs: a flight's own (objective.flight_weights).
+  [[nodiscard]] const ObjectiveWeights& weights() const {
+    return flight ? spec.objective.flight_weights : spec.objective.weights;
+  }
 
   void record();
   void build_constraints();
@@ -497,7 +501,7 @@ void Evaluator::Impl::analyse(const Candidate& cand, Part part, std::vector<doub
     }
     if (e.rule_id == "observer.chatter") need_observer[index(e.channel)] = true;
   }
-  const bool chatter_cost = spec.objective.weights.chatter > 0.0 && part != Part::kObserver;
+  const bool chatter_cost = weights().chatter > 0.0 && part != Part::kObserver;
   if (chatter_cost) {
     for (Channel c : kAllChannels) {
       if (flight || c == open->channel) need_band[index(c)] = true;
@@ -652,7 +656,7 @@ CostReport Evaluator::evaluate(const Candidate& c, SeedRole role, Part part) con
     }
   });
 
-  const ObjectiveWeights& w = m.spec.objective.weights;
+  const ObjectiveWeights& w = m.weights();
   for (std::size_t s = 0; s < n; ++s) {
     RunMetrics& run = report.runs[s];
     const double cost = run_cost(run, part, w, chatter);
@@ -686,6 +690,125 @@ bool corrector_weighted(const ObjectiveWeights& w) {
 
 }  // namespace
 
+namespace {
+
+std::vector<SensitivityRow> sensitivity_rows(
+    const std::function<CostReport(const Candidate&)>& evaluate, const Candidate& tuned,
+    std::span<const FreeParameter> parameters, std::span<const double> factors);
+
+// The scenarios the cost is taken over: the one tuned on and TuneOptions::training_scenarios,
+// each with its own evaluator, combined by TuningSpec::scenario_aggregation.
+class TrainingSet {
+ public:
+  TrainingSet(const Scenario& scenario, const Candidate& start,
+              const DesignTolerances& tolerances, const TuningSpec& spec,
+              const TuneOptions& options)
+      : how_(spec.scenario_aggregation) {
+    evaluators_.push_back(
+        std::make_unique<Evaluator>(scenario, start, tolerances, spec, options.threads));
+    names_.emplace_back();
+    for (std::size_t i = 0; i < options.training_scenarios.size(); ++i) {
+      const NamedScenario& n = options.training_scenarios[i];
+      try {
+        evaluators_.push_back(
+            std::make_unique<Evaluator>(n.scenario, start, tolerances, spec, options.threads));
+      } catch (const std::invalid_argument& e) {
+        throw std::invalid_argument("scenarios.training[" + std::to_string(i) + "] (" + n.name +
+                                    "): " + e.what());
+      }
+      names_.push_back(n.name);
+    }
+  }
+
+  [[nodiscard]] std::size_t size() const noexcept { return evaluators_.size(); }
+  [[nodiscard]] const Evaluator& operator[](std::size_t i) const { return *evaluators_[i]; }
+  [[nodiscard]] const std::string& name(std::size_t i) const { return names_[i]; }
+  [[nodiscard]] bool open_loop() const noexcept {
+    return std::all_of(evaluators_.begin(), evaluators_.end(),
+                       [](const auto& e) { return e->open_loop(); });
+  }
+  [[nodiscard]] std::vector<std::string> constraint_ids(Part part) const {
+    std::vector<std::string> ids;
+    for (std::size_t i = 0; i < size(); ++i) {
+      for (std::string& id : evaluators_[i]->constraint_ids(part)) {
+        ids.push_back(i == 0 ? std::move(id) : names_[i] + "/" + id);
+      }
+    }
+    return ids;
+  }
+  [[nodiscard]] std::vector<CostReport> evaluate_each(const Candidate& c, SeedRole role,
+                                                      Part part) const {
+    std::vector<CostReport> out;
+    out.reserve(size());
+    for (const auto& e : evaluators_) out.push_back(e->evaluate(c, role, part));
+    return out;
+  }
+  /// One scenario's report as it is; several: their costs combined, their seed costs, runs and
+  /// constraints in scenario order.
+  [[nodiscard]] CostReport combine(std::vector<CostReport> each) const {
+    if (each.size() == 1) return std::move(each.front());
+    CostReport out;
+    double sum = 0.0, worst = -std::numeric_limits<double>::infinity();
+    for (CostReport& r : each) {
+      sum += r.cost;
+      worst = std::max(worst, r.cost);
+      out.seed_costs.insert(out.seed_costs.end(), r.seed_costs.begin(), r.seed_costs.end());
+      out.runs.insert(out.runs.end(), r.runs.begin(), r.runs.end());
+      out.constraints.insert(out.constraints.end(), r.constraints.begin(), r.constraints.end());
+    }
+    out.cost = how_ == ScenarioAggregation::kWorst ? worst : sum / static_cast<double>(each.size());
+    return out;
+  }
+  [[nodiscard]] CostReport evaluate(const Candidate& c, SeedRole role, Part part) const {
+    return combine(evaluate_each(c, role, part));
+  }
+
+ private:
+  ScenarioAggregation how_;
+  std::vector<std::unique_ptr<Evaluator>> evaluators_;
+  std::vector<std::string> names_;
+};
+
+// The free parameters that act on a scenario: an open-loop one runs one channel's estimators
+// and no controller.
+std::vector<FreeParameter> acting_on(const Scenario& scenario,
+                                     const std::vector<FreeParameter>& parameters) {
+  const auto* open = std::get_if<DoubleIntegratorScenario>(&scenario);
+  std::vector<FreeParameter> out;
+  for (const FreeParameter& p : parameters) {
+    if (open && (is_control(p.quantity) || (p.channel && *p.channel != open->channel))) continue;
+    out.push_back(p);
+  }
+  return out;
+}
+
+// The start and the tuned set on a validation scenario's validation seeds.
+ScenarioOutcome validation_outcome(const NamedScenario& n, const Candidate& start,
+                                   const Candidate& tuned, const DesignTolerances& tolerances,
+                                   const TuningSpec& spec, int threads) {
+  ScenarioOutcome o;
+  o.name = n.name;
+  o.flight = std::holds_alternative<QuadrotorScenario>(n.scenario);
+  TuningSpec own = spec;
+  own.parameters = acting_on(n.scenario, spec.parameters);
+  if (own.parameters.empty()) {
+    o.skipped = "no free parameter acts on it";
+    return o;
+  }
+  // Its runs need no training seeds: one keeps the recording short.
+  own.training_seeds = 1;
+  try {
+    const Evaluator e(n.scenario, start, tolerances, own, threads);
+    o.before = e.evaluate(start, SeedRole::kValidation, Part::kAll);
+    o.after = e.evaluate(tuned, SeedRole::kValidation, Part::kAll);
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument("scenarios.validation (" + n.name + "): " + e.what());
+  }
+  return o;
+}
+
+}  // namespace
+
 TuneResult tune(const Scenario& scenario, const Candidate& start,
                 const DesignTolerances& tolerances, const TuningSpec& spec_in,
                 const TuneOptions& options) {
@@ -695,7 +818,7 @@ TuneResult tune(const Scenario& scenario, const Candidate& start,
   if (options.algorithm) spec.algorithm = *options.algorithm;
   if (options.max_evaluations) spec.max_evaluations = *options.max_evaluations;
 
-  const Evaluator evaluator(scenario, start, tolerances, spec, options.threads);
+  const TrainingSet evaluator(scenario, start, tolerances, spec, options);
 
   TuneResult result;
   result.constraint_ids = evaluator.constraint_ids(Part::kAll);
@@ -710,7 +833,8 @@ TuneResult tune(const Scenario& scenario, const Candidate& start,
   // The split is exact for the mean only: the mean of a sum is the sum of the means, but the
   // worst case, mean + k std and CVaR of the whole are not the sums of the parts', so with those
   // the problem is searched whole.
-  if (evaluator.open_loop() && spec.decoupled && spec.objective.aggregation == Aggregation::kMean) {
+  if (evaluator.open_loop() && spec.decoupled && spec.objective.aggregation == Aggregation::kMean &&
+      (evaluator.size() == 1 || spec.scenario_aggregation == ScenarioAggregation::kMean)) {
     result.decoupled = true;
     Sub corrector{Part::kCorrector, {}}, observer{Part::kObserver, {}};
     for (std::size_t i = 0; i < spec.parameters.size(); ++i) {
@@ -838,17 +962,36 @@ TuneResult tune(const Scenario& scenario, const Candidate& start,
 
   result.initial_training = evaluator.evaluate(current, SeedRole::kTraining, Part::kAll);
   result.final_training = evaluator.evaluate(tuned, SeedRole::kTraining, Part::kAll);
-  result.initial_validation = evaluator.evaluate(current, SeedRole::kValidation, Part::kAll);
-  result.final_validation = evaluator.evaluate(tuned, SeedRole::kValidation, Part::kAll);
+  std::vector<CostReport> before = evaluator.evaluate_each(current, SeedRole::kValidation, Part::kAll);
+  std::vector<CostReport> after = evaluator.evaluate_each(tuned, SeedRole::kValidation, Part::kAll);
+  for (std::size_t i = 0; i < evaluator.size(); ++i) {
+    ScenarioOutcome o;
+    o.name = i == 0 ? std::string() : evaluator.name(i);
+    o.training = true;
+    o.flight = !evaluator[i].open_loop();
+    o.before = before[i];
+    o.after = after[i];
+    result.scenarios.push_back(std::move(o));
+  }
+  result.initial_validation = evaluator.combine(std::move(before));
+  result.final_validation = evaluator.combine(std::move(after));
   result.initial_cost = result.initial_training.cost;
   result.final_cost = result.final_training.cost;
   result.initial_validation_cost = result.initial_validation.cost;
   result.final_validation_cost = result.final_validation.cost;
+  if (spec.validation_seeds > 0) {
+    for (const NamedScenario& n : options.validation_scenarios) {
+      result.scenarios.push_back(
+          validation_outcome(n, current, tuned, tolerances, spec, options.threads));
+    }
+  }
+  result.worse = worsenings(result.scenarios, spec.objective);
   const auto t1 = std::chrono::steady_clock::now();
   result.elapsed_s = std::chrono::duration<double>(t1 - t0).count();
-  if (options.sensitivity && !stopped && !evaluator.seeds(SeedRole::kValidation).empty()) {
-    result.sensitivity =
-        sensitivity(evaluator, tuned, spec.parameters, kSensitivityFactors, SeedRole::kValidation);
+  if (options.sensitivity && !stopped && spec.validation_seeds > 0) {
+    result.sensitivity = sensitivity_rows(
+        [&](const Candidate& c) { return evaluator.evaluate(c, SeedRole::kValidation, Part::kAll); },
+        tuned, spec.parameters, kSensitivityFactors);
     result.sensitivity_elapsed_s =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count();
   }
@@ -858,6 +1001,15 @@ TuneResult tune(const Scenario& scenario, const Candidate& start,
 std::vector<SensitivityRow> sensitivity(const Evaluator& evaluator, const Candidate& tuned,
                                         std::span<const FreeParameter> parameters,
                                         std::span<const double> factors, SeedRole role) {
+  return sensitivity_rows([&](const Candidate& c) { return evaluator.evaluate(c, role, Part::kAll); },
+                          tuned, parameters, factors);
+}
+
+namespace {
+
+std::vector<SensitivityRow> sensitivity_rows(
+    const std::function<CostReport(const Candidate&)>& evaluate, const Candidate& tuned,
+    std::span<const FreeParameter> parameters, std::span<const double> factors) {
   std::vector<SensitivityRow> rows;
   rows.reserve(parameters.size() * factors.size());
   for (std::size_t i = 0; i < parameters.size(); ++i) {
@@ -872,12 +1024,14 @@ std::vector<SensitivityRow> sensitivity(const Evaluator& evaluator, const Candid
       row.clipped = row.value != wanted;
       Candidate c = tuned;
       set(c.estimators, c.control, p, row.value);
-      row.report = evaluator.evaluate(c, role, Part::kAll);
+      row.report = evaluate(c);
       rows.push_back(std::move(row));
     }
   }
   return rows;
 }
+
+}  // namespace
 
 namespace {
 
@@ -978,6 +1132,54 @@ Spread spread(std::span<const double> values) {
   const std::size_t hi = std::min(lo + 1, sorted.size() - 1);
   s.p90 = sorted[lo] + (rank - static_cast<double>(lo)) * (sorted[hi] - sorted[lo]);
   return s;
+}
+
+std::vector<Worsening> worsenings(std::span<const ScenarioOutcome> outcomes,
+                                  const Objective& objective) {
+  struct Metric {
+    const char* name;
+    double RunMetrics::*value;
+    double ObjectiveWeights::*weight;
+  };
+  static constexpr Metric kMetrics[] = {
+      {"position_rms", &RunMetrics::position_rms, &ObjectiveWeights::position_rms},
+      {"position_max", &RunMetrics::position_max, &ObjectiveWeights::position_max},
+      {"velocity_rms", &RunMetrics::velocity_rms, &ObjectiveWeights::velocity_rms},
+      {"settling_time", &RunMetrics::settling_time, &ObjectiveWeights::settling_time},
+      {"uncertainty_rms", &RunMetrics::uncertainty_rms, &ObjectiveWeights::uncertainty_rms},
+      {"tracking_rms", &RunMetrics::tracking_rms, &ObjectiveWeights::tracking_rms},
+      {"control_effort", &RunMetrics::control_effort, &ObjectiveWeights::control_effort},
+  };
+  const auto mean = [](const std::vector<RunMetrics>& runs, double RunMetrics::*m) {
+    double sum = 0.0;
+    for (const RunMetrics& r : runs) sum += r.*m;
+    return sum / static_cast<double>(runs.size());
+  };
+  const auto diverged = [](const std::vector<RunMetrics>& runs) {
+    return static_cast<double>(
+        std::count_if(runs.begin(), runs.end(), [](const RunMetrics& r) { return r.diverged; }));
+  };
+  const auto grew = [](double before, double after) {
+    return after > before + kWorseTolerance * std::fabs(before);
+  };
+  std::vector<Worsening> out;
+  for (const ScenarioOutcome& o : outcomes) {
+    if (!o.skipped.empty() || o.before.runs.empty() || o.after.runs.empty()) continue;
+    if (grew(o.before.cost, o.after.cost)) {
+      out.push_back({o.name, "cost", o.before.cost, o.after.cost});
+    }
+    const ObjectiveWeights& w = o.flight ? objective.flight_weights : objective.weights;
+    for (const Metric& m : kMetrics) {
+      const bool flight_purpose =
+          o.flight && (m.value == &RunMetrics::position_rms || m.value == &RunMetrics::tracking_rms);
+      if (!(w.*m.weight > 0.0) && !flight_purpose) continue;
+      const double before = mean(o.before.runs, m.value), after = mean(o.after.runs, m.value);
+      if (grew(before, after)) out.push_back({o.name, m.name, before, after});
+    }
+    const double d0 = diverged(o.before.runs), d1 = diverged(o.after.runs);
+    if (d1 > d0) out.push_back({o.name, "diverged_runs", d0, d1});
+  }
+  return out;
 }
 
 }  // namespace decotune::tuning

@@ -86,8 +86,40 @@ struct ObjectiveWeights {
   friend bool operator==(const ObjectiveWeights&, const ObjectiveWeights&) = default;
 };
 
+/// The weights a flight is scored with unless the preset gives its own
+/// (`objective.flight_weights`): the estimated position (1 per m), the tracking of the
+/// reference (1 per m: the flight is what the estimates are for) and the uncertainty estimate
+/// delta_hat - delta (0.05 per N: 0.1 per m/s^2 of the 2 kg vehicle's acceleration, the open
+/// loop's default).
+constexpr ObjectiveWeights default_flight_weights() noexcept {
+  ObjectiveWeights w;
+  w.position_rms = 1.0;
+  w.tracking_rms = 1.0;
+  w.uncertainty_rms = 0.05;
+  return w;
+}
+
+/// How the costs of several training scenarios combine into the one the search minimises.
+enum class ScenarioAggregation {
+  kMean,   ///< their mean
+  kWorst,  ///< the largest: minimax, good on every scenario of the list
+};
+/// "mean", "worst".
+std::string_view to_string(ScenarioAggregation a) noexcept;
+std::optional<ScenarioAggregation> parse_scenario_aggregation(std::string_view name) noexcept;
+
+/// A scenario a tuning section names: a built-in name or a file, with some of its uncertain
+/// numbers fixed (`set`: field path as the scenario file spells it, value), so that one scenario
+/// gives the variants of a list ("velocity_sensor.bias" at -0.005, 0 and +0.005 m/s).
+struct ScenarioRef {
+  std::string scenario;
+  std::vector<std::pair<std::string, double>> set;
+  friend bool operator==(const ScenarioRef&, const ScenarioRef&) = default;
+};
+
 struct Objective {
-  ObjectiveWeights weights;
+  ObjectiveWeights weights;  ///< a double-integrator run's
+  ObjectiveWeights flight_weights{default_flight_weights()};  ///< a flight's
   Aggregation aggregation{Aggregation::kMean};
   double k{1.0};            ///< for mean-plus-k-std, >= 0
   double cvar_alpha{0.25};  ///< for cvar, in (0, 1]
@@ -124,6 +156,16 @@ struct TuningSpec {
   /// two independent sub-problems (the paper's decoupling: neither's parameters move the
   /// other's metrics, and the mean of their sum is the sum of their means).
   bool decoupled{true};
+  /// Scenarios the cost is taken over besides the one tuned on (`scenarios.training`), combined
+  /// with it by `scenario_aggregation`. std::nullopt: the default, none for an open-loop
+  /// scenario or a flight with an uncertainty Delta, paper-uncertainty for a flight without one
+  /// (an observer given nothing to estimate scores best estimating nothing).
+  std::optional<std::vector<ScenarioRef>> training_scenarios;
+  ScenarioAggregation scenario_aggregation{ScenarioAggregation::kMean};
+  /// Scenarios the start and the tuned set are compared on after the search, on the validation
+  /// seeds (`scenarios.validation`). std::nullopt: the default, the closed-loop paper-flight (a
+  /// flight tuned on paper-flight: paper-uncertainty).
+  std::optional<std::vector<ScenarioRef>> validation_scenarios;
   Algorithm algorithm{Algorithm::kSbplx};
   Algorithm local_algorithm{Algorithm::kSbplx};
   int max_evaluations{300};  ///< per sub-problem

@@ -134,8 +134,20 @@ struct SubProblemResult {
   Summary summary;
 };
 
+/// A scenario of a tuning run's lists, with the name its report gives it.
+struct NamedScenario {
+  std::string name;
+  Scenario scenario;
+};
+
 struct TuneOptions {
   int threads{0};  ///< 0: all cores
+  /// The scenarios of the spec's `scenarios.training` and `scenarios.validation`, loaded by the
+  /// caller (the tuning library reads no files). The cost is taken over the scenario tuned on and
+  /// `training_scenarios`, combined by TuningSpec::scenario_aggregation; after the search the
+  /// start and the tuned set are compared on every one of them and on `validation_scenarios`.
+  std::vector<NamedScenario> training_scenarios;
+  std::vector<NamedScenario> validation_scenarios;
   /// Overrides of the spec, from the command line, when set.
   std::optional<Algorithm> algorithm;
   std::optional<int> max_evaluations;
@@ -214,6 +226,36 @@ struct Spread {
 };
 Spread spread(std::span<const double> values);
 
+/// The start and the tuned set on one scenario of the run: Part::kAll on the validation seeds.
+struct ScenarioOutcome {
+  std::string name;
+  bool training{false};  ///< the cost was taken over it (the first outcome: the one tuned on)
+  bool flight{false};
+  CostReport before, after;
+  /// Why it was not evaluated (no free parameter acts on it); before and after are then empty.
+  std::string skipped;
+};
+
+/// A metric the tuned set made worse than the start on a scenario's validation seeds.
+struct Worsening {
+  std::string scenario;
+  /// "cost", a RunMetrics field the scenario's weights count ("position_rms", ...), or
+  /// "diverged_runs".
+  std::string metric;
+  double before{0.0};  ///< the mean over the seeds (diverged_runs: the count)
+  double after{0.0};
+};
+
+/// A mean counts as worse when it grew by more than this share of the start's.
+inline constexpr double kWorseTolerance = 0.01;
+
+/// The worsenings of `outcomes`: on each evaluated scenario, the cost and each metric its
+/// weights count (a flight's `flight_weights`, with position_rms and tracking_rms always, the
+/// flight's purpose) whose mean over the seeds grew by more than kWorseTolerance, and more
+/// diverged runs. In outcome order, metrics in RunMetrics order after the cost.
+std::vector<Worsening> worsenings(std::span<const ScenarioOutcome> outcomes,
+                                  const Objective& objective);
+
 struct TuneResult {
   Candidate initial;
   Candidate tuned;
@@ -239,9 +281,20 @@ struct TuneResult {
   /// (not counted in elapsed_s).
   std::vector<SensitivityRow> sensitivity;
   double sensitivity_elapsed_s{0.0};
+  /// Every scenario of the run on the validation seeds: the training ones (the one tuned on
+  /// first), then TuneOptions::validation_scenarios. Empty when abandoned.
+  std::vector<ScenarioOutcome> scenarios;
+  std::vector<Worsening> worse;  ///< worsenings(scenarios, objective)
 };
 
 /// Tunes `start` on `scenario` as `spec` says. Throws std::invalid_argument for invalid input.
+///
+/// With TuneOptions::training_scenarios the training cost (and the constraints, the other
+/// scenarios' ids prefixed "name/") is over every training scenario: their costs' mean or, with
+/// ScenarioAggregation::kWorst, the largest (minimax); a CostReport's seed costs and runs are
+/// then those of every scenario in order. The search is decoupled only when every training
+/// scenario is open loop and both aggregations are the mean. TuneResult::initial_cost and the
+/// other costs are of the combination.
 ///
 /// Open loop with spec.decoupled: two searches, the corrector's parameters on Part::kCorrector
 /// and the observer's on Part::kObserver (a sub-problem without free parameters or whose
