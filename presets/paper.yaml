@@ -89,6 +89,15 @@ tuning:
       uncertainty_rms: 0.1    # RMS of xh4 - sigma (m/s^2; a flight: of delta_hat - delta, N)
       tracking_rms: 0         # RMS of |p - p_d| (m; flights only)
       control_effort: 0       # RMS of the torques |u_a| (N m; flights only)
+    flight_weights:           # the same, for a closed-loop flight: the estimates are for flying
+      position_rms: 1
+      position_max: 0
+      velocity_rms: 0
+      settling_time: 0
+      chatter: 0
+      uncertainty_rms: 0.05   # 0.1 per m/s^2 of the 2 kg vehicle's acceleration
+      tracking_rms: 1
+      control_effort: 0
     aggregation: mean         # mean | worst | mean-plus-k-std | cvar
     k: 1                      # for mean-plus-k-std: mean + k std (dimensionless, >= 0)
     cvar_alpha: 0.25          # for cvar: the mean of the worst ceil(cvar_alpha n) costs, (0, 1]
@@ -110,6 +119,18 @@ tuning:
     training: 8     # runs per cost evaluation (>= 1)
     validation: 8   # held-out runs the result is reported on (>= 0)
     base: 1         # both sets are derived from it, disjoint from each other
+
+  # Scenarios besides the one tuned on. training: the cost is taken over them too, their costs
+  # combined by aggregation (mean, or worst: good on every one of them); validation: the start
+  # and the tuned set are compared on them after the search, and a tuned set worse anywhere is
+  # said so. An entry is a scenario (built-in name or file) or {scenario: S, set: {path: value}}
+  # with some of its uncertain numbers fixed. null: the default (training: none, but
+  # paper-uncertainty for a flight without Delta; validation: paper-flight, or for a flight
+  # gps-large-error and paper-flight).
+  scenarios:
+    aggregation: mean
+    training: null
+    validation: null
 
   # Open loop: tune the corrector and the observer as two independent sub-problems (the paper's
   # decoupling: neither's parameters move the other's metrics).

@@ -4,9 +4,11 @@
 // line, field and expectation (the reader's own checks and TuningSpec::is_valid's, reported at
 // the field it names).
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <cstdint>
 #include <filesystem>
+#include <fstream>
 #include <limits>
 #include <optional>
 #include <string>
@@ -161,6 +163,20 @@ TuningSpec every_field_spec() {
   s.ftol_rel = 0.0;
   s.xtol_rel = 1e-12;
   s.starts = 7;
+  s.objective.flight_weights = {.position_rms = 2.0,
+                                .position_max = 0.0,
+                                .velocity_rms = 0.0,
+                                .settling_time = 0.0,
+                                .chatter = 0.0,
+                                .uncertainty_rms = 0.2,
+                                .tracking_rms = 0.5,
+                                .control_effort = 1e-3};
+  s.scenario_aggregation = tuning::ScenarioAggregation::kWorst;
+  s.training_scenarios = std::vector<tuning::ScenarioRef>{
+      {"gps-large-error", {{"velocity_sensor.bias", -0.005}, {"initial_state.x1_m", 0.25}}},
+      {"paper-uncertainty", {}},
+      {(kSourceDir / "presets" / "scenarios" / "step.yaml").string(), {}}};
+  s.validation_scenarios = std::vector<tuning::ScenarioRef>{};  // none, rather than the default
   return s;
 }
 
@@ -189,6 +205,10 @@ TEST(PresetsTuning, EveryFieldAwayFromItsDefaultRoundTrips) {
   EXPECT_NE(s.ftol_rel, d.ftol_rel);
   EXPECT_NE(s.xtol_rel, d.xtol_rel);
   EXPECT_NE(s.starts, d.starts);
+  EXPECT_NE(s.objective.flight_weights, d.objective.flight_weights);
+  EXPECT_NE(s.scenario_aggregation, d.scenario_aggregation);
+  EXPECT_NE(s.training_scenarios, d.training_scenarios);
+  EXPECT_NE(s.validation_scenarios, d.validation_scenarios);
 
   const std::string text = to_yaml(p);
   const Preset back = parse_preset(text, "written.yaml");
@@ -243,6 +263,12 @@ TEST(PresetsTuning, WrittenSectionHasEveryField) {
         "    training: 8",
         "    validation: 8",
         "    base: 1",
+        "  scenarios:",
+        "    aggregation: mean",
+        "    training: ~",
+        "    validation: ~",
+        "    flight_weights:",
+        "      tracking_rms: 1",
         "  decoupled: true",
         "  optimizer:",
         "    algorithm: sbplx",
@@ -257,6 +283,77 @@ TEST(PresetsTuning, WrittenSectionHasEveryField) {
   }
   // The section comes before the (long) scenario.
   EXPECT_LT(text.find("\ntuning:"), text.find("\nscenario:"));
+}
+
+TEST(PresetsTuning, ScenarioListEntriesAreLoadedAndAFileIsKeptByItsAbsolutePath) {
+  const fs::path dir = fs::temp_directory_path() / ("decotune-lists-" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  const std::string step = to_yaml(load_scenario("step"));
+  {
+    std::ofstream(dir / "mine.yaml") << step;
+  }
+  const Preset p = parse_preset(with_tuning("tuning:\n"
+                                            "  scenarios:\n"
+                                            "    aggregation: worst\n"
+                                            "    training:\n"
+                                            "      - mine.yaml\n"
+                                            "      - {scenario: gps-large-error, set: "
+                                            "{velocity_sensor.bias: 0}}\n"
+                                            "    validation: [paper-flight]\n"),
+                                (dir / "p.yaml").string());
+  ASSERT_TRUE(p.tuning.training_scenarios);
+  const std::vector<tuning::ScenarioRef>& t = *p.tuning.training_scenarios;
+  ASSERT_EQ(t.size(), 2u);
+  // Relative to the preset's folder, as a scenario base is, and kept absolute: the tuned preset
+  // written into another folder still finds it.
+  EXPECT_EQ(t[0].scenario, fs::absolute(dir / "mine.yaml").lexically_normal().string());
+  EXPECT_EQ(t[1].scenario, "gps-large-error");
+  ASSERT_EQ(t[1].set.size(), 1u);
+  EXPECT_EQ(t[1].set[0], (std::pair<std::string, double>{"velocity_sensor.bias", 0.0}));
+  EXPECT_EQ(p.tuning.scenario_aggregation, tuning::ScenarioAggregation::kWorst);
+  EXPECT_EQ(reparse(p).tuning, p.tuning);
+
+  // What the tuner is given: the number fixed and no longer drawn, and a name that says so.
+  const ListedScenario fixed = load_listed_scenario(t[1]);
+  EXPECT_EQ(fixed.name, "gps-large-error (velocity_sensor.bias = 0)");
+  const auto& s = std::get<DoubleIntegratorScenario>(fixed.scenario);
+  EXPECT_EQ(s.velocity_sensor.bias, 0.0);
+  for (const UncertainNumber& u : s.uncertain) EXPECT_NE(u.path, "velocity_sensor.bias");
+  EXPECT_EQ(load_listed_scenario(t[0]).scenario, load_scenario("step"));
+  // A spec built in code is checked where it is loaded.
+  try {
+    (void)load_listed_scenario({"gps-large-error", {{"velocity_sensor.bais", 0.0}}});
+    ADD_FAILURE() << "accepted";
+  } catch (const PresetError& e) {
+    EXPECT_EQ(e.field(), "set.velocity_sensor.bais");
+  }
+  fs::remove_all(dir);
+}
+
+TEST(PresetsTuning, TheDefaultListsGiveTheFlightSomethingToEstimateAndCheckTheOtherPlant) {
+  const TuningSpec spec;
+  const auto names = [](const std::vector<tuning::ScenarioRef>& refs) {
+    std::vector<std::string> out;
+    for (const tuning::ScenarioRef& r : refs) out.push_back(r.scenario);
+    return out;
+  };
+  using V = std::vector<std::string>;
+  const Scenario gps = load_scenario("gps-large-error");
+  const Scenario flight = load_scenario("paper-flight");
+  const Scenario with_delta = load_scenario("paper-uncertainty");
+  EXPECT_EQ(names(training_scenarios(spec, gps)), V{});
+  EXPECT_EQ(names(validation_scenarios(spec, gps)), V{"paper-flight"});
+  // paper-flight has no Delta: an observer tuned on it alone scores best estimating nothing.
+  EXPECT_EQ(names(training_scenarios(spec, flight)), V{"paper-uncertainty"});
+  EXPECT_EQ(names(validation_scenarios(spec, flight)), V{"gps-large-error"});
+  EXPECT_EQ(names(training_scenarios(spec, with_delta)), V{});
+  EXPECT_EQ(names(validation_scenarios(spec, with_delta)), (V{"gps-large-error", "paper-flight"}));
+  // The spec's own lists, even empty, replace the defaults.
+  TuningSpec none;
+  none.training_scenarios = std::vector<tuning::ScenarioRef>{};
+  none.validation_scenarios = std::vector<tuning::ScenarioRef>{};
+  EXPECT_EQ(names(training_scenarios(none, flight)), V{});
+  EXPECT_EQ(names(validation_scenarios(none, gps)), V{});
 }
 
 TEST(PresetsTuning, ControlGainChannelIsWrittenAsAll) {
@@ -285,7 +382,8 @@ std::vector<BadInput> bad_inputs() {
   return {
       // Keys and types.
       {"unknown_key", "tuning:\n  optimiser: {starts: 2}\n", "tuning.optimiser",
-       "expected one of the tuning fields (parameters, objective, constraints, seeds, decoupled, "
+       "expected one of the tuning fields (parameters, objective, constraints, seeds, scenarios, "
+       "decoupled, "
        "optimizer), got 'optimiser' (did you mean 'optimizer'?)",
        8},
       {"unknown_nested_key", "tuning:\n  seeds: {training: 2, validaton: 3}\n",
@@ -414,6 +512,36 @@ std::vector<BadInput> bad_inputs() {
        "tuning:\n  optimizer:\n    algorithm: mlsl\n    local_algorithm: direct-l\n",
        "tuning.optimizer.local_algorithm", "refuses (local_algorithm must be a local algorithm",
        10},
+      {"flight_weights_all_zero",
+       "tuning:\n  objective:\n    flight_weights: {position_rms: 0, tracking_rms: 0, "
+       "uncertainty_rms: 0}\n",
+       "tuning.objective.flight_weights",
+       "refuses (objective.flight_weights: at least one weight must be > 0)", 9},
+      {"scenario_aggregation_unknown", "tuning:\n  scenarios: {aggregation: max}\n",
+       "tuning.scenarios.aggregation", "expected an aggregation over scenarios (mean, worst)", 8},
+      {"scenario_lists_unknown_key", "tuning:\n  scenarios: {trainig: []}\n",
+       "tuning.scenarios.trainig", "expected one of the scenario list fields", 8},
+      {"training_not_a_list", "tuning:\n  scenarios: {training: paper-flight}\n",
+       "tuning.scenarios.training", "expected a list of scenarios, got 'paper-flight'", 8},
+      {"training_unknown_scenario", "tuning:\n  scenarios:\n    training: [gps-large-eror]\n",
+       "tuning.scenarios.training[0]", "expected a built-in scenario name", 9},
+      {"validation_entry_without_scenario",
+       "tuning:\n  scenarios:\n    validation: [{set: {vehicle.m: 2}}]\n",
+       "tuning.scenarios.validation[0].scenario",
+       "expected a scenario (a built-in name or a file), got no value (the field is required)", 9},
+      {"set_path_unknown",
+       "tuning:\n  scenarios:\n    training:\n"
+       "      - {scenario: gps-large-error, set: {velocity_sensor.bais: 0}}\n",
+       "tuning.scenarios.training[0].set.velocity_sensor.bais",
+       "expected the field path of a number the scenario may hold as a distribution", 10},
+      {"set_value_the_field_cannot_hold",
+       "tuning:\n  scenarios:\n    validation:\n"
+       "      - {scenario: paper-flight, set: {vehicle.m: -2}}\n",
+       "tuning.scenarios.validation[0].set.vehicle.m", "expected a value", 10},
+      {"set_not_a_number",
+       "tuning:\n  scenarios:\n    validation:\n"
+       "      - {scenario: paper-flight, set: {vehicle.m: heavy}}\n",
+       "tuning.scenarios.validation[0].set.vehicle.m", "expected a finite number", 10},
       {"every_weight_zero",
        "tuning:\n  objective:\n    weights: {position_rms: 0, uncertainty_rms: 0}\n",
        "tuning.objective.weights", "refuses (objective.weights: at least one weight must be > 0)",

@@ -4,6 +4,7 @@
 #include <charconv>
 #include <cmath>
 #include <filesystem>
+#include <initializer_list>
 #include <limits>
 #include <optional>
 #include <span>
@@ -13,6 +14,7 @@
 
 #include "builtins.hpp"
 #include "decotune/engine/simulator.hpp"
+#include "decotune/engine/uncertain.hpp"
 #include "decotune/presets/presets.hpp"
 #include "schema.hpp"
 #include "text_file.hpp"
@@ -104,6 +106,13 @@ inline constexpr std::array<std::string_view, 4> kNormalKeys{"mean", "std", "min
 
 std::string support_text(Range range) {
   return "within the field's range (" + std::string(range_expectation(range)) + ")";
+}
+
+/// The shortest text that reads back to `v`.
+std::string number_text(double v) {
+  char buffer[32];
+  const auto result = std::to_chars(buffer, buffer + sizeof buffer, v);
+  return std::string(buffer, result.ptr);
 }
 
 /// A lower or upper end of a distribution's support: refused outside the field's range.
@@ -374,6 +383,10 @@ void apply_objective(const Value& value, tuning::Objective& o) {
     const Map weights(*v, "objective weights", kWeightKeys);
     read_fields(weights, kWeightFields, o.weights);
   }
+  if (auto v = m.find("flight_weights")) {
+    const Map weights(*v, "objective weights", kWeightKeys);
+    read_fields(weights, kWeightFields, o.flight_weights);
+  }
   if (auto v = m.find("aggregation")) {
     o.aggregation = read_enum(*v, "an aggregation", kAggregations);
   }
@@ -500,7 +513,100 @@ void check_tuning(const Value& section, const tuning::TuningSpec& spec) {
                     "expected a tuning spec the tuner accepts, got one it refuses (" + why + ")");
 }
 
-tuning::TuningSpec read_tuning(const Value& value) {
+Scenario resolve_base(const Value& at, const std::string& base, const fs::path& folder);
+
+/// Fixes the number at `path` of `s` at `value`, taking it out of the uncertain numbers: ""
+/// when done, else what the entry should have been.
+template <class S>
+std::string fix_number(S& s, const std::string& path, double value) {
+  double* field = uncertain_field(s, path);
+  if (field == nullptr) {
+    return "the field path of a number the scenario may hold as a distribution "
+           "(velocity_sensor.bias, vehicle.m, ...)";
+  }
+  const auto it = std::find_if(s.uncertain.begin(), s.uncertain.end(),
+                               [&](const UncertainNumber& u) { return u.path == path; });
+  if (it != s.uncertain.end()) {
+    const Distribution& d = it->distribution;
+    if (value < d.lowest() || value > d.highest()) {
+      return "a value its distribution can draw, in [" + number_text(d.lowest()) + ", " +
+             number_text(d.highest()) + "]";
+    }
+    s.uncertain.erase(it);
+  }
+  *field = value;
+  std::string why;
+  if (!is_valid(s, &why)) return "a value the scenario accepts (" + why + ")";
+  return {};
+}
+
+/// `set`'s numbers fixed in `s`: for each entry that cannot be, its index and expectation.
+std::optional<std::pair<std::size_t, std::string>> fix_numbers(
+    Scenario& s, const std::vector<std::pair<std::string, double>>& set) {
+  for (std::size_t i = 0; i < set.size(); ++i) {
+    const std::string problem =
+        std::visit([&](auto& x) { return fix_number(x, set[i].first, set[i].second); }, s);
+    if (!problem.empty()) return std::make_pair(i, problem);
+  }
+  return std::nullopt;
+}
+
+/// An entry of `scenarios.training` or `scenarios.validation`: a scenario's name or file, or
+/// `{scenario: NAME, set: {field.path: value, ...}}`. The scenario is loaded here, so that a
+/// missing file or a path it has no such number at is refused on load; a file is kept by its
+/// absolute path, found again wherever the preset is written.
+tuning::ScenarioRef read_scenario_ref(const Value& value, const fs::path& folder) {
+  constexpr std::string_view kName = "a scenario (a built-in name or a file)";
+  tuning::ScenarioRef ref;
+  std::optional<Map> m;
+  Value name = value;
+  if (!value.node().IsScalar()) {
+    if (!value.node().IsMap()) {
+      value.fail(std::string(kName) + " or {scenario: NAME, set: {field.path: value}}");
+    }
+    m.emplace(value, "scenario entry fields", kScenarioRefKeys);
+    name = m->require("scenario", kName);
+    if (!name.node().IsScalar()) name.fail(std::string(kName));
+  }
+  ref.scenario = text(name);
+  Scenario scenario = resolve_base(name, ref.scenario, folder);
+  if (!builtin_text(kScenarioKind, ref.scenario)) {
+    fs::path path(ref.scenario);
+    if (path.is_relative() && !folder.empty()) path = folder / path;
+    ref.scenario = fs::absolute(path).lexically_normal().string();
+  }
+  if (const std::optional<Value> set = m ? m->find("set") : std::nullopt) {
+    const Map fields(*set, "numbers to fix (field paths of the scenario)");
+    std::vector<Value> at;
+    for (const Map::Entry& e : fields.entries()) {
+      ref.set.emplace_back(e.key, number(e.value, Range::kAny));
+      at.push_back(e.value);
+    }
+    if (const auto bad = fix_numbers(scenario, ref.set)) at[bad->first].fail(bad->second);
+  }
+  return ref;
+}
+
+/// `null` (the default list) or a list of scenario entries.
+std::optional<std::vector<tuning::ScenarioRef>> read_scenario_refs(const Value& value,
+                                                                   const fs::path& folder) {
+  if (value.is_null()) return std::nullopt;
+  std::vector<tuning::ScenarioRef> out;
+  for (const Value& v : list(value, "scenarios")) out.push_back(read_scenario_ref(v, folder));
+  return out;
+}
+
+void apply_scenario_lists(const Value& value, const fs::path& folder, tuning::TuningSpec& spec) {
+  const Map m(value, "scenario list fields", kScenarioListKeys);
+  if (auto v = m.find("aggregation")) {
+    spec.scenario_aggregation =
+        read_enum(*v, "an aggregation over scenarios", kScenarioAggregations);
+  }
+  if (auto v = m.find("training")) spec.training_scenarios = read_scenario_refs(*v, folder);
+  if (auto v = m.find("validation")) spec.validation_scenarios = read_scenario_refs(*v, folder);
+}
+
+tuning::TuningSpec read_tuning(const Value& value, const fs::path& folder) {
   const Map m(value, "tuning fields", kTuningKeys);
   tuning::TuningSpec spec;
   if (auto v = m.find("parameters")) spec.parameters = read_free_parameters(*v);
@@ -515,6 +621,7 @@ tuning::TuningSpec read_tuning(const Value& value) {
     }
     if (auto x = seeds.find(kBaseSeedKey)) spec.base_seed = unsigned_integer(*x);
   }
+  if (auto v = m.find("scenarios")) apply_scenario_lists(*v, folder, spec);
   if (auto v = m.find("decoupled")) spec.decoupled = boolean(*v);
   if (auto v = m.find("optimizer")) {
     const Map o(*v, "optimizer fields", kOptimizerKeys);
@@ -884,7 +991,7 @@ Preset read_preset(const std::string& source, std::string_view yaml) {
   }
   if (auto v = top.find("control")) p.control = read_control(*v);
   if (auto v = top.find("tolerances")) p.tolerances = read_tolerances(*v);
-  if (auto v = top.find("tuning")) p.tuning = read_tuning(*v);
+  if (auto v = top.find("tuning")) p.tuning = read_tuning(*v, folder_of(source));
 
   const std::optional<Value> block = top.find("scenario");
   std::string base(kDefaultScenario);
@@ -991,6 +1098,56 @@ Scenario load_scenario(std::string_view name_or_path) {
   return load_named(
       kScenarioKind, name_or_path, builtin_scenario_names(),
       [](std::string_view text, std::string_view source) { return parse_scenario(text, source); });
+}
+
+ListedScenario load_listed_scenario(const tuning::ScenarioRef& ref) {
+  ListedScenario out;
+  out.scenario = load_scenario(ref.scenario);
+  out.name = scenario_name(out.scenario);
+  if (const auto bad = fix_numbers(out.scenario, ref.set)) {
+    throw PresetError(ref.scenario, 0, 0, "set." + ref.set[bad->first].first,
+                      "expected " + bad->second + ", got " +
+                          number_text(ref.set[bad->first].second));
+  }
+  if (!ref.set.empty()) {
+    std::string fixed;
+    for (const auto& [path, value] : ref.set) {
+      fixed += (fixed.empty() ? "" : ", ") + path + " = " + number_text(value);
+    }
+    out.name += " (" + fixed + ")";
+  }
+  return out;
+}
+
+namespace {
+
+bool has_uncertainty(const Scenario& s) {
+  const auto* flight = std::get_if<QuadrotorScenario>(&s);
+  if (flight == nullptr) return true;  // the open loop's sigma is the scenario's whole point
+  return std::any_of(flight->delta.begin(), flight->delta.end(),
+                     [](const SignalSpec& d) { return !d.components.empty(); });
+}
+
+std::vector<tuning::ScenarioRef> refs(std::initializer_list<const char*> names) {
+  std::vector<tuning::ScenarioRef> out;
+  for (const char* n : names) out.push_back({n, {}});
+  return out;
+}
+
+}  // namespace
+
+std::vector<tuning::ScenarioRef> training_scenarios(const tuning::TuningSpec& spec,
+                                                    const Scenario& tuned_on) {
+  if (spec.training_scenarios) return *spec.training_scenarios;
+  return has_uncertainty(tuned_on) ? refs({}) : refs({"paper-uncertainty"});
+}
+
+std::vector<tuning::ScenarioRef> validation_scenarios(const tuning::TuningSpec& spec,
+                                                      const Scenario& tuned_on) {
+  if (spec.validation_scenarios) return *spec.validation_scenarios;
+  if (std::holds_alternative<DoubleIntegratorScenario>(tuned_on)) return refs({"paper-flight"});
+  if (scenario_name(tuned_on) == "paper-flight") return refs({"gps-large-error"});
+  return refs({"gps-large-error", "paper-flight"});
 }
 
 }  // namespace decotune::presets

@@ -213,8 +213,8 @@ inline constexpr int kMaxCount = 4096;
 // The `tuning:` section (decotune::tuning::TuningSpec)
 
 /// The keys of `tuning`, in the order the writer emits them.
-inline constexpr std::array<std::string_view, 6> kTuningKeys{
-    "parameters", "objective", "constraints", "seeds", "decoupled", "optimizer"};
+inline constexpr std::array<std::string_view, 7> kTuningKeys{
+    "parameters", "objective", "constraints", "seeds", "scenarios", "decoupled", "optimizer"};
 /// The keys of one entry of `tuning.parameters` (a FreeParameter).
 inline constexpr std::array<std::string_view, 5> kFreeParameterKeys{"name", "channel", "lower",
                                                                     "upper", "scale"};
@@ -222,8 +222,14 @@ inline constexpr std::array<std::string_view, 5> kFreeParameterKeys{"name", "cha
 inline constexpr std::string_view kTiedChannel = "all";
 /// A free parameter's `scale`: FreeParameter::log_scale false, true.
 inline constexpr std::array<std::string_view, 2> kScaleNames{"linear", "log"};
-inline constexpr std::array<std::string_view, 4> kObjectiveKeys{"weights", "aggregation", "k",
-                                                                "cvar_alpha"};
+inline constexpr std::array<std::string_view, 5> kObjectiveKeys{"weights", "flight_weights",
+                                                                "aggregation", "k", "cvar_alpha"};
+/// The keys of `tuning.scenarios`, of one of its lists' map entries, and the aggregations.
+inline constexpr std::array<std::string_view, 3> kScenarioListKeys{"aggregation", "training",
+                                                                   "validation"};
+inline constexpr std::array<std::string_view, 2> kScenarioRefKeys{"scenario", "set"};
+inline constexpr std::array<tuning::ScenarioAggregation, 2> kScenarioAggregations{
+    tuning::ScenarioAggregation::kMean, tuning::ScenarioAggregation::kWorst};
 inline constexpr std::array<std::string_view, 3> kSeedKeys{"training", "validation", "base"};
 
 /// The quantities, aggregations and algorithms in the order of their enums; their names are

@@ -265,6 +265,31 @@ void write_noted(Writer& w, const std::array<NotedField<T>, N>& fields, const T&
   for (const NotedField<T>& f : fields) w.number(f.key, value.*f.member, f.note);
 }
 
+/// A list of `tuning.scenarios`: null for the default, else each entry as its name or
+/// `{scenario: NAME, set: {path: value}}`.
+void write_scenario_refs(Writer& w, std::string_view key,
+                         const std::optional<std::vector<tuning::ScenarioRef>>& refs,
+                         std::string_view default_note) {
+  if (!refs) {
+    w.null(key, default_note);
+    return;
+  }
+  w.begin_list(key, {}, refs->empty());
+  for (const tuning::ScenarioRef& r : *refs) {
+    if (r.set.empty()) {
+      w.element(r.scenario);
+      continue;
+    }
+    w.begin_flow_map();
+    w.string("scenario", r.scenario);
+    w.begin_map("set", {}, true);
+    for (const auto& [path, value] : r.set) w.number(path, value);
+    w.end_map();
+    w.end_map();
+  }
+  w.end_list();
+}
+
 /// The whole `tuning:` section, every field written (the parameters too), so that a tuned
 /// preset says what it was tuned for.
 void write_tuning(Writer& w, const tuning::TuningSpec& spec) {
@@ -290,6 +315,9 @@ void write_tuning(Writer& w, const tuning::TuningSpec& spec) {
   w.begin_map("objective", "a run's cost, sum of weight * metric, aggregated over the seeds");
   w.begin_map("weights", "the weight of each metric, per unit of the metric; 0 leaves it out");
   write_noted(w, kWeightFields, o.weights);
+  w.end_map();
+  w.begin_map("flight_weights", "the same, for a closed-loop flight");
+  write_noted(w, kWeightFields, o.flight_weights);
   w.end_map();
   w.string("aggregation", std::string(tuning::to_string(o.aggregation)),
            "mean | worst | mean-plus-k-std | cvar");
@@ -318,6 +346,15 @@ void write_tuning(Writer& w, const tuning::TuningSpec& spec) {
   for (const IntegerField& f : kSeedCountFields) w.integer(f.key, spec.*f.member, f.note);
   w.unsigned_integer(kBaseSeedKey, spec.base_seed,
                      "both sets are derived from it, disjoint from each other");
+  w.end_map();
+  w.begin_map("scenarios", "what the cost is taken over besides the scenario tuned on, and "
+                           "what the result is checked on");
+  w.string("aggregation", std::string(tuning::to_string(spec.scenario_aggregation)),
+           "the training scenarios' costs: mean | worst (minimax)");
+  write_scenario_refs(w, "training", spec.training_scenarios,
+                      "null: none, or paper-uncertainty for a flight without Delta");
+  write_scenario_refs(w, "validation", spec.validation_scenarios,
+                      "null: paper-flight, or for a flight the other scenarios of the paper");
   w.end_map();
   w.boolean("decoupled", spec.decoupled,
             "open loop: tune the corrector and the observer as two sub-problems");

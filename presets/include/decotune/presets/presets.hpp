@@ -81,6 +81,27 @@ Scenario load_scenario(std::string_view name_or_path);
 /// Parses scenario YAML text of either plant; `source` names it in messages. Throws PresetError.
 Scenario parse_scenario(std::string_view yaml, std::string_view source);
 
+/// A scenario a tuning section's lists name, as the tuner is given it.
+struct ListedScenario {
+  /// The scenario's name, with the numbers the entry fixes:
+  /// "gps-large-error (velocity_sensor.bias = 0.005)".
+  std::string name;
+  Scenario scenario;
+};
+/// The scenario of an entry of `tuning.scenarios`: loaded as load_scenario() does (a file entry
+/// holds an absolute path once read from a preset), each number of `set` fixed at its value and
+/// taken out of the scenario's uncertain numbers. Throws PresetError naming the entry's
+/// scenario, the field path and what was expected.
+ListedScenario load_listed_scenario(const tuning::ScenarioRef& ref);
+/// The lists a tune on `tuned_on` uses: the spec's, or where it gives none (std::nullopt) the
+/// defaults. Training: none, but paper-uncertainty for a flight without an uncertainty Delta
+/// (its observer has something to estimate). Validation: paper-flight for an open-loop
+/// scenario; for a flight, gps-large-error and, unless tuned on it, paper-flight.
+std::vector<tuning::ScenarioRef> training_scenarios(const tuning::TuningSpec& spec,
+                                                    const Scenario& tuned_on);
+std::vector<tuning::ScenarioRef> validation_scenarios(const tuning::TuningSpec& spec,
+                                                      const Scenario& tuned_on);
+
 /// YAML text that parse_preset() turns back into the same Preset (doubles written to round-trip).
 /// A component or noise model is written with the fields its type uses only: fields it does
 /// not use read back as their defaults, as they are in every parsed preset.
