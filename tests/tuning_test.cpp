@@ -1019,5 +1019,154 @@ TEST(TuningSpread, EqualsADirectComputationOverThePerSeedMetrics) {
   }
 }
 
+// ---------------------------------------------------------------------------------------------
+// Scenario lists: minimax, validation scenarios and the worsenings
+
+// short_gps with another radar bias: a variant of the list "good on every bias".
+DoubleIntegratorScenario short_gps_with_bias(double bias) {
+  DoubleIntegratorScenario s = short_gps();
+  s.velocity_sensor.bias = bias;
+  std::erase_if(s.uncertain, [](const UncertainNumber& u) { return u.path == "velocity_sensor.bias"; });
+  return s;
+}
+
+// One evaluation of `c` on `scenario`, as tune()'s own evaluators see it.
+CostReport evaluated(const Scenario& scenario, const Candidate& c, const TuningSpec& spec,
+                     SeedRole role = SeedRole::kTraining) {
+  const Evaluator e(scenario, c, DesignTolerances{}, spec, 1);
+  return e.evaluate(c, role, Part::kAll);
+}
+
+TEST(TuningScenarios, TheCostOverAListIsTheMeanOrTheWorstOfTheScenariosCosts) {
+  TuningSpec spec = small_spec(2, 1);
+  spec.max_evaluations = 1;  // the start only: the costs below are of one known candidate
+  spec.parameters = {{Quantity::kK1, std::nullopt, 0.01, 100.0, true},
+                     {Quantity::kK3, std::nullopt, 1.0, 100.0, true}};
+  TuneOptions options;
+  options.threads = 1;
+  options.training_scenarios = {{"bias -5 mm/s", short_gps_with_bias(-0.005)},
+                                {"bias 0", short_gps_with_bias(0.0)}};
+  const Candidate start = paper();
+  const double own = evaluated(short_gps(), start, spec).cost;
+  const double minus = evaluated(short_gps_with_bias(-0.005), start, spec).cost;
+  const double zero = evaluated(short_gps_with_bias(0.0), start, spec).cost;
+  // The three differ, so neither combination below can hold by accident.
+  ASSERT_NE(own, minus);
+  ASSERT_NE(own, zero);
+
+  spec.scenario_aggregation = ScenarioAggregation::kMean;
+  const TuneResult mean = tune(short_gps(), start, DesignTolerances{}, spec, options);
+  EXPECT_TRUE(mean.decoupled);  // the mean of sums is still the sum of means
+  EXPECT_NEAR(mean.initial_cost, (own + minus + zero) / 3.0, 1e-12 * own);
+  // Every scenario's seeds are in the report, in list order.
+  EXPECT_EQ(mean.initial_training.runs.size(), 6u);
+
+  spec.scenario_aggregation = ScenarioAggregation::kWorst;
+  const TuneResult worst = tune(short_gps(), start, DesignTolerances{}, spec, options);
+  EXPECT_FALSE(worst.decoupled);  // the worst of sums is not the sum of the parts' worsts
+  EXPECT_EQ(worst.initial_cost, std::max({own, minus, zero}));
+  // The constraints of the other scenarios are named after them.
+  EXPECT_NE(std::find_if(worst.constraint_ids.begin(), worst.constraint_ids.end(),
+                         [](const std::string& id) { return id.starts_with("bias 0/"); }),
+            worst.constraint_ids.end());
+
+  // Each training scenario's outcome, the one tuned on first (its name is the caller's).
+  ASSERT_EQ(worst.scenarios.size(), 3u);
+  EXPECT_EQ(worst.scenarios[0].name, "");
+  EXPECT_EQ(worst.scenarios[1].name, "bias -5 mm/s");
+  for (const ScenarioOutcome& o : worst.scenarios) {
+    EXPECT_TRUE(o.training);
+    EXPECT_FALSE(o.flight);
+    EXPECT_EQ(o.before.runs.size(), 1u);  // the validation seeds
+  }
+  EXPECT_EQ(worst.scenarios[2].before.cost,
+            evaluated(short_gps_with_bias(0.0), worst.initial, spec, SeedRole::kValidation).cost);
+}
+
+TEST(TuningScenarios, AValidationScenarioComparesTheStartAndTheTunedSetOnItsSeeds) {
+  auto flight = std::get<QuadrotorScenario>(presets::load_scenario("paper-flight"));
+  flight.duration_s = 20.0;
+  flight.settle_after_s = 10.0;
+  TuningSpec spec = small_spec(1, 2);
+  spec.max_evaluations = 10;
+  spec.parameters = {{Quantity::kK1, std::nullopt, 0.01, 100.0, true}};
+  TuneOptions options;
+  options.threads = 2;
+  options.validation_scenarios = {{"flight", flight}};
+  const TuneResult r = tune(short_gps(), paper(), DesignTolerances{}, spec, options);
+  ASSERT_EQ(r.scenarios.size(), 2u);
+  const ScenarioOutcome& o = r.scenarios[1];
+  EXPECT_EQ(o.name, "flight");
+  EXPECT_FALSE(o.training);
+  EXPECT_TRUE(o.flight);
+  EXPECT_TRUE(o.skipped.empty());
+  ASSERT_EQ(o.after.runs.size(), 2u);
+  // The flight is scored with the flight weights, on the validation seeds.
+  EXPECT_EQ(o.before.cost, evaluated(flight, r.initial, spec, SeedRole::kValidation).cost);
+  EXPECT_EQ(o.after.cost, evaluated(flight, r.tuned, spec, SeedRole::kValidation).cost);
+  const RunMetrics& run = o.before.runs.front();
+  const ObjectiveWeights& w = spec.objective.flight_weights;
+  EXPECT_NEAR(o.before.seed_costs.front(),
+              w.position_rms * run.position_rms + w.tracking_rms * run.tracking_rms +
+                  w.uncertainty_rms * run.uncertainty_rms,
+              1e-12);
+  EXPECT_EQ(r.worse, worsenings(r.scenarios, spec.objective));
+
+  // A control gain does not act on the open loop: that scenario is skipped, not misjudged.
+  TuningSpec gains = small_spec(1, 1);
+  gains.max_evaluations = 3;
+  gains.parameters = {{Quantity::kKp1, std::nullopt, 1.0, 5.0, true}};
+  gains.constraints.warnings = false;
+  TuneOptions back;
+  back.threads = 2;
+  back.validation_scenarios = {{"open loop", short_gps()}};
+  const TuneResult g = tune(flight, paper(), DesignTolerances{}, gains, back);
+  ASSERT_EQ(g.scenarios.size(), 2u);
+  EXPECT_EQ(g.scenarios[1].skipped, "no free parameter acts on it");
+  EXPECT_TRUE(g.scenarios[1].before.runs.empty());
+}
+
+TEST(TuningScenarios, WorseningsAreTheMeansThatGrewByMoreThanTheTolerance) {
+  const auto report = [](double cost, double position, double tracking, bool diverged) {
+    CostReport r;
+    r.cost = cost;
+    for (int i = 0; i < 2; ++i) {
+      RunMetrics m;
+      // Two seeds around the mean: the mean, not one seed, is compared.
+      m.position_rms = position * (i == 0 ? 0.5 : 1.5);
+      m.tracking_rms = tracking;
+      m.uncertainty_rms = 1.0;
+      m.diverged = diverged && i == 1;
+      r.runs.push_back(m);
+      r.seed_costs.push_back(cost);
+    }
+    return r;
+  };
+  Objective objective;  // open loop: position_rms and uncertainty_rms weighted
+  objective.flight_weights.tracking_rms = 0.0;  // a flight's tracking counts all the same
+  std::vector<ScenarioOutcome> outcomes(4);
+  outcomes[0] = {"open", true, false, report(1.0, 1.0, 5.0, false), report(1.0, 1.02, 9.0, false),
+                 {}};
+  outcomes[1] = {"flight", false, true, report(1.0, 1.0, 1.0, false),
+                 report(1.005, 1.005, 1.02, true), {}};
+  outcomes[2] = {"skipped", false, false, {}, {}, "no free parameter acts on it"};
+  outcomes[3] = {"better", false, false, report(2.0, 2.0, 0.0, true), report(1.0, 1.0, 0.0, false),
+                 {}};
+  const std::vector<Worsening> w = worsenings(outcomes, objective);
+  ASSERT_EQ(w.size(), 3u);
+  // +2 % position on the open loop; its tracking (not weighted, not a flight) does not count.
+  EXPECT_EQ(w[0].scenario, "open");
+  EXPECT_EQ(w[0].metric, "position_rms");
+  EXPECT_DOUBLE_EQ(w[0].before, 1.0);
+  EXPECT_DOUBLE_EQ(w[0].after, 1.02);
+  // The flight: +0.5 % cost and position are within the tolerance, +2 % tracking is not, and a
+  // run that diverged after and not before.
+  EXPECT_EQ(w[1].scenario, "flight");
+  EXPECT_EQ(w[1].metric, "tracking_rms");
+  EXPECT_EQ(w[2].metric, "diverged_runs");
+  EXPECT_EQ(w[2].before, 0.0);
+  EXPECT_EQ(w[2].after, 1.0);
+}
+
 }  // namespace
 }  // namespace decotune::tuning

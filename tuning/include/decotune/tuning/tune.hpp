@@ -244,6 +244,7 @@ struct Worsening {
   std::string metric;
   double before{0.0};  ///< the mean over the seeds (diverged_runs: the count)
   double after{0.0};
+  friend bool operator==(const Worsening&, const Worsening&) = default;
 };
 
 /// A mean counts as worse when it grew by more than this share of the start's.
