@@ -163,6 +163,63 @@ TEST(CliTune, OutWritesAPresetEveryCommandLoads) {
   }
 }
 
+TEST(CliTune, AnOpenLoopTuneIsComparedOnTheFlightAndSaysWhereItIsWorse) {
+  TempDir dir;
+  const fs::path preset = dir.write("short.yaml", short_preset(15));
+  const CliRun r = run_cli({"tune", "--preset", preset.string(), "--json"});
+  ASSERT_LE(r.code, 1) << r.err;
+  const auto doc = nlohmann::json::parse(r.out);
+  // The scenario tuned on, then the default validation scenario: the closed-loop flight.
+  const nlohmann::json& scenarios = doc.at("scenarios");
+  ASSERT_EQ(scenarios.size(), 2u) << scenarios.dump(2);
+  EXPECT_EQ(scenarios[0].at("name"), "gps-large-error");
+  EXPECT_EQ(scenarios[0].at("role"), "training");
+  EXPECT_EQ(scenarios[0].at("flight"), false);
+  // The one tuned on is the run's own validation.
+  EXPECT_EQ(scenarios[0].at("before"), doc.at("metrics").at("validation_before"));
+  EXPECT_EQ(scenarios[0].at("after"), doc.at("metrics").at("validation_after"));
+  EXPECT_EQ(scenarios[1].at("name"), "paper-flight");
+  EXPECT_EQ(scenarios[1].at("role"), "validation");
+  EXPECT_EQ(scenarios[1].at("flight"), true);
+  for (const char* key : {"cost", "position_rms", "tracking_rms", "diverged_runs"}) {
+    EXPECT_TRUE(scenarios[1].at("before").contains(key)) << key;
+    EXPECT_TRUE(scenarios[1].at("after").contains(key)) << key;
+  }
+  // Every worsening is in the document and said on stderr, the exit status unchanged.
+  const nlohmann::json& worse = doc.at("worse");
+  ASSERT_TRUE(worse.is_array());
+  for (const nlohmann::json& w : worse) {
+    const std::string line = "decotune tune: the tuned set is worse than the start on " +
+                             w.at("scenario").get<std::string>() + ": " +
+                             w.at("metric").get<std::string>() + " ";
+    EXPECT_NE(r.err.find(line), std::string::npos) << line << "\n" << r.err;
+    EXPECT_GT(w.at("after").get<double>(), w.at("before").get<double>());
+  }
+  EXPECT_EQ(r.code, doc.at("constraints").at("satisfied").get<bool>() ? 0 : 1);
+
+  // None asked for: none compared.
+  const fs::path none = dir.write(
+      "none.yaml", short_preset(3) + "  scenarios: {validation: []}\n");
+  const CliRun n = run_cli({"tune", "--preset", none.string(), "--json"});
+  ASSERT_LE(n.code, 1) << n.err;
+  EXPECT_EQ(nlohmann::json::parse(n.out).at("scenarios").size(), 1u);
+}
+
+TEST(CliTune, AScenarioListEntryTheScenarioCannotHoldExitsTwo) {
+  TempDir dir;
+  const fs::path preset = dir.write(
+      "bad.yaml", short_preset(3) +
+                      "  scenarios:\n    validation:\n"
+                      "      - {scenario: paper-flight, set: {vehicle.mass: 2}}\n");
+  const CliRun r = run_cli({"tune", "--preset", preset.string()});
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(r.err.find(preset.string() + ":"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("tuning.scenarios.validation[0].set.vehicle.mass: expected the field path"),
+            std::string::npos)
+      << r.err;
+  EXPECT_TRUE(r.out.empty());
+}
+
 TEST(CliTune, TheResultDoesNotDependOnTheThreadCount) {
   TempDir dir;
   const fs::path preset = dir.write("short.yaml", short_preset(20));

@@ -684,7 +684,8 @@ int run_batch(const BatchArgs& args, std::ostream& out, std::ostream& err) {
           << text(t.final_validation_cost) << "), constraints "
           << (r.violated_after.empty() ? std::string("satisfied")
                                        : std::to_string(r.violated_after.size()) + " violated")
-          << "\n";
+          << "\n"
+          << worse_lines(r, label);
       err.flush();
       if (!r.violated_after.empty()) ++unsatisfied;
       ran.push_back(job.id);

@@ -157,6 +157,14 @@ int run_tune(const TuneArgs& args, std::ostream& out, std::ostream& err) {
         << "\n";
     out << "  cost (validation) " << text(result.initial_validation_cost) << " -> "
         << text(result.final_validation_cost) << "\n";
+    for (const tuning::ScenarioOutcome& o : result.scenarios) {
+      out << "  on " << o.name << " (" << (o.training ? "training" : "validation") << "): ";
+      if (!o.skipped.empty()) {
+        out << "skipped, " << o.skipped << "\n";
+        continue;
+      }
+      out << "cost " << text(o.before.cost) << " -> " << text(o.after.cost) << "\n";
+    }
     out << "  tuned:" << parameters_line(spec, result) << "\n  constraints: "
         << (after.empty()
                 ? std::string("all satisfied")
@@ -168,7 +176,7 @@ int run_tune(const TuneArgs& args, std::ostream& out, std::ostream& err) {
   }
   // After the result lines: the parameters the bounds decided rather than the problem.
   out.flush();
-  err << bound_flag_lines(job, r);
+  err << bound_flag_lines(job, r) << worse_lines(r, "decotune tune");
   return r.negative() ? kExitNegative : kExitOk;
 }
 

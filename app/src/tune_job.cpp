@@ -152,6 +152,16 @@ nlohmann::json run_metrics_json(const tuning::CostReport& r) {
   return m;
 }
 
+/// "the tuned set is worse than the start on paper-flight: tracking_rms 0.0741 -> 0.103 (+39 %)".
+std::string worsening_sentence(const tuning::Worsening& w) {
+  std::string change;
+  if (w.before != 0.0 && std::isfinite(w.before) && std::isfinite(w.after)) {
+    change = " (+" + text(std::round((w.after / w.before - 1.0) * 1000.0) / 10.0) + " %)";
+  }
+  return "the tuned set is worse than the start on " + w.scenario + ": " + w.metric + " " +
+         text(w.before) + " -> " + text(w.after) + change;
+}
+
 std::string percent_change(double factor) {
   const long pct = std::lround((factor - 1.0) * 100.0);
   return (pct > 0 ? "+" : "") + std::to_string(pct) + " %";
@@ -222,7 +232,7 @@ std::string markdown_text(const TuneJob& job, const TuneJobResult& out) {
       md << "- " << bound_sentence(spec.parameters[f.parameter], f) << ".\n";
     }
   }
-  const auto& w = spec.objective.weights;
+  const auto& w = flight ? spec.objective.flight_weights : spec.objective.weights;
   md << "\n## Objective\n\nPer run: " << w.position_rms << " position_rms + " << w.position_max
      << " position_max + " << w.velocity_rms << " velocity_rms + " << w.settling_time
      << " settling_time + " << w.chatter << " chatter + " << w.uncertainty_rms
@@ -261,6 +271,43 @@ std::string markdown_text(const TuneJob& job, const TuneJobResult& out) {
   row("diverged runs", [&](int i) { return m[i].diverged; });
   md << "\nA validation cost far above the training cost means the tuning fitted the training "
         "seeds' noise.\n\n";
+
+  md << "## On other scenarios\n\nThe start and the tuned set on the validation seeds of every "
+        "scenario of the run (training: the cost was taken over it), mean over the seeds.\n\n";
+  if (r.scenarios.empty()) {
+    md << "Not evaluated (the search was abandoned).\n\n";
+  } else {
+    md << "| scenario | role | cost before | cost after | position RMS before | after | "
+          "tracking RMS before | after | diverged before | after |\n"
+          "|---|---|---|---|---|---|---|---|---|---|\n";
+    for (const tuning::ScenarioOutcome& o : r.scenarios) {
+      md << "| " << o.name << " | " << (o.training ? "training" : "validation");
+      if (!o.skipped.empty()) {
+        md << " | skipped: " << o.skipped << " | | | | | | | |\n";
+        continue;
+      }
+      const MeanMetrics b = mean_metrics(o.before), a = mean_metrics(o.after);
+      md << " | " << o.before.cost << " | " << o.after.cost << " | " << b.position_rms << " | "
+         << a.position_rms << " | ";
+      if (o.flight) {
+        md << b.tracking_rms << " | " << a.tracking_rms;
+      } else {
+        md << "- | -";
+      }
+      md << " | " << b.diverged << " | " << a.diverged << " |\n";
+    }
+    md << "\n";
+    if (r.worse.empty()) {
+      md << "The tuned set is nowhere worse than the start (no mean grew by more than "
+         << tuning::kWorseTolerance * 100.0 << " %).\n\n";
+    } else {
+      md << "**Warning: the tuned set is worse than the start in " << r.worse.size()
+         << (r.worse.size() == 1 ? " place" : " places") << "** (a mean that grew by more than "
+         << tuning::kWorseTolerance * 100.0 << " %):\n\n";
+      for (const tuning::Worsening& w : r.worse) md << "- " << worsening_sentence(w) << "\n";
+      md << "\n";
+    }
+  }
 
   md << "## Spread over the seeds\n\nMean, standard deviation, worst (largest) and 90th "
         "percentile of each run's cost and metrics over the seeds, before and after.\n\n";
@@ -464,7 +511,23 @@ TuneJobResult run_tune_job(const TuneJob& job, const tuning::TuneOptions& option
   TuneJobResult out;
   out.scenario_name = presets::scenario_name(job.scenario);
   const tuning::Candidate start{preset.estimators, preset.control};
-  out.result = tuning::tune(job.scenario, start, preset.tolerances, spec, options);
+  // The scenario lists, loaded here: the tuning library reads no files.
+  tuning::TuneOptions with_lists = options;
+  const auto load = [](const std::vector<tuning::ScenarioRef>& refs) {
+    std::vector<tuning::NamedScenario> out;
+    for (const tuning::ScenarioRef& ref : refs) {
+      presets::ListedScenario l = presets::load_listed_scenario(ref);
+      out.push_back({std::move(l.name), std::move(l.scenario)});
+    }
+    return out;
+  };
+  with_lists.training_scenarios = load(presets::training_scenarios(spec, job.scenario));
+  with_lists.validation_scenarios = load(presets::validation_scenarios(spec, job.scenario));
+  out.result = tuning::tune(job.scenario, start, preset.tolerances, spec, with_lists);
+  if (!out.result.scenarios.empty()) out.result.scenarios.front().name = out.scenario_name;
+  for (tuning::Worsening& w : out.result.worse) {
+    if (w.scenario.empty()) w.scenario = out.scenario_name;
+  }
   const tuning::TuneResult& result = out.result;
 
   out.violated_before = violated(result.initial_training, result.constraint_ids);
@@ -554,6 +617,28 @@ TuneJobResult run_tune_job(const TuneJob& job, const tuning::TuneOptions& option
                            {"metrics", run_metrics_json(row.report)}});
   }
   doc["sensitivity"] = sensitivity;
+  nlohmann::json scenarios = nlohmann::json::array();
+  for (const tuning::ScenarioOutcome& o : result.scenarios) {
+    nlohmann::json s = {{"name", o.name},
+                        {"role", o.training ? "training" : "validation"},
+                        {"flight", o.flight}};
+    if (o.skipped.empty()) {
+      s["before"] = metrics_json(o.before);
+      s["after"] = metrics_json(o.after);
+    } else {
+      s["skipped"] = o.skipped;
+    }
+    scenarios.push_back(std::move(s));
+  }
+  doc["scenarios"] = scenarios;
+  nlohmann::json worse = nlohmann::json::array();
+  for (const tuning::Worsening& w : result.worse) {
+    worse.push_back({{"scenario", w.scenario},
+                     {"metric", w.metric},
+                     {"before", json_number(w.before)},
+                     {"after", json_number(w.after)}});
+  }
+  doc["worse"] = worse;
   out.document = std::move(doc);
   return out;
 }
@@ -618,6 +703,14 @@ std::string sensitivity_svg(const TuneJob& job, const TuneJobResult& r) {
   });
   for (Row& row : rows) spec.bars.push_back(std::move(row.bar));
   return render_tornado_svg(spec);
+}
+
+std::string worse_lines(const TuneJobResult& r, std::string_view label) {
+  std::string lines;
+  for (const tuning::Worsening& w : r.result.worse) {
+    lines += std::string(label) + ": " + worsening_sentence(w) + "\n";
+  }
+  return lines;
 }
 
 std::string bound_flag_lines(const TuneJob& job, const TuneJobResult& r) {

@@ -83,7 +83,8 @@ struct TuneJobResult {
   std::vector<tuning::BoundFlag> bounds;  ///< the tuned parameters on (within 1 % of) a bound
   /// report.json: {"preset", "scenario", "initial_cost", "final_cost", "validation",
   /// "evaluations", "termination", "decoupled", "params", "initial_params", "training_seeds",
-  /// "elapsed_s", "constraints", "metrics", "sub_problems", "bounds", "spread", "sensitivity"}.
+  /// "elapsed_s", "constraints", "metrics", "sub_problems", "bounds", "spread", "sensitivity",
+  /// "scenarios", "worse"}.
   /// Only elapsed_s depends on timing.
   nlohmann::json document;
 
@@ -107,6 +108,10 @@ std::string sensitivity_svg(const TuneJob& job, const TuneJobResult& r);
 /// The stderr lines of the parameters on a bound: "tune: k1 = 0.01 is on its lower bound 0.01
 /// (log scale): widen the range: ...", one per flag.
 std::string bound_flag_lines(const TuneJob& job, const TuneJobResult& r);
+
+/// The stderr lines of a run's worsenings: "<label>: the tuned set is worse than the start on
+/// paper-flight: tracking_rms 0.0741 -> 0.103 (+39 %)", one per worsening.
+std::string worse_lines(const TuneJobResult& r, std::string_view label);
 
 /// The name of a free parameter in params.json, the report and the workbench: "k1" when tied,
 /// "x.k1" for a channel's own, "kp1" for a control gain.
