@@ -432,7 +432,9 @@ TEST(TuningEvaluator, FlightMetricsComeFromTheFlight) {
   flight.duration_s = 12.0;
   flight.settle_after_s = 6.0;
   TuningSpec spec = small_spec(1, 0);
-  spec.objective.weights = {1.0, 0.5, 0.25, 0.0, 0.0, 0.1, 2.0, 3.0};
+  // A flight is scored with the flight weights; the open loop's are not read.
+  spec.objective.flight_weights = {1.0, 0.5, 0.25, 0.0, 0.0, 0.1, 2.0, 3.0};
+  spec.objective.weights = {7.0, 7.0, 7.0, 7.0, 0.0, 7.0, 7.0, 7.0};
   const Evaluator ev(flight, paper(), DesignTolerances{}, spec, 1);
   const Candidate c = paper();
   const CostReport r = ev.evaluate(c, SeedRole::kTraining, Part::kAll);
