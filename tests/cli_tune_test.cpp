@@ -198,8 +198,7 @@ TEST(CliTune, AnOpenLoopTuneIsComparedOnTheFlightAndSaysWhereItIsWorse) {
   EXPECT_EQ(r.code, doc.at("constraints").at("satisfied").get<bool>() ? 0 : 1);
 
   // None asked for: none compared.
-  const fs::path none = dir.write(
-      "none.yaml", short_preset(3) + "  scenarios: {validation: []}\n");
+  const fs::path none = dir.write("none.yaml", short_preset(3) + "  scenarios: {validation: []}\n");
   const CliRun n = run_cli({"tune", "--preset", none.string(), "--json"});
   ASSERT_LE(n.code, 1) << n.err;
   EXPECT_EQ(nlohmann::json::parse(n.out).at("scenarios").size(), 1u);
@@ -207,10 +206,10 @@ TEST(CliTune, AnOpenLoopTuneIsComparedOnTheFlightAndSaysWhereItIsWorse) {
 
 TEST(CliTune, AScenarioListEntryTheScenarioCannotHoldExitsTwo) {
   TempDir dir;
-  const fs::path preset = dir.write(
-      "bad.yaml", short_preset(3) +
-                      "  scenarios:\n    validation:\n"
-                      "      - {scenario: paper-flight, set: {vehicle.mass: 2}}\n");
+  const fs::path preset =
+      dir.write("bad.yaml", short_preset(3) +
+                                "  scenarios:\n    validation:\n"
+                                "      - {scenario: paper-flight, set: {vehicle.mass: 2}}\n");
   const CliRun r = run_cli({"tune", "--preset", preset.string()});
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(r.err.find(preset.string() + ":"), std::string::npos) << r.err;

@@ -289,9 +289,7 @@ TEST(PresetsTuning, ScenarioListEntriesAreLoadedAndAFileIsKeptByItsAbsolutePath)
   const fs::path dir = fs::temp_directory_path() / ("decotune-lists-" + std::to_string(::getpid()));
   fs::create_directories(dir);
   const std::string step = to_yaml(load_scenario("step"));
-  {
-    std::ofstream(dir / "mine.yaml") << step;
-  }
+  { std::ofstream(dir / "mine.yaml") << step; }
   const Preset p = parse_preset(with_tuning("tuning:\n"
                                             "  scenarios:\n"
                                             "    aggregation: worst\n"

@@ -1028,7 +1028,8 @@ TEST(TuningSpread, EqualsADirectComputationOverThePerSeedMetrics) {
 DoubleIntegratorScenario short_gps_with_bias(double bias) {
   DoubleIntegratorScenario s = short_gps();
   s.velocity_sensor.bias = bias;
-  std::erase_if(s.uncertain, [](const UncertainNumber& u) { return u.path == "velocity_sensor.bias"; });
+  std::erase_if(s.uncertain,
+                [](const UncertainNumber& u) { return u.path == "velocity_sensor.bias"; });
   return s;
 }
 
@@ -1149,8 +1150,8 @@ TEST(TuningScenarios, WorseningsAreTheMeansThatGrewByMoreThanTheTolerance) {
   std::vector<ScenarioOutcome> outcomes(4);
   outcomes[0] = {"open", true, false, report(1.0, 1.0, 5.0, false), report(1.0, 1.02, 9.0, false),
                  {}};
-  outcomes[1] = {"flight", false, true, report(1.0, 1.0, 1.0, false),
-                 report(1.005, 1.005, 1.02, true), {}};
+  outcomes[1] = {
+      "flight", false, true, report(1.0, 1.0, 1.0, false), report(1.005, 1.005, 1.02, true), {}};
   outcomes[2] = {"skipped", false, false, {}, {}, "no free parameter acts on it"};
   outcomes[3] = {"better", false, false, report(2.0, 2.0, 0.0, true), report(1.0, 1.0, 0.0, false),
                  {}};

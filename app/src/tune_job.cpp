@@ -619,9 +619,8 @@ TuneJobResult run_tune_job(const TuneJob& job, const tuning::TuneOptions& option
   doc["sensitivity"] = sensitivity;
   nlohmann::json scenarios = nlohmann::json::array();
   for (const tuning::ScenarioOutcome& o : result.scenarios) {
-    nlohmann::json s = {{"name", o.name},
-                        {"role", o.training ? "training" : "validation"},
-                        {"flight", o.flight}};
+    nlohmann::json s = {
+        {"name", o.name}, {"role", o.training ? "training" : "validation"}, {"flight", o.flight}};
     if (o.skipped.empty()) {
       s["before"] = metrics_json(o.before);
       s["after"] = metrics_json(o.after);

@@ -1105,9 +1105,9 @@ ListedScenario load_listed_scenario(const tuning::ScenarioRef& ref) {
   out.scenario = load_scenario(ref.scenario);
   out.name = scenario_name(out.scenario);
   if (const auto bad = fix_numbers(out.scenario, ref.set)) {
-    throw PresetError(ref.scenario, 0, 0, "set." + ref.set[bad->first].first,
-                      "expected " + bad->second + ", got " +
-                          number_text(ref.set[bad->first].second));
+    throw PresetError(
+        ref.scenario, 0, 0, "set." + ref.set[bad->first].first,
+        "expected " + bad->second + ", got " + number_text(ref.set[bad->first].second));
   }
   if (!ref.set.empty()) {
     std::string fixed;

@@ -347,8 +347,9 @@ void write_tuning(Writer& w, const tuning::TuningSpec& spec) {
   w.unsigned_integer(kBaseSeedKey, spec.base_seed,
                      "both sets are derived from it, disjoint from each other");
   w.end_map();
-  w.begin_map("scenarios", "what the cost is taken over besides the scenario tuned on, and "
-                           "what the result is checked on");
+  w.begin_map("scenarios",
+              "what the cost is taken over besides the scenario tuned on, and "
+              "what the result is checked on");
   w.string("aggregation", std::string(tuning::to_string(spec.scenario_aggregation)),
            "the training scenarios' costs: mean | worst (minimax)");
   write_scenario_refs(w, "training", spec.training_scenarios,

@@ -32,10 +32,11 @@ constexpr std::array<std::pair<Aggregation, std::string_view>, 4> kAggregationNa
     {Aggregation::kMeanPlusKStd, "mean-plus-k-std"},
     {Aggregation::kCvar, "cvar"},
 }};
-constexpr std::array<std::pair<ScenarioAggregation, std::string_view>, 2> kScenarioAggregationNames{{
-    {ScenarioAggregation::kMean, "mean"},
-    {ScenarioAggregation::kWorst, "worst"},
-}};
+constexpr std::array<std::pair<ScenarioAggregation, std::string_view>, 2> kScenarioAggregationNames{
+    {
+        {ScenarioAggregation::kMean, "mean"},
+        {ScenarioAggregation::kWorst, "worst"},
+    }};
 
 using decotune::detail::name_of;
 using decotune::detail::value_of;
@@ -160,8 +161,7 @@ bool weights_valid(const ObjectiveWeights& w, const std::string& field, std::str
   return true;
 }
 
-bool refs_valid(const std::vector<ScenarioRef>& refs, const std::string& field,
-                std::string* why) {
+bool refs_valid(const std::vector<ScenarioRef>& refs, const std::string& field, std::string* why) {
   for (std::size_t i = 0; i < refs.size(); ++i) {
     const std::string name = field + "[" + std::to_string(i) + "]";
     if (refs[i].scenario.empty()) return fail(why, name + ".scenario must name a scenario");

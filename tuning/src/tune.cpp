@@ -700,9 +700,8 @@ std::vector<SensitivityRow> sensitivity_rows(
 // each with its own evaluator, combined by TuningSpec::scenario_aggregation.
 class TrainingSet {
  public:
-  TrainingSet(const Scenario& scenario, const Candidate& start,
-              const DesignTolerances& tolerances, const TuningSpec& spec,
-              const TuneOptions& options)
+  TrainingSet(const Scenario& scenario, const Candidate& start, const DesignTolerances& tolerances,
+              const TuningSpec& spec, const TuneOptions& options)
       : how_(spec.scenario_aggregation) {
     evaluators_.push_back(
         std::make_unique<Evaluator>(scenario, start, tolerances, spec, options.threads));
@@ -962,7 +961,8 @@ TuneResult tune(const Scenario& scenario, const Candidate& start,
 
   result.initial_training = evaluator.evaluate(current, SeedRole::kTraining, Part::kAll);
   result.final_training = evaluator.evaluate(tuned, SeedRole::kTraining, Part::kAll);
-  std::vector<CostReport> before = evaluator.evaluate_each(current, SeedRole::kValidation, Part::kAll);
+  std::vector<CostReport> before =
+      evaluator.evaluate_each(current, SeedRole::kValidation, Part::kAll);
   std::vector<CostReport> after = evaluator.evaluate_each(tuned, SeedRole::kValidation, Part::kAll);
   for (std::size_t i = 0; i < evaluator.size(); ++i) {
     ScenarioOutcome o;
@@ -990,7 +990,9 @@ TuneResult tune(const Scenario& scenario, const Candidate& start,
   result.elapsed_s = std::chrono::duration<double>(t1 - t0).count();
   if (options.sensitivity && !stopped && spec.validation_seeds > 0) {
     result.sensitivity = sensitivity_rows(
-        [&](const Candidate& c) { return evaluator.evaluate(c, SeedRole::kValidation, Part::kAll); },
+        [&](const Candidate& c) {
+          return evaluator.evaluate(c, SeedRole::kValidation, Part::kAll);
+        },
         tuned, spec.parameters, kSensitivityFactors);
     result.sensitivity_elapsed_s =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count();
@@ -1001,8 +1003,9 @@ TuneResult tune(const Scenario& scenario, const Candidate& start,
 std::vector<SensitivityRow> sensitivity(const Evaluator& evaluator, const Candidate& tuned,
                                         std::span<const FreeParameter> parameters,
                                         std::span<const double> factors, SeedRole role) {
-  return sensitivity_rows([&](const Candidate& c) { return evaluator.evaluate(c, role, Part::kAll); },
-                          tuned, parameters, factors);
+  return sensitivity_rows(
+      [&](const Candidate& c) { return evaluator.evaluate(c, role, Part::kAll); }, tuned,
+      parameters, factors);
 }
 
 namespace {
@@ -1170,8 +1173,8 @@ std::vector<Worsening> worsenings(std::span<const ScenarioOutcome> outcomes,
     }
     const ObjectiveWeights& w = o.flight ? objective.flight_weights : objective.weights;
     for (const Metric& m : kMetrics) {
-      const bool flight_purpose =
-          o.flight && (m.value == &RunMetrics::position_rms || m.value == &RunMetrics::tracking_rms);
+      const bool flight_purpose = o.flight && (m.value == &RunMetrics::position_rms ||
+                                               m.value == &RunMetrics::tracking_rms);
       if (!(w.*m.weight > 0.0) && !flight_purpose) continue;
       const double before = mean(o.before.runs, m.value), after = mean(o.after.runs, m.value);
       if (grew(before, after)) out.push_back({o.name, m.name, before, after});

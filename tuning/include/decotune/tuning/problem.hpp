@@ -58,9 +58,9 @@ std::vector<FreeParameter> default_parameters();
 /// How one run's cost is aggregated over the seeds.
 enum class Aggregation {
   kMean,
-  kWorst,          ///< the largest
-  kMeanPlusKStd,   ///< mean + k * (population) standard deviation
-  kCvar,           ///< conditional value at risk: the mean of the worst ceil(alpha n) costs
+  kWorst,         ///< the largest
+  kMeanPlusKStd,  ///< mean + k * (population) standard deviation
+  kCvar,          ///< conditional value at risk: the mean of the worst ceil(alpha n) costs
 };
 /// "mean", "worst", "mean-plus-k-std", "cvar".
 std::string_view to_string(Aggregation a) noexcept;
@@ -79,7 +79,8 @@ struct ObjectiveWeights {
   /// residual chatter, a property of the parameters rather than of a run.
   double chatter{0.0};
   // Observer metric.
-  double uncertainty_rms{0.1};  ///< RMS of xh4 - sigma (m/s^2; for a flight of delta_hat - delta, N)
+  double uncertainty_rms{
+      0.1};  ///< RMS of xh4 - sigma (m/s^2; for a flight of delta_hat - delta, N)
   // Closed loop (flight scenarios) only.
   double tracking_rms{0.0};    ///< RMS of |p - p_d| (m)
   double control_effort{0.0};  ///< RMS of the torques |u_a| (N m)
@@ -118,7 +119,7 @@ struct ScenarioRef {
 };
 
 struct Objective {
-  ObjectiveWeights weights;  ///< a double-integrator run's
+  ObjectiveWeights weights;                                   ///< a double-integrator run's
   ObjectiveWeights flight_weights{default_flight_weights()};  ///< a flight's
   Aggregation aggregation{Aggregation::kMean};
   double k{1.0};            ///< for mean-plus-k-std, >= 0
