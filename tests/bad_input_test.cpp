@@ -597,8 +597,8 @@ std::vector<BadFile> bad_scenarios() {
       {"UnknownDistribution",
        with(good, "x1_m: 0", "x1_m: {uniformm: [0, 1]}"),
        {":15:",
-        "initial_state.x1_m.uniformm: expected one of the distributions (uniform, normal, "
-        "log-uniform, choice)",
+        "initial_state.x1_m.uniformm: expected one of the keys of a distribution (uniform, "
+        "normal, log-uniform, choice, nominal)",
         "(did you mean 'uniform'?)"}},
       {"DistributionBoundsInWrongOrder",
        with(good, "x1_m: 0", "x1_m: {uniform: [1, -1]}"),
@@ -633,7 +633,28 @@ std::vector<BadFile> bad_scenarios() {
        with(good, "x1_m: 0", "x1_m: {uniform: [0, 1], choice: [1]}"),
        {":15:",
         "initial_state.x1_m: expected a finite number or a distribution (uniform, normal, "
-        "log-uniform, choice): a map with exactly one key"}},
+        "log-uniform, choice): a map with exactly one of them, and optionally a nominal"}},
+      {"DistributionOnlyANominal",
+       with(good, "x1_m: 0", "x1_m: {nominal: 0}"),
+       {":15:",
+        "initial_state.x1_m: expected a finite number or a distribution (uniform, normal, "
+        "log-uniform, choice): a map with exactly one of them, and optionally a nominal"}},
+      {"DistributionNominalOutsideSupport",
+       with(good, "x1_m: 0", "x1_m: {uniform: [-1, 1], nominal: 2}"),
+       {":15:",
+        "initial_state.x1_m.nominal: expected a nominal value within the distribution's "
+        "support [-1, 1], got '2'"}},
+      {"DistributionNominalOutsideTruncation",
+       with(good, "std: 0.01",
+            "std: {normal: {mean: 0.01, std: 0.002, min: 0, max: 0.02}, nominal: 0.03}"),
+       {":28:",
+        "position_sensor.noise.std.nominal: expected a nominal value within the distribution's "
+        "support [0, 0.02], got '0.03'"}},
+      {"DistributionNominalNotAChoice",
+       with(good, "std: 0.01", "std: {choice: [0.005, 0.01, 0.02], nominal: 0.015}"),
+       {":28:",
+        "position_sensor.noise.std.nominal: expected a nominal value that is one of the choices "
+        "(0.005, 0.01, 0.02), got '0.015'"}},
       {"DistributionOfAKnownNumber",
        with(good, "duration_s: 3", "duration_s: {uniform: [2, 3]}"),
        {"duration_s: expected a finite number > 0, got a map"}},

@@ -61,6 +61,87 @@ TEST(Uncertain, WrittenAndReadBack) {
   EXPECT_EQ(back, s);
 }
 
+// The same scenario with a nominal value given for four of its distributions.
+const char* const kNominalStep =
+    "name: u\n"
+    "duration_s: 3\n"
+    "settle_after_s: 1\n"
+    "initial_state: {x1_m: {normal: {mean: 0, std: 0.1}, nominal: 0.05}, x2_m_per_s: {choice: "
+    "[-1, 0, 1], nominal: 1}}\n"
+    "uncertainty: [{type: sine, amplitude: {uniform: [0.1, 0.3]}, frequency_hz: 0.2}]\n"
+    "measurement_error: {bound_m: 5, components: [{type: gauss-markov, std: {log-uniform: [0.5, "
+    "2], nominal: 2}, tau_s: 10}]}\n"
+    "position_sensor: {noise: {type: gaussian, std: {normal: {mean: 0.01, std: 0.01, min: 0, "
+    "max: 0.05}}}}\n"
+    "velocity_sensor: {bias: {uniform: [-0.005, 0.005], nominal: 0.005}, noise: {type: laplace, "
+    "std: 0.05}}\n";
+
+DoubleIntegratorScenario nominal_step() {
+  return std::get<DoubleIntegratorScenario>(presets::parse_scenario(kNominalStep, "n.yaml"));
+}
+
+TEST(Uncertain, AGivenNominalIsTheFieldsValue) {
+  const DoubleIntegratorScenario s = nominal_step();
+  ASSERT_EQ(s.uncertain.size(), 6U);
+  EXPECT_EQ(s.uncertain[0].distribution.nominal_value, 0.05);
+  EXPECT_EQ(s.uncertain[1].distribution.nominal_value, 1.0);
+  EXPECT_FALSE(s.uncertain[2].distribution.nominal_value);
+  EXPECT_EQ(s.uncertain[3].distribution.nominal_value, 2.0);
+  EXPECT_FALSE(s.uncertain[4].distribution.nominal_value);
+  EXPECT_EQ(s.uncertain[5].distribution.nominal_value, 0.005);
+  // Given: the nominal, even at the support's end; not given: the distribution's centre.
+  EXPECT_EQ(s.x1_initial_m, 0.05);
+  EXPECT_EQ(s.x2_initial_m_per_s, 1.0);
+  EXPECT_DOUBLE_EQ(s.uncertainty.components[0].amplitude, 0.2);
+  EXPECT_EQ(s.measurement_error.components[0].std, 2.0);
+  EXPECT_EQ(s.position_sensor.noise.std, 0.01);
+  EXPECT_EQ(s.velocity_sensor.bias, 0.005);
+  // The draws are those of the same distributions without a nominal value.
+  EXPECT_EQ(draw_values(s, 4), draw_values(uncertain_step(), 4));
+}
+
+TEST(Uncertain, NominalValuesAreWrittenAndReadBack) {
+  const DoubleIntegratorScenario s = nominal_step();
+  const std::string text = presets::to_yaml(s);
+  EXPECT_NE(text.find("{uniform: [-0.005, 0.005], nominal: 0.005}"), std::string::npos) << text;
+  EXPECT_NE(text.find("{choice: [-1, 0, 1], nominal: 1}"), std::string::npos) << text;
+  const auto back = std::get<DoubleIntegratorScenario>(presets::parse_scenario(text, "back.yaml"));
+  EXPECT_EQ(back, s);
+  // Without a nominal value none is written.
+  EXPECT_EQ(presets::to_yaml(uncertain_step()).find("nominal"), std::string::npos);
+}
+
+TEST(Uncertain, ANominalValueMustBeOneADrawCanTake) {
+  Distribution d{.kind = Distribution::Kind::kUniform, .a = -1.0, .b = 1.0};
+  std::string why;
+  for (const double v : {-1.0, 0.3, 1.0}) {
+    d.nominal_value = v;
+    EXPECT_TRUE(d.is_valid(&why)) << v << ": " << why;
+    EXPECT_EQ(d.nominal(), v);
+  }
+  d.nominal_value = 1.5;
+  EXPECT_FALSE(d.is_valid(&why));
+  EXPECT_EQ(why, "the nominal value must lie within the distribution's support");
+  d.nominal_value = std::nan("");
+  EXPECT_FALSE(d.is_valid(&why));
+  EXPECT_EQ(why, "the nominal value must be finite");
+  // A normal's support is its truncation; a choice's, its values.
+  const Distribution normal{.kind = Distribution::Kind::kNormal,
+                            .a = 0.0,
+                            .b = 1.0,
+                            .min = -2.0,
+                            .max = 2.0,
+                            .nominal_value = 2.5};
+  EXPECT_FALSE(normal.is_valid(&why));
+  Distribution choice{.kind = Distribution::Kind::kChoice, .choices = {0.9, 1.0, 1.1}};
+  choice.nominal_value = 1.05;
+  EXPECT_FALSE(choice.is_valid(&why));
+  EXPECT_EQ(why, "the nominal value must be one of the choices");
+  choice.nominal_value = 1.1;
+  EXPECT_TRUE(choice.is_valid(&why)) << why;
+  EXPECT_EQ(choice.nominal(), 1.1);
+}
+
 TEST(Uncertain, APresetValueReplacesTheBaseDistribution) {
   const std::string base = std::string(kUncertainStep);
   (void)base;

@@ -193,6 +193,7 @@ double Distribution::highest() const noexcept {
 }
 
 double Distribution::nominal() const noexcept {
+  if (nominal_value) return *nominal_value;
   switch (kind) {
     case Kind::kUniform:
       return a + 0.5 * (b - a);
@@ -211,29 +212,43 @@ bool Distribution::is_valid(std::string* why) const {
     if (why) *why = reason;
     return false;
   };
+  // A given nominal value: finite and a value a draw can take.
+  const auto nominal_ok = [&] {
+    if (!nominal_value) return true;
+    const double v = *nominal_value;
+    if (!std::isfinite(v)) return fail("the nominal value must be finite");
+    if (kind == Kind::kChoice) {
+      if (std::find(choices.begin(), choices.end(), v) != choices.end()) return true;
+      return fail("the nominal value must be one of the choices");
+    }
+    if (v < lowest() || v > highest()) {
+      return fail("the nominal value must lie within the distribution's support");
+    }
+    return true;
+  };
   switch (kind) {
     case Kind::kUniform:
       if (!std::isfinite(a) || !std::isfinite(b)) return fail("uniform bounds must be finite");
       if (a > b) return fail("uniform bounds must be in order (lower <= upper)");
-      return true;
+      return nominal_ok();
     case Kind::kNormal:
       if (!std::isfinite(a) || !std::isfinite(b)) return fail("normal mean and std must be finite");
       if (b < 0.0) return fail("normal std must be >= 0");
       if (std::isnan(min) || std::isnan(max) || min > max) {
         return fail("normal truncation must be in order (min <= max)");
       }
-      return true;
+      return nominal_ok();
     case Kind::kLogUniform:
       if (!std::isfinite(a) || !std::isfinite(b)) return fail("log-uniform bounds must be finite");
       if (a <= 0.0) return fail("log-uniform bounds must be > 0");
       if (a > b) return fail("log-uniform bounds must be in order (lower <= upper)");
-      return true;
+      return nominal_ok();
     case Kind::kChoice:
       if (choices.empty()) return fail("a choice needs at least one value");
       for (const double c : choices) {
         if (!std::isfinite(c)) return fail("choice values must be finite");
       }
-      return true;
+      return nominal_ok();
   }
   return fail("unknown distribution");
 }

@@ -100,10 +100,37 @@ void forget(const std::string& path) {
 
 inline constexpr std::array<std::string_view, 4> kDistributionKeys{"uniform", "normal",
                                                                    "log-uniform", "choice"};
+/// The keys a distribution's map may hold: one distribution and, optionally, its nominal value.
+inline constexpr std::string_view kNominalKey = "nominal";
+inline constexpr std::array<std::string_view, 5> kDistributionMapKeys{
+    "uniform", "normal", "log-uniform", "choice", kNominalKey};
 inline constexpr std::array<std::string_view, 4> kNormalKeys{"mean", "std", "min", "max"};
 
 std::string support_text(Range range) {
   return "within the field's range (" + std::string(range_expectation(range)) + ")";
+}
+
+/// The shortest text that reads back to `v`.
+std::string number_text(double v) {
+  char buffer[32];
+  const auto result = std::to_chars(buffer, buffer + sizeof buffer, v);
+  return std::string(buffer, result.ptr);
+}
+
+/// "[-0.005, 0.005]", "[0, inf)" or "one of the choices (0.9, 1, 1.1)": the values a draw of `d`
+/// can take, for a message.
+std::string support_description(const Distribution& d) {
+  if (d.kind == Distribution::Kind::kChoice) {
+    std::string text = "one of the choices (";
+    for (std::size_t i = 0; i < d.choices.size(); ++i) {
+      text += (i ? ", " : "") + number_text(d.choices[i]);
+    }
+    return text + ")";
+  }
+  constexpr double kUnbounded = 1e308;
+  const double lo = d.lowest(), hi = d.highest();
+  return (lo <= -kUnbounded ? "(-inf" : "[" + number_text(lo)) + ", " +
+         (hi >= kUnbounded ? "inf)" : number_text(hi) + "]");
 }
 
 /// A lower or upper end of a distribution's support: refused outside the field's range.
@@ -112,13 +139,17 @@ void check_support(const Value& at, double v, Range range, std::string_view whic
 }
 
 /// `{uniform: [a, b]}`, `{normal: {mean, std[, min][, max]}}`, `{log-uniform: [a, b]}` or
-/// `{choice: [a, ...]}`, whose every draw `range` allows.
+/// `{choice: [a, ...]}`, whose every draw `range` allows, with an optional `nominal: v` within
+/// its support.
 Distribution read_distribution(const Value& value, Range range) {
   const std::string field_expects = std::string(range_expectation(range)) + " or a distribution (" +
                                     join(kDistributionKeys) + ")";
-  const Map m(value, "distributions", kDistributionKeys);
-  if (m.entries().size() != 1) value.fail(field_expects + ": a map with exactly one key");
-  const Map::Entry& e = m.entries().front();
+  const Map m(value, "keys of a distribution", kDistributionMapKeys);
+  const auto is_kind = [](const Map::Entry& entry) { return entry.key != kNominalKey; };
+  if (std::count_if(m.entries().begin(), m.entries().end(), is_kind) != 1) {
+    value.fail(field_expects + ": a map with exactly one of them, and optionally a nominal");
+  }
+  const Map::Entry& e = *std::find_if(m.entries().begin(), m.entries().end(), is_kind);
   Distribution d;
   const auto pair = [&](std::string_view name, Range element_range, std::string_view expects) {
     const std::vector<Value> bounds = list(e.value, std::string(name) + " bounds");
@@ -170,6 +201,20 @@ Distribution read_distribution(const Value& value, Range range) {
     const std::vector<Value> values = list(e.value, "choices");
     if (values.empty()) e.value.fail("a non-empty list of values to choose from", "an empty list");
     for (const Value& c : values) d.choices.push_back(number(c, range));
+  }
+  // The value the tools that do not draw use: one a draw can take.
+  if (const std::optional<Value> n = m.find(kNominalKey)) {
+    const double v = number(*n, Range::kAny);
+    const bool within_support =
+        d.kind == Distribution::Kind::kChoice
+            ? std::find(d.choices.begin(), d.choices.end(), v) != d.choices.end()
+            : v >= d.lowest() && v <= d.highest();
+    if (!within_support) {
+      n->fail(d.kind == Distribution::Kind::kChoice
+                  ? "a nominal value that is " + support_description(d)
+                  : "a nominal value within the distribution's support " + support_description(d));
+    }
+    d.nominal_value = v;
   }
   std::string why;
   if (!d.is_valid(&why)) e.value.fail("a distribution the simulator accepts", why);

@@ -135,7 +135,8 @@ class Writer {
     return nullptr;
   }
   /// `{uniform: [a, b]}`, `{normal: {mean: m, std: s, min: lo, max: hi}}`,
-  /// `{log-uniform: [a, b]}`, `{choice: [a, b, ...]}`.
+  /// `{log-uniform: [a, b]}`, `{choice: [a, b, ...]}`, each followed by `nominal: v` when the
+  /// distribution has one.
   void write_distribution(const Distribution& d) {
     out_ << YAML::Flow << YAML::BeginMap << YAML::Key << std::string(to_string(d.kind))
          << YAML::Value;
@@ -158,6 +159,9 @@ class Writer {
         out_ << YAML::Flow << YAML::BeginSeq << number_text(d.a) << number_text(d.b)
              << YAML::EndSeq;
         break;
+    }
+    if (d.nominal_value) {
+      out_ << YAML::Key << "nominal" << YAML::Value << number_text(*d.nominal_value);
     }
     out_ << YAML::EndMap;
   }

@@ -32,16 +32,21 @@ struct Distribution {
   double min{-1e308};  ///< a normal's truncation (the others' support is [a, b] or the choices)
   double max{1e308};
   std::vector<double> choices;
+  /// The value the tools that do not draw use, when the file gives one (`nominal:`, like the
+  /// nominal value of a range of a parameter known within bounds); otherwise the distribution's
+  /// own centre. Valid within [lowest(), highest()], for a choice one of the choices.
+  std::optional<double> nominal_value;
 
   /// The smallest and largest values a draw can take.
   [[nodiscard]] double lowest() const noexcept;
   [[nodiscard]] double highest() const noexcept;
-  /// The value the scenario holds for tools that read it without drawing (check, analyze): a
-  /// uniform's midpoint, a normal's mean (within its truncation), a log-uniform's geometric
-  /// mean, a choice's first entry.
+  /// The value the scenario holds for tools that read it without drawing (check, analyze):
+  /// nominal_value when given, else a uniform's midpoint, a normal's mean (within its
+  /// truncation), a log-uniform's geometric mean, a choice's first entry.
   [[nodiscard]] double nominal() const noexcept;
   /// Whether the parameters are usable (finite, bounds in order, std >= 0, log-uniform > 0,
-  /// a non-empty choice); on failure writes the reason to *why.
+  /// a non-empty choice, a nominal_value within the support); on failure writes the reason to
+  /// *why.
   bool is_valid(std::string* why) const;
 
   friend bool operator==(const Distribution&, const Distribution&) = default;
