@@ -142,6 +142,47 @@ TEST(Uncertain, ANominalValueMustBeOneADrawCanTake) {
   EXPECT_EQ(choice.nominal(), 1.1);
 }
 
+TEST(Uncertain, TheNominalScenarioHoldsEveryNominalValue) {
+  DoubleIntegratorScenario s = nominal_step();
+  // A field changed after loading: the nominal scenario takes its distribution's nominal.
+  s.velocity_sensor.bias = 0.7;
+  s.measurement_error.components[0].std = 0.6;
+  const DoubleIntegratorScenario n = nominal(s);
+  EXPECT_TRUE(n.uncertain.empty());
+  EXPECT_EQ(n.x1_initial_m, 0.05);
+  EXPECT_EQ(n.x2_initial_m_per_s, 1.0);
+  EXPECT_DOUBLE_EQ(n.uncertainty.components[0].amplitude, 0.2);  // a uniform's midpoint
+  EXPECT_EQ(n.measurement_error.components[0].std, 2.0);
+  EXPECT_EQ(n.position_sensor.noise.std, 0.01);  // a normal's mean
+  EXPECT_EQ(n.velocity_sensor.bias, 0.005);
+  // Nothing else moves, and a run of it is the same at every seed's draw: none is drawn.
+  DoubleIntegratorScenario expected = nominal_step();
+  expected.uncertain.clear();
+  EXPECT_EQ(n, expected);
+  EXPECT_EQ(drawn(n, 3), n);
+  // Without distributions, the scenario itself.
+  const auto step = std::get<DoubleIntegratorScenario>(presets::load_scenario("step"));
+  EXPECT_EQ(nominal(step), step);
+}
+
+TEST(Uncertain, TheNominalFlightHoldsEveryNominalValue) {
+  auto s = std::get<QuadrotorScenario>(presets::load_scenario("paper-uncertainty"));
+  QuadrotorScenario fixed = s;
+  s.uncertain.push_back(
+      {"vehicle.m",
+       {.kind = Distribution::Kind::kUniform, .a = 1.9, .b = 2.1, .nominal_value = 2.01}});
+  s.uncertain.push_back(
+      {"sensors.radar.bias", {.kind = Distribution::Kind::kUniform, .a = -0.005, .b = 0.005}});
+  s.vehicle.m = 1.95;
+  s.sensors.radar.bias = 0.004;
+  const QuadrotorScenario n = nominal(s);
+  EXPECT_TRUE(n.uncertain.empty());
+  EXPECT_EQ(n.vehicle.m, 2.01);
+  EXPECT_EQ(n.sensors.radar.bias, 0.0);
+  fixed.uncertain.clear();
+  EXPECT_EQ(n, fixed);
+}
+
 TEST(Uncertain, APresetValueReplacesTheBaseDistribution) {
   const std::string base = std::string(kUncertainStep);
   (void)base;

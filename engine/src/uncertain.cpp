@@ -126,6 +126,18 @@ S drawn_copy(const S& s, std::uint64_t seed) {
   return out;
 }
 
+// The fields are set from the distributions, not kept as loaded, since a caller may have changed
+// a field after loading; the list is emptied so that no simulation of the copy draws.
+template <class S>
+S nominal_copy(const S& s) {
+  S out = s;
+  out.uncertain.clear();
+  for (const UncertainNumber& u : s.uncertain) {
+    if (double* field = uncertain_field(out, u.path)) *field = u.distribution.nominal();
+  }
+  return out;
+}
+
 template <class S>
 bool check_all(const S& s, std::string* why) {
   S copy = s;
@@ -360,6 +372,8 @@ DoubleIntegratorScenario drawn(const DoubleIntegratorScenario& s, std::uint64_t 
 QuadrotorScenario drawn(const QuadrotorScenario& s, std::uint64_t seed) {
   return drawn_copy(s, seed);
 }
+DoubleIntegratorScenario nominal(const DoubleIntegratorScenario& s) { return nominal_copy(s); }
+QuadrotorScenario nominal(const QuadrotorScenario& s) { return nominal_copy(s); }
 bool uncertain_is_valid(const DoubleIntegratorScenario& s, std::string* why) {
   return check_all(s, why);
 }

@@ -82,6 +82,12 @@ DrawnValues draw_values(const QuadrotorScenario& s, std::uint64_t seed);
 DoubleIntegratorScenario drawn(const DoubleIntegratorScenario& s, std::uint64_t seed);
 QuadrotorScenario drawn(const QuadrotorScenario& s, std::uint64_t seed);
 
+/// The nominal scenario: every uncertain number at its distribution's nominal(), the
+/// `uncertain` list emptied. What the tools that predict rather than draw (check, analyze)
+/// describe, and so what `analyze --verify` measures them on.
+DoubleIntegratorScenario nominal(const DoubleIntegratorScenario& s);
+QuadrotorScenario nominal(const QuadrotorScenario& s);
+
 /// Whether every path of `uncertain` names an uncertain field of `s` once and every
 /// distribution is valid; on failure writes the reason to *why.
 bool uncertain_is_valid(const DoubleIntegratorScenario& s, std::string* why);
