@@ -10,6 +10,7 @@
 #include <tuple>
 #include <variant>
 
+#include "decotune/engine/uncertain.hpp"
 #include "decotune/presets/presets.hpp"
 
 namespace decotune::analysis {
@@ -137,6 +138,39 @@ TEST(Verification, UseMeasuredRetakesTheVerdict) {
   EXPECT_EQ(r.source, "measured");
   EXPECT_EQ(r.value, 0.2);
   EXPECT_EQ(r.equation, "model; measured: 3 seeds");
+}
+
+// What analyze --verify measures is the nominal scenario that the predictions describe: a
+// scenario whose uncertain numbers have the fixed scenario's values as nominal measures the
+// same noise as the fixed one, not each seed's draw of them, and says so.
+TEST(Verification, MeasuresOnTheNominalScenario) {
+  const DoubleIntegratorScenario fixed = nominal(gps_large_error());
+  DoubleIntegratorScenario uncertain = fixed;
+  uncertain.uncertain = {{"velocity_sensor.bias",
+                          {.kind = Distribution::Kind::kUniform,
+                           .a = -0.005,
+                           .b = 0.005,
+                           .nominal_value = fixed.velocity_sensor.bias}},
+                         {"position_sensor.noise.std",
+                          {.kind = Distribution::Kind::kUniform,
+                           .a = 1.0,
+                           .b = 2.0,
+                           .nominal_value = fixed.position_sensor.noise.std}}};
+  const auto run = [](const DoubleIntegratorScenario& s) {
+    return verify_channel(kPaper, Channel::kX, Discretisation::kSemiImplicit, 0.01,
+                          DesignTolerances{}, s);
+  };
+  const Verification a = run(fixed), b = run(uncertain);
+  ASSERT_EQ(a.quantities.size(), b.quantities.size());
+  for (std::size_t i = 0; i < a.quantities.size(); ++i) {
+    EXPECT_EQ(a.quantities[i].measured, b.quantities[i].measured) << a.quantities[i].id;
+  }
+  const VerifiedQuantity& noise = quantity(b, "corrector.position_noise_rms");
+  EXPECT_NE(noise.measurement.find("every uncertain number at its nominal value"),
+            std::string::npos)
+      << noise.measurement;
+  EXPECT_EQ(quantity(a, "corrector.position_noise_rms").measurement.find("nominal"),
+            std::string::npos);
 }
 
 TEST(Verification, IsDeterministic) {

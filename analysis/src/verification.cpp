@@ -13,6 +13,7 @@
 #include "decotune/analysis/quasi_linear.hpp"
 #include "decotune/engine/number_format.hpp"
 #include "decotune/engine/simulator.hpp"
+#include "decotune/engine/uncertain.hpp"
 
 namespace decotune::analysis {
 
@@ -219,18 +220,25 @@ Verification verify_channel(const ChannelEstimators& e, Channel channel, Discret
   }
   if (opt.seeds < 1) throw std::invalid_argument("verification: seeds must be >= 1");
   Verification v;
-  const RuleContext ctx = rule_context(scenario);
+  // The analysis predicts at the scenario's nominal values (what `check` and `analyze` read), so
+  // the runs that measure its predictions are of the nominal scenario too: every uncertain
+  // number at its nominal value, none drawn per seed.
+  const DoubleIntegratorScenario at_nominal = nominal(scenario);
+  const RuleContext ctx = rule_context(at_nominal);
   const bool implicit = scheme == Discretisation::kSemiImplicit;
   const std::string explicit_why =
       "no prediction: the " + std::string(decotune::to_string(scheme)) +
       " corrector's discrete orbits at Ts (docs/theory.md 4) are not in the model";
 
-  // Noise on the scenario.
+  // Noise on the nominal scenario.
   EstimatorSet set;
   set.discretisation = scheme;
   set.sample_period_s = ts;
   set[scenario.channel] = e;
-  const MeasuredNoise noise = measure_noise(scenario, set, opt);
+  MeasuredNoise noise = measure_noise(at_nominal, set, opt);
+  if (!scenario.uncertain.empty() && noise.position_in_xh1) {
+    noise.note += ", every uncertain number at its nominal value";
+  }
   const CorrectorPassThrough cp =
       corrector_pass_through(e.corrector, scheme, ts, ctx, tol.corrector_amplitude);
   const Prediction op = observer_pass_through(e.observer, ts, ctx, tol.observer_amplitude);
