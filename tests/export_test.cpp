@@ -20,6 +20,7 @@
 
 #include "cli_support.hpp"
 #include "decotune/engine/simulator.hpp"
+#include "decotune/engine/uncertain.hpp"
 #include "decotune/presets/presets.hpp"
 
 namespace decotune::cli {
@@ -517,10 +518,11 @@ TEST(ExportFirmware, CStepsFollowTheEnginesDoublePrecisionEstimators) {
       {"export", "--format", "c-header", "--out", (dir.path() / "decotune_params.h").string()});
   ASSERT_EQ(r.code, 0) << r.err;
 
-  // 60 s of gps-large-error's held measurements (100 Hz), as the simulator feeds the estimators.
+  // 60 s of gps-large-error's held measurements (100 Hz), as the simulator feeds the estimators,
+  // at the scenario's nominal values (the inputs docs/firmware.md's figures were measured on).
   const presets::Preset paper = presets::load_preset("paper");
   const auto scenario =
-      std::get<DoubleIntegratorScenario>(presets::load_scenario("gps-large-error"));
+      nominal(std::get<DoubleIntegratorScenario>(presets::load_scenario("gps-large-error")));
   struct Input {
     float y1, y2, h;
   };

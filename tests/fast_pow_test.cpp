@@ -26,6 +26,7 @@
 #include "../firmware/decotune_estimators.h"
 #include "cli_support.hpp"
 #include "decotune/engine/simulator.hpp"
+#include "decotune/engine/uncertain.hpp"
 #include "decotune/presets/presets.hpp"
 #include "export.hpp"
 
@@ -379,9 +380,10 @@ TEST(FastPow, PaperPresetStepsWithFastPowStayNearPowf) {
         g.dev[2], g.scale[2], g.dev[3], g.scale[3], g.relative());
   }
 
-  // Channel x over 60 s of gps-large-error's held measurements, as the simulator feeds them.
+  // Channel x over 60 s of gps-large-error's held measurements, as the simulator feeds them, at
+  // the scenario's nominal values (the inputs docs/firmware.md's figures were measured on).
   const auto scenario =
-      std::get<DoubleIntegratorScenario>(presets::load_scenario("gps-large-error"));
+      nominal(std::get<DoubleIntegratorScenario>(presets::load_scenario("gps-large-error")));
   std::vector<std::array<float, 3>> trace;
   SimulationOptions options;
   options.duration_s = 60.0;

@@ -8,6 +8,7 @@
 #include <variant>
 
 #include "decotune/engine/simulator.hpp"
+#include "decotune/engine/uncertain.hpp"
 #include "decotune/presets/presets.hpp"
 
 namespace decotune {
@@ -62,12 +63,14 @@ TEST(KalmanBaseline, RefusesParametersItCannotRun) {
   EXPECT_THROW(KalmanBaseline({.velocity_std = std::nan("")}), std::invalid_argument);
 }
 
-// Beside the corrector on gps-large-error: the filter, which must treat the 10-20 m GPS error
+// Beside the corrector on gps-large-error at its nominal values (section 6's GPS error
+// statistics, not a seed's draw of them): the filter, which must treat the 10-20 m GPS error
 // as noise, stays metres off (seed 1: 4.5 m RMS; the paper reports about 5 m for its EKF),
 // while the corrector stays within 0.4 m.
 TEST(KalmanBaseline, OnTheGpsScenarioItFollowsTheGpsErrorWhereTheCorrectorDoesNot) {
   const presets::Preset paper = presets::load_preset("paper");
-  const auto s = std::get<DoubleIntegratorScenario>(presets::load_scenario("gps-large-error"));
+  const auto s =
+      nominal(std::get<DoubleIntegratorScenario>(presets::load_scenario("gps-large-error")));
   ASSERT_TRUE(s.baseline.has_value());
   const Metrics m = simulate(s, paper.estimators, {.seed = 1}).metrics;
   EXPECT_GT(m.baseline_position_error.rms(), 2.0);

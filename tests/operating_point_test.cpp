@@ -15,6 +15,7 @@
 #include "decotune/analysis/quasi_linear.hpp"
 #include "decotune/engine/random.hpp"
 #include "decotune/engine/simulator.hpp"
+#include "decotune/engine/uncertain.hpp"
 #include "decotune/presets/presets.hpp"
 
 namespace decotune::analysis {
@@ -169,8 +170,11 @@ TEST(WindowMeanSquare, SpectralFormAgreesWithTheClosedForm) {
   }
 }
 
+// gps-large-error at its nominal values: the predictions below are made at the values the
+// scenario's fields hold, so the simulations that measure them run those values too, not each
+// seed's draw of its uncertain numbers (as analyze --verify does, docs/theory.md 7b).
 DoubleIntegratorScenario gps_large_error() {
-  return std::get<DoubleIntegratorScenario>(presets::load_scenario("gps-large-error"));
+  return nominal(std::get<DoubleIntegratorScenario>(presets::load_scenario("gps-large-error")));
 }
 
 // The GPS noise in xh1 as docs/theory.md 7a measures it: the change of xh1 when the GPS noise is

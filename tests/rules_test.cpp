@@ -15,6 +15,7 @@
 #include "decotune/analysis/quasi_linear.hpp"
 #include "decotune/engine/signals.hpp"
 #include "decotune/engine/simulator.hpp"
+#include "decotune/engine/uncertain.hpp"
 #include "decotune/presets/presets.hpp"
 
 namespace decotune::analysis {
@@ -234,11 +235,13 @@ TEST(Rules, FilteringUsesTheRateTheEstimatorReadsAt) {
 // The observer.filtering prediction against simulation: on gps-large-error the radar noise
 // dominates the paper observer's uncertainty error, so the simulated RMS error should be the
 // predicted passed noise. Measured (seed 1): prediction 0.1227 / 0.0867 / 0.0867 against
-// simulation 0.1191 / 0.0847 / 0.0876 for radar rates of 50 / 100 / 1000 Hz at Ts = 10 ms.
+// simulation 0.1191 / 0.0847 / 0.0876 for radar rates of 50 / 100 / 1000 Hz at Ts = 10 ms. The
+// scenario at its nominal values: the prediction reads them, so the simulation runs them too,
+// not seed 1's draw of the radar noise level (uniform in 0.03-0.07 m/s).
 TEST(Rules, ObserverFilteringPredictsTheSimulatedUncertaintyError) {
   const presets::Preset paper = presets::load_preset("paper");
   for (double rate : {50.0, 100.0, 1000.0}) {
-    auto s = std::get<DoubleIntegratorScenario>(presets::load_scenario("gps-large-error"));
+    auto s = nominal(std::get<DoubleIntegratorScenario>(presets::load_scenario("gps-large-error")));
     s.velocity_sensor.rate_hz = rate;
     const auto rules =
         check_channel(paper.estimators[Channel::kX], Channel::kX, paper.estimators.discretisation,

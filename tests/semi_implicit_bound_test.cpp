@@ -20,6 +20,7 @@
 #include "decotune/engine/bounded_root.hpp"
 #include "decotune/engine/estimators.hpp"
 #include "decotune/engine/simulator.hpp"
+#include "decotune/engine/uncertain.hpp"
 #include "decotune/presets/presets.hpp"
 
 namespace decotune {
@@ -309,10 +310,11 @@ TEST_F(FirmwareSolver, FmaContractionAndOptimisationLevelsKeepTheBoundAndTheCost
 }
 
 TEST_F(FirmwareSolver, RealisticInputsCostFewPowfAndJumpsEveryOtherStepStayBounded) {
-  // gps-large-error's held measurements (100 Hz) for the paper set, as the simulator feeds them.
+  // gps-large-error's held measurements (100 Hz) for the paper set, as the simulator feeds them,
+  // at the scenario's nominal values (the inputs docs/theory.md 4.2.1's counts were measured on).
   const presets::Preset paper = presets::load_preset("paper");
   const auto scenario =
-      std::get<DoubleIntegratorScenario>(presets::load_scenario("gps-large-error"));
+      nominal(std::get<DoubleIntegratorScenario>(presets::load_scenario("gps-large-error")));
   SimulationOptions options;
   options.duration_s = 60.0;
   std::ofstream f(dir_.path() / "inputs.txt");
