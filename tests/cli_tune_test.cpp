@@ -30,7 +30,10 @@ using test_support::signal_cli_when;
 using test_support::TempDir;
 
 // The paper's set on gps-large-error shortened to 20 s, with a small tuning budget: a tuning
-// run of a second or two.
+// run of a second or two. The start is known (x1 = 0, not drawn in +-0.5 m): the estimators
+// start from zero, and in 20 s the corrector's weak pull toward a GPS 10-20 m off removes
+// nothing of an unknown start, so with it the 3 seeds' cost is each seed's start offset and a
+// tuned set cannot beat the paper's on the held-out seeds.
 std::string short_preset(int max_evaluations = 40) {
   return "name: short\n"
          "estimators:\n"
@@ -38,7 +41,8 @@ std::string short_preset(int max_evaluations = 40) {
          "  discretisation: semi-implicit\n"
          "  corrector: {k1: 1, k2: 30, alpha_c: 0.1, inv_eps_c: 1.2}\n"
          "  observer: {k3: 20, k4: 4, alpha_o: 0.6, inv_eps_o: 1.1}\n"
-         "scenario: {base: gps-large-error, duration_s: 20, settle_after_s: 5}\n"
+         "scenario: {base: gps-large-error, duration_s: 20, settle_after_s: 5,\n"
+         "           initial_state: {x1_m: 0}}\n"
          "tuning:\n"
          "  seeds: {training: 3, validation: 3, base: 1}\n"
          "  optimizer: {max_evaluations: " +
