@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "decotune/engine/flight.hpp"
+#include "decotune/engine/uncertain.hpp"
 #include "decotune/presets/presets.hpp"
 
 namespace decotune::presets {
@@ -70,7 +71,28 @@ QuadrotorScenario expected_paper_flight() {
 
 TEST(FlightPresets, PaperFlightHasTheSectionSixValues) {
   const QuadrotorScenario s = quadrotor("paper-flight");
-  EXPECT_EQ(s, expected_paper_flight());
+  // Its uncertain numbers are distributions (docs/presets.md, "The shipped scenarios'
+  // distributions") whose nominal values, which the fields hold, are the section 6 values.
+  const std::vector<std::string> uncertain{"vehicle.m",
+                                           "vehicle.k_x",
+                                           "vehicle.k_y",
+                                           "vehicle.k_z",
+                                           "sensors.gps.noise.std",
+                                           "sensors.gps_error.components[0].std",
+                                           "sensors.gps_error.components[0].tau_s",
+                                           "sensors.gps_error.components[1].rate_hz",
+                                           "sensors.gps_error.components[1].amplitude",
+                                           "sensors.radar.bias",
+                                           "sensors.radar.noise.std",
+                                           "sensors.imu.noise.std",
+                                           "sensors.imu_error.components[0].std"};
+  std::vector<std::string> paths;
+  for (const UncertainNumber& u : s.uncertain) paths.push_back(u.path);
+  EXPECT_EQ(paths, uncertain);
+  EXPECT_EQ(nominal(s), expected_paper_flight());
+  QuadrotorScenario fields = s;
+  fields.uncertain.clear();
+  EXPECT_EQ(fields, expected_paper_flight());
   // Table I and the default trajectory, written out in the file.
   QuadrotorParams table1;
   table1.f_max = s.vehicle.f_max;
@@ -243,6 +265,10 @@ TEST(FlightPresets, PresetOverridesOfAQuadrotorBaseMergeMaps) {
   expected.sensors.imu_error.bound_m = 0.1;  // components kept
   expected.sensors.imu_acceleration_coupling = 0.0;
   expected.baseline.reset();
+  // The two numbers given as values replace the base's distributions of them.
+  std::erase_if(expected.uncertain, [](const UncertainNumber& u) {
+    return u.path == "vehicle.k_x" || u.path == "sensors.gps.noise.std";
+  });
   EXPECT_EQ(p.scenario, Scenario(expected));
   EXPECT_EQ(parse_preset(to_yaml(p), "again.yaml"), p);
 

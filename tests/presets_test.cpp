@@ -113,10 +113,8 @@ TEST(Presets, PaperPresetHasThePaperValuesOnEveryChannel) {
 
 TEST(Presets, BuiltinNames) {
   EXPECT_EQ(builtin_preset_names(), std::vector<std::string>{"paper"});
-  EXPECT_EQ(
-      builtin_scenario_names(),
-      (std::vector<std::string>{"gps-large-error", "gps-large-error-uncertain", "paper-flight",
-                                "paper-flight-uncertain", "paper-uncertainty", "step"}));
+  EXPECT_EQ(builtin_scenario_names(), (std::vector<std::string>{"gps-large-error", "paper-flight",
+                                                                "paper-uncertainty", "step"}));
 }
 
 TEST(Presets, BuiltinScenariosLoadAndAreValid) {
@@ -502,9 +500,8 @@ std::vector<BadInput> bad_inputs() {
        9},
       {"unknown_base", minimal_with("name: t\n", "name: t\nscenario: {base: stepp}\n"),
        "scenario.base",
-       "expected a built-in scenario name (gps-large-error, gps-large-error-uncertain, "
-       "paper-flight, paper-flight-uncertain, paper-uncertainty, step) or a readable YAML file, "
-       "got "
+       "expected a built-in scenario name (gps-large-error, paper-flight, paper-uncertainty, "
+       "step) or a readable YAML file, got "
        "'stepp', a file that cannot be opened",
        2},
       {"deep_flow_nesting", nested(5000), "", "expected YAML nested at most 64 levels deep", 1},
@@ -613,8 +610,7 @@ TEST(Presets, MissingFileAndDirectoryAreRefused) {
     ADD_FAILURE() << "accepted";
   } catch (const PresetError& e) {
     EXPECT_NE(std::string(e.what()).find("a built-in scenario name (gps-large-error, "
-                                         "gps-large-error-uncertain, paper-flight, "
-                                         "paper-flight-uncertain, paper-uncertainty, step)"),
+                                         "paper-flight, paper-uncertainty, step)"),
               std::string::npos)
         << e.what();
   }

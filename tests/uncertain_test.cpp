@@ -245,17 +245,13 @@ TEST(Uncertain, ARunSimulatesItsSeedsDraw) {
 }
 
 TEST(Uncertain, AScenarioWithoutDistributionsIsUnchanged) {
-  for (const char* name : {"step", "gps-large-error"}) {
-    const auto s = std::get<DoubleIntegratorScenario>(presets::load_scenario(name));
-    EXPECT_TRUE(s.uncertain.empty());
-    EXPECT_EQ(drawn(s, 5), s);
-    EXPECT_TRUE(draw_values(s, 5).empty());
-  }
-  for (const char* name : {"paper-flight", "paper-uncertainty"}) {
-    const auto s = std::get<QuadrotorScenario>(presets::load_scenario(name));
-    EXPECT_TRUE(s.uncertain.empty());
-    EXPECT_EQ(drawn(s, 5), s);
-  }
+  const auto step = std::get<DoubleIntegratorScenario>(presets::load_scenario("step"));
+  EXPECT_TRUE(step.uncertain.empty());
+  EXPECT_EQ(drawn(step, 5), step);
+  EXPECT_TRUE(draw_values(step, 5).empty());
+  const auto flight = std::get<QuadrotorScenario>(presets::load_scenario("paper-uncertainty"));
+  EXPECT_TRUE(flight.uncertain.empty());
+  EXPECT_EQ(drawn(flight, 5), flight);
 }
 
 TEST(Uncertain, TheSameDrawsWithOneAndTwoThreads) {
@@ -273,12 +269,60 @@ TEST(Uncertain, TheSameDrawsWithOneAndTwoThreads) {
   }
 }
 
-TEST(Uncertain, TheShippedUncertainScenariosLoad) {
-  const auto gps =
-      std::get<DoubleIntegratorScenario>(presets::load_scenario("gps-large-error-uncertain"));
-  EXPECT_FALSE(gps.uncertain.empty());
-  const auto flight = std::get<QuadrotorScenario>(presets::load_scenario("paper-flight-uncertain"));
-  EXPECT_FALSE(flight.uncertain.empty());
+// The shipped gps-large-error and paper-flight give their uncertain numbers as distributions
+// whose nominal values are the fixed values the two scenarios had before them (the numbers
+// below), so check and analyze read what they read then; each seed draws within the ranges.
+TEST(Uncertain, TheShippedScenariosNominalValuesAreTheirFixedNumbers) {
+  const auto gps = std::get<DoubleIntegratorScenario>(presets::load_scenario("gps-large-error"));
+  EXPECT_EQ(gps.uncertain.size(), 12U);
+  DoubleIntegratorScenario fixed = gps;
+  fixed.uncertain.clear();
+  fixed.x1_initial_m = 0.0;
+  fixed.x2_initial_m_per_s = 1.0;
+  fixed.uncertainty.components[0].amplitude = 0.149253731343284;
+  fixed.uncertainty.components[1].amplitude = 0.0995024875621891;
+  fixed.uncertainty.components[2].rms = 0.05;
+  fixed.measurement_error.components[0].std = 8.0;
+  fixed.measurement_error.components[0].tau_s = 60.0;
+  fixed.measurement_error.components[1].rate_hz = 0.03;
+  fixed.measurement_error.components[1].amplitude = 10.0;
+  fixed.position_sensor.noise.std = 1.5;
+  fixed.velocity_sensor.bias = 0.005;
+  fixed.velocity_sensor.noise.std = 0.05;
+  EXPECT_EQ(nominal(gps), fixed);
+  DoubleIntegratorScenario loaded = gps;
+  loaded.uncertain.clear();
+  EXPECT_EQ(loaded, fixed);  // the fields as loaded hold the nominal values
+
+  const auto flight = std::get<QuadrotorScenario>(presets::load_scenario("paper-flight"));
+  EXPECT_EQ(flight.uncertain.size(), 13U);
+  QuadrotorScenario fixed_flight = flight;
+  fixed_flight.uncertain.clear();
+  fixed_flight.vehicle.m = 2.01;
+  fixed_flight.vehicle.k_x = fixed_flight.vehicle.k_y = fixed_flight.vehicle.k_z = 0.0;
+  fixed_flight.sensors.gps.noise.std = 1.5;
+  fixed_flight.sensors.gps_error.components[0].std = 8.0;
+  fixed_flight.sensors.gps_error.components[0].tau_s = 60.0;
+  fixed_flight.sensors.gps_error.components[1].rate_hz = 0.03;
+  fixed_flight.sensors.gps_error.components[1].amplitude = 10.0;
+  fixed_flight.sensors.radar.bias = 0.0;
+  fixed_flight.sensors.radar.noise.std = 0.05;
+  fixed_flight.sensors.imu.noise.std = 0.02;
+  fixed_flight.sensors.imu_error.components[0].std = 0.05;
+  EXPECT_EQ(nominal(flight), fixed_flight);
+  QuadrotorScenario loaded_flight = flight;
+  loaded_flight.uncertain.clear();
+  EXPECT_EQ(loaded_flight, fixed_flight);
+
+  // The seeds draw: the radar bias in +-0.005 m/s, a different one on every seed.
+  std::set<double> biases;
+  for (std::uint64_t seed = 1; seed <= 8; ++seed) {
+    const double b = drawn(gps, seed).velocity_sensor.bias;
+    EXPECT_GE(b, -0.005);
+    EXPECT_LE(b, 0.005);
+    biases.insert(b);
+  }
+  EXPECT_EQ(biases.size(), 8U);
 }
 
 }  // namespace

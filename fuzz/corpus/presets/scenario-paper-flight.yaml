@@ -2,12 +2,18 @@
 # quadrotor of eqs. (20)-(21) with the parameters of Table I takes off, climbs to 3 m and flies
 # a circle of radius 5 m at 1 m/s, under the position law (27) and the attitude law (29) run on
 # the estimates of one signal corrector (eq. 13) and one uncertainty observer (eq. 14) per
-# channel. No drag and no Delta: what the estimators must reject here is the sensing. A
-# low-cost GPS gives position with a 10-20 m error (Gauss-Markov bias, jumps, noise),
-# intermittently, the last valid reading held; a 24 GHz Doppler radar gives velocity; the
-# attitude comes from an accelerometer and magnetometer, with a slow error of a few degrees,
-# and the rates from a gyro. The paper prints the trajectory in one sentence: the phase
-# timings below are decotune's (docs/presets.md).
+# channel. No drag at the nominal values and no Delta: what the estimators must reject here is
+# the sensing. A low-cost GPS gives position with a 10-20 m error (Gauss-Markov bias, jumps,
+# noise), intermittently, the last valid reading held; a 24 GHz Doppler radar gives velocity;
+# the attitude comes from an accelerometer and magnetometer, with a slow error of a few
+# degrees, and the rates from a gyro. The paper prints the trajectory in one sentence: the
+# phase timings below are decotune's (docs/presets.md).
+#
+# The numbers a user does not know exactly are distributions (docs/presets.md, "Uncertain
+# numbers"): each Monte-Carlo seed draws its own mass, drag, radar bias, noise levels and GPS and
+# IMU error statistics. Each `nominal:` is the number described above (Table I's mass, no drag,
+# no radar bias): the value check and analyze read. The ranges are decotune's assumptions, not
+# the paper's.
 name: paper-flight
 description: "Section 6 flight: take-off, climb to 3 m, 5 m circle at 1 m/s; GPS with 10-20 m error"
 plant: quadrotor
@@ -17,7 +23,7 @@ settle_after_s: 30          # metrics cover t >= this (s): on the circle from t 
 position_tolerance_m: 0.5   # band of |p_hat - p| for the settling time (m)
 estimator_start: zero       # zero | measurement
 vehicle:                    # Table I; the paper gives no rotor limit and flies without drag
-  m: 2.01                   # mass (kg)
+  m: {uniform: [1.9, 2.1], nominal: 2.01}  # mass (kg): Table I's 2.01 kg within about 5 %
   g: 9.81                   # gravity acceleration (m/s^2)
   l: 0.2                    # rotor to centre of gravity (m)
   j_psi: 2.5                # moment of inertia, yaw (kg m^2)
@@ -26,9 +32,9 @@ vehicle:                    # Table I; the paper gives no rotor limit and flies 
   b: 2.923e-3               # rotor force F_i = b w_i^2 (N s^2/rad^2)
   k: 5e-4                   # rotor torque Q_i = k w_i^2 (N m s^2/rad^2)
   f_max: 12.3238125         # largest force of one rotor (N): 2.5 m g / 4, thrust-to-weight 2.5
-  k_x: 0                    # drag along x (N s/m)
-  k_y: 0                    # drag along y (N s/m)
-  k_z: 0                    # drag along z (N s/m)
+  k_x: {uniform: [0, 0.02], nominal: 0}  # drag along x (N s/m): unmeasured, up to twice section 6's 0.01
+  k_y: {uniform: [0, 0.02], nominal: 0}  # drag along y (N s/m): unmeasured, up to twice section 6's 0.01
+  k_z: {uniform: [0, 0.02], nominal: 0}  # drag along z (N s/m): unmeasured, up to twice section 6's 0.01
   k_psi: 0                  # yaw drag (N m s/rad)
   k_theta: 0                # pitch drag, times l (N s/rad)
   k_phi: 0                  # roll drag, times l (N s/rad)
@@ -56,24 +62,24 @@ delta:                      # Delta of eq. (20): x, y, z (N); psi, theta, phi (N
 sensors:
   gps:                      # GPS: y1 = p + d + n1 (m), one receiver for x, y, z
     rate_hz: 5
-    noise: {type: gaussian, std: 1.5}
+    noise: {type: gaussian, std: {uniform: [1, 2], nominal: 1.5}}
     dropout: {probability: 0.02, mean_duration_s: 2}
   gps_error:                # d(t) (m) per axis, clamped to +-bound_m (L_d)
     bound_m: 20
     components:
-      - {type: gauss-markov, std: 8, tau_s: 60}
-      - {type: jumps, rate_hz: 0.03, amplitude: 10}
+      - {type: gauss-markov, std: {uniform: [5, 11], nominal: 8}, tau_s: {log-uniform: [30, 120], nominal: 60}}
+      - {type: jumps, rate_hz: {uniform: [0.01, 0.05], nominal: 0.03}, amplitude: {uniform: [5, 15], nominal: 10}}
   radar:                    # Doppler radar: y2 = p' + bias + n2 (m/s)
     rate_hz: 50
-    bias: 0
-    noise: {type: laplace, std: 0.05}
+    bias: {uniform: [-0.005, 0.005], nominal: 0}  # the datasheet's +-0.005 m/s; nominally none
+    noise: {type: laplace, std: {uniform: [0.03, 0.07], nominal: 0.05}}
   imu:                      # attitude from accelerometer and magnetometer (rad)
     rate_hz: 100
-    noise: {type: gaussian, std: 0.02}
+    noise: {type: gaussian, std: {uniform: [0.01, 0.03], nominal: 0.02}}
   imu_error:                # its large error per angle (rad; the key is bound_m all the same)
     bound_m: 0.2
     components:
-      - {type: gauss-markov, std: 0.05, tau_s: 30}
+      - {type: gauss-markov, std: {uniform: [0.03, 0.07], nominal: 0.05}, tau_s: 30}
   imu_acceleration_coupling: 1  # 1: a raw accelerometer's tilt, 0: the true tilt
   gyro:                     # rates (rad/s)
     rate_hz: 100
