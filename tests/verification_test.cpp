@@ -17,10 +17,12 @@ namespace decotune::analysis {
 namespace {
 
 const ChannelEstimators kPaper{{1.0, 30.0, 0.1, 1 / 1.2}, {20.0, 4.0, 0.6, 1 / 1.1}};
-// The main job's result (`tune --preset paper --scenario gps-large-error`, README).
-const ChannelEstimators kTuned{{0.01, 1.5454344034940148, 0.05, 0.8387508748030346},
-                               {8.691925665144376, 5.912536135557326, 0.610207967507912,
-                                0.9879674853338094}};
+// The main job's result: tuned.yaml of `decotune tune --preset paper --scenario
+// gps-large-error` (README), run on the build whose gps-large-error draws its uncertain numbers
+// per seed (docs/presets.md): k2 and eps_o end on their upper bounds.
+const ChannelEstimators kTuned{
+    {0.013335214321633242, 999.9999999999998, 0.08125, 0.8920833333333333},
+    {17.051975743758298, 8.277036342061574, 0.7816075046896849, 0.99}};
 
 DoubleIntegratorScenario gps_large_error() {
   return std::get<DoubleIntegratorScenario>(presets::load_scenario("gps-large-error"));
