@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Re-makes the numbers and plots of docs/paper-reproduction.md from the program itself:
-# `decotune simulate` on the built-in paper-flight and paper-uncertainty scenarios over seeds
-# 1-5, at 120 s and 1000 s, plus the variants the report discusses. Prints Markdown tables on
+# `decotune simulate` on the built-in paper-flight at its nominal values (paper-flight-nominal.yaml:
+# the paper's experiment, not each seed's draw of its uncertain numbers) and on paper-uncertainty
+# over seeds 1-5, at 120 s and 1000 s, plus the variants the report discusses. Prints Markdown tables on
 # stdout and writes the plots into docs/img/. Needs a build (scripts/build.sh) and python3.
 set -euo pipefail
 cd "$(dirname "$0")/../.."
@@ -20,8 +21,8 @@ table() {  # title preset scenario duration
   for seed in $seeds; do run "$2" "$3" "$4" "$seed"; done | python3 "$variants/table.py"
 }
 
-table "paper-flight, 120 s" paper paper-flight 120
-table "paper-flight, 1000 s" paper paper-flight 1000
+table "paper-flight, 120 s" paper "$variants/paper-flight-nominal.yaml" 120
+table "paper-flight, 1000 s" paper "$variants/paper-flight-nominal.yaml" 1000
 table "paper-uncertainty, 120 s" paper paper-uncertainty 120
 table "paper-uncertainty, 120 s, noise-free radar" "$variants/quiet-radar.yaml" "" 120
 table "paper-flight, 1000 s, radar bias 0.005 m/s" "$variants/radar-bias.yaml" "" 1000
@@ -29,7 +30,8 @@ table "paper-flight, 1000 s, radar bias 0.005 m/s" "$variants/radar-bias.yaml" "
 # Plots: one flight of each scenario, seed 1, written by `simulate --out`.
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
-"$bin" simulate --preset paper --scenario paper-flight --duration 1000 --seed 1 --out "$tmp/flight" >/dev/null
+"$bin" simulate --preset paper --scenario "$variants/paper-flight-nominal.yaml" --duration 1000 --seed 1 \
+  --out "$tmp/flight" >/dev/null
 "$bin" simulate --preset paper --scenario paper-uncertainty --seed 1 --out "$tmp/uncertainty" >/dev/null
 mkdir -p docs/img
 cp "$tmp/flight/position_error.svg" docs/img/paper-flight-position-error.svg
