@@ -10,16 +10,19 @@
 #include <tuple>
 #include <variant>
 
+#include "decotune/engine/uncertain.hpp"
 #include "decotune/presets/presets.hpp"
 
 namespace decotune::analysis {
 namespace {
 
 const ChannelEstimators kPaper{{1.0, 30.0, 0.1, 1 / 1.2}, {20.0, 4.0, 0.6, 1 / 1.1}};
-// The main job's result (`tune --preset paper --scenario gps-large-error`, README).
-const ChannelEstimators kTuned{{0.01, 1.5454344034940148, 0.05, 0.8387508748030346},
-                               {8.691925665144376, 5.912536135557326, 0.610207967507912,
-                                0.9879674853338094}};
+// The main job's result: tuned.yaml of `decotune tune --preset paper --scenario
+// gps-large-error` (README), run on the build whose gps-large-error draws its uncertain numbers
+// per seed (docs/presets.md): k2 and eps_o end on their upper bounds.
+const ChannelEstimators kTuned{
+    {0.013335214321633242, 999.9999999999998, 0.08125, 0.8920833333333333},
+    {17.051975743758298, 8.277036342061574, 0.7816075046896849, 0.99}};
 
 DoubleIntegratorScenario gps_large_error() {
   return std::get<DoubleIntegratorScenario>(presets::load_scenario("gps-large-error"));
@@ -137,6 +140,39 @@ TEST(Verification, UseMeasuredRetakesTheVerdict) {
   EXPECT_EQ(r.source, "measured");
   EXPECT_EQ(r.value, 0.2);
   EXPECT_EQ(r.equation, "model; measured: 3 seeds");
+}
+
+// What analyze --verify measures is the nominal scenario that the predictions describe: a
+// scenario whose uncertain numbers have the fixed scenario's values as nominal measures the
+// same noise as the fixed one, not each seed's draw of them, and says so.
+TEST(Verification, MeasuresOnTheNominalScenario) {
+  const DoubleIntegratorScenario fixed = nominal(gps_large_error());
+  DoubleIntegratorScenario uncertain = fixed;
+  uncertain.uncertain = {{"velocity_sensor.bias",
+                          {.kind = Distribution::Kind::kUniform,
+                           .a = -0.005,
+                           .b = 0.005,
+                           .nominal_value = fixed.velocity_sensor.bias}},
+                         {"position_sensor.noise.std",
+                          {.kind = Distribution::Kind::kUniform,
+                           .a = 1.0,
+                           .b = 2.0,
+                           .nominal_value = fixed.position_sensor.noise.std}}};
+  const auto run = [](const DoubleIntegratorScenario& s) {
+    return verify_channel(kPaper, Channel::kX, Discretisation::kSemiImplicit, 0.01,
+                          DesignTolerances{}, s);
+  };
+  const Verification a = run(fixed), b = run(uncertain);
+  ASSERT_EQ(a.quantities.size(), b.quantities.size());
+  for (std::size_t i = 0; i < a.quantities.size(); ++i) {
+    EXPECT_EQ(a.quantities[i].measured, b.quantities[i].measured) << a.quantities[i].id;
+  }
+  const VerifiedQuantity& noise = quantity(b, "corrector.position_noise_rms");
+  EXPECT_NE(noise.measurement.find("every uncertain number at its nominal value"),
+            std::string::npos)
+      << noise.measurement;
+  EXPECT_EQ(quantity(a, "corrector.position_noise_rms").measurement.find("nominal"),
+            std::string::npos);
 }
 
 TEST(Verification, IsDeterministic) {

@@ -126,6 +126,18 @@ S drawn_copy(const S& s, std::uint64_t seed) {
   return out;
 }
 
+// The fields are set from the distributions, not kept as loaded, since a caller may have changed
+// a field after loading; the list is emptied so that no simulation of the copy draws.
+template <class S>
+S nominal_copy(const S& s) {
+  S out = s;
+  out.uncertain.clear();
+  for (const UncertainNumber& u : s.uncertain) {
+    if (double* field = uncertain_field(out, u.path)) *field = u.distribution.nominal();
+  }
+  return out;
+}
+
 template <class S>
 bool check_all(const S& s, std::string* why) {
   S copy = s;
@@ -193,6 +205,7 @@ double Distribution::highest() const noexcept {
 }
 
 double Distribution::nominal() const noexcept {
+  if (nominal_value) return *nominal_value;
   switch (kind) {
     case Kind::kUniform:
       return a + 0.5 * (b - a);
@@ -211,29 +224,43 @@ bool Distribution::is_valid(std::string* why) const {
     if (why) *why = reason;
     return false;
   };
+  // A given nominal value: finite and a value a draw can take.
+  const auto nominal_ok = [&] {
+    if (!nominal_value) return true;
+    const double v = *nominal_value;
+    if (!std::isfinite(v)) return fail("the nominal value must be finite");
+    if (kind == Kind::kChoice) {
+      if (std::find(choices.begin(), choices.end(), v) != choices.end()) return true;
+      return fail("the nominal value must be one of the choices");
+    }
+    if (v < lowest() || v > highest()) {
+      return fail("the nominal value must lie within the distribution's support");
+    }
+    return true;
+  };
   switch (kind) {
     case Kind::kUniform:
       if (!std::isfinite(a) || !std::isfinite(b)) return fail("uniform bounds must be finite");
       if (a > b) return fail("uniform bounds must be in order (lower <= upper)");
-      return true;
+      return nominal_ok();
     case Kind::kNormal:
       if (!std::isfinite(a) || !std::isfinite(b)) return fail("normal mean and std must be finite");
       if (b < 0.0) return fail("normal std must be >= 0");
       if (std::isnan(min) || std::isnan(max) || min > max) {
         return fail("normal truncation must be in order (min <= max)");
       }
-      return true;
+      return nominal_ok();
     case Kind::kLogUniform:
       if (!std::isfinite(a) || !std::isfinite(b)) return fail("log-uniform bounds must be finite");
       if (a <= 0.0) return fail("log-uniform bounds must be > 0");
       if (a > b) return fail("log-uniform bounds must be in order (lower <= upper)");
-      return true;
+      return nominal_ok();
     case Kind::kChoice:
       if (choices.empty()) return fail("a choice needs at least one value");
       for (const double c : choices) {
         if (!std::isfinite(c)) return fail("choice values must be finite");
       }
-      return true;
+      return nominal_ok();
   }
   return fail("unknown distribution");
 }
@@ -345,6 +372,8 @@ DoubleIntegratorScenario drawn(const DoubleIntegratorScenario& s, std::uint64_t 
 QuadrotorScenario drawn(const QuadrotorScenario& s, std::uint64_t seed) {
   return drawn_copy(s, seed);
 }
+DoubleIntegratorScenario nominal(const DoubleIntegratorScenario& s) { return nominal_copy(s); }
+QuadrotorScenario nominal(const QuadrotorScenario& s) { return nominal_copy(s); }
 bool uncertain_is_valid(const DoubleIntegratorScenario& s, std::string* why) {
   return check_all(s, why);
 }
