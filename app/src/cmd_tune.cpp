@@ -152,6 +152,7 @@ int run_tune(const TuneArgs& args, std::ostream& out, std::ostream& err) {
         << " validation seeds\n";
     for (const auto& s : result.sub_problems) {
       out << "  " << to_string(s.part) << ": " << s.summary.brief_report() << "\n";
+      if (s.held_out.checked) out << "    held out: " << s.held_out.reason << "\n";
     }
     out << "  cost (training)   " << text(result.initial_cost) << " -> " << text(result.final_cost)
         << "\n";

@@ -84,6 +84,15 @@ nlohmann::json draws_json(const presets::Scenario& scenario, const tuning::Tunin
   return out;
 }
 
+/// null when not checked, else {mean_change, standard_error, kept: "tuned" | "start", reason}.
+nlohmann::json held_out_json(const tuning::HeldOut& h) {
+  if (!h.checked) return nullptr;
+  return {{"mean_change", json_number(h.mean_change)},
+          {"standard_error", json_number(h.standard_error)},
+          {"kept", h.kept_start ? "start" : "tuned"},
+          {"reason", h.reason}};
+}
+
 nlohmann::json metrics_json(const tuning::CostReport& r) {
   const MeanMetrics m = mean_metrics(r);
   return {{"cost", json_number(r.cost)},
@@ -249,6 +258,16 @@ std::string markdown_text(const TuneJob& job, const TuneJobResult& out) {
        << s.summary.initial_cost << " | " << s.summary.final_cost << " | " << s.summary.message
        << " |\n";
   }
+  md << "\nHeld out: each search's result is checked on the validation seeds and kept only when "
+        "it is better than the start by more than "
+     << tuning::kHeldOutMargin << " standard errors of the per-run change.\n\n";
+  for (const auto& s : r.sub_problems) {
+    md << "- " << to_string(s.part) << ": "
+       << (s.held_out.checked ? s.held_out.reason
+                              : std::string("not checked (fewer than two validation seeds, an "
+                                            "aggregation other than the mean, or no change)"))
+       << ".\n";
+  }
   md << "\n## Before and after (mean over the seeds)\n\n"
         "| | training before | training after | validation before | validation after |\n"
         "|---|---|---|---|---|\n";
@@ -304,7 +323,9 @@ std::string markdown_text(const TuneJob& job, const TuneJobResult& out) {
       md << "**Warning: the tuned set is worse than the start in " << r.worse.size()
          << (r.worse.size() == 1 ? " place" : " places") << "** (a mean that grew by more than "
          << tuning::kWorseTolerance * 100.0 << " %):\n\n";
-      for (const tuning::Worsening& w : r.worse) md << "- " << worsening_sentence(w) << "\n";
+      for (const tuning::Worsening& worse : r.worse) {
+        md << "- " << worsening_sentence(worse) << "\n";
+      }
       md << "\n";
     }
   }
@@ -514,12 +535,12 @@ TuneJobResult run_tune_job(const TuneJob& job, const tuning::TuneOptions& option
   // The scenario lists, loaded here: the tuning library reads no files.
   tuning::TuneOptions with_lists = options;
   const auto load = [](const std::vector<tuning::ScenarioRef>& refs) {
-    std::vector<tuning::NamedScenario> out;
+    std::vector<tuning::NamedScenario> loaded;
     for (const tuning::ScenarioRef& ref : refs) {
       presets::ListedScenario l = presets::load_listed_scenario(ref);
-      out.push_back({std::move(l.name), std::move(l.scenario)});
+      loaded.push_back({std::move(l.name), std::move(l.scenario)});
     }
-    return out;
+    return loaded;
   };
   with_lists.training_scenarios = load(presets::training_scenarios(spec, job.scenario));
   with_lists.validation_scenarios = load(presets::validation_scenarios(spec, job.scenario));
@@ -584,7 +605,8 @@ TuneJobResult run_tune_job(const TuneJob& job, const tuning::TuneOptions& option
                     {"evaluations", s.summary.evaluations},
                     {"initial_cost", json_number(s.summary.initial_cost)},
                     {"final_cost", json_number(s.summary.final_cost)},
-                    {"feasible", s.summary.feasible}});
+                    {"feasible", s.summary.feasible},
+                    {"held_out", held_out_json(s.held_out)}});
   }
   doc["sub_problems"] = subs;
   nlohmann::json bounds = nlohmann::json::array();

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <chrono>
+#include <cstdio>
 #include <cmath>
 #include <functional>
 #include <limits>
@@ -808,6 +809,70 @@ ScenarioOutcome validation_outcome(const NamedScenario& n, const Candidate& star
 
 }  // namespace
 
+namespace {
+
+// The held-out check of each sub-problem's result (HeldOut): one whose change does not beat the
+// validation seeds' noise is returned to the start, so that a search that fitted the training
+// seeds' draws does not hand over a set that is worse elsewhere. Checked on the mean over the
+// seeds and scenarios only (the paired change of a worst case or a CVaR is not its change), and
+// with at least two validation seeds (one has no noise estimate).
+void held_out_check(const TrainingSet& evaluator, const TuningSpec& spec, const Candidate& start,
+                    Candidate& tuned, std::vector<SubProblemResult>& subs) {
+  const bool mean = spec.objective.aggregation == Aggregation::kMean &&
+                    (evaluator.size() == 1 || spec.scenario_aggregation == ScenarioAggregation::kMean);
+  if (!mean || spec.validation_seeds < 2) return;
+  for (SubProblemResult& sr : subs) {
+    Candidate only = start;  // the start with this search's parameters at their result
+    for (const FreeParameter& p : sr.parameters) {
+      set(only.estimators, only.control, p, get(tuned.estimators, tuned.control, p));
+    }
+    if (only == start) continue;
+    const CostReport before = evaluator.evaluate(start, SeedRole::kValidation, sr.part);
+    const CostReport after = evaluator.evaluate(only, SeedRole::kValidation, sr.part);
+    const std::size_t n = before.seed_costs.size();
+    double sum = 0.0;
+    for (std::size_t i = 0; i < n; ++i) sum += after.seed_costs[i] - before.seed_costs[i];
+    const double d = sum / static_cast<double>(n);
+    double ss = 0.0;
+    for (std::size_t i = 0; i < n; ++i) {
+      const double e = after.seed_costs[i] - before.seed_costs[i] - d;
+      ss += e * e;
+    }
+    HeldOut& h = sr.held_out;
+    h.checked = true;
+    h.mean_change = d;
+    h.standard_error = std::sqrt(ss / static_cast<double>(n - 1)) / std::sqrt(static_cast<double>(n));
+    char change[96];
+    std::snprintf(change, sizeof change, "%.3g +- %.2g per run on %zu validation runs", d,
+                  h.standard_error, n);
+    if (d < -kHeldOutMargin * h.standard_error) {
+      h.reason = std::string("better than the start: cost change ") + change;
+      continue;
+    }
+    // A start that breaks a constraint the result meets is not returned to.
+    const CostReport start_training = evaluator.evaluate(start, SeedRole::kTraining, sr.part);
+    const CostReport tuned_training = evaluator.evaluate(only, SeedRole::kTraining, sr.part);
+    const auto feasible = [](const CostReport& r) {
+      return std::all_of(r.constraints.begin(), r.constraints.end(),
+                         [](double g) { return g <= 0.0; });
+    };
+    if (!feasible(start_training) && feasible(tuned_training)) {
+      h.reason = std::string("kept although not better than the start beyond the seeds' noise "
+                             "(cost change ") +
+                 change + "): the start breaks a constraint the result meets";
+      continue;
+    }
+    h.kept_start = true;
+    h.reason = std::string("not better than the start beyond the seeds' noise (cost change ") +
+               change + "): the start's values are kept";
+    for (const FreeParameter& p : sr.parameters) {
+      set(tuned.estimators, tuned.control, p, get(start.estimators, start.control, p));
+    }
+  }
+}
+
+}  // namespace
+
 TuneResult tune(const Scenario& scenario, const Candidate& start,
                 const DesignTolerances& tolerances, const TuningSpec& spec_in,
                 const TuneOptions& options) {
@@ -946,6 +1011,9 @@ TuneResult tune(const Scenario& scenario, const Candidate& start,
     result.sub_problems.push_back(std::move(sr));
   }
   result.termination = stopped ? Termination::kStopped : last;
+  if (!stopped && !(options.abandon && options.abandon())) {
+    held_out_check(evaluator, spec, current, tuned, result.sub_problems);
+  }
   result.tuned = tuned;
   if (options.abandon && options.abandon()) {
     // The caller drops the result: the four evaluations of the whole set on every seed, the

@@ -127,11 +127,28 @@ class Evaluator {
   Impl* impl_;
 };
 
+/// The held-out check of a search's result: is it better than the start on the validation
+/// seeds, beyond their noise? With d_i the change of seed i's cost (the sub-problem's part,
+/// tuned minus start) over the n validation seeds, the result is kept when
+/// mean(d) < -kHeldOutMargin * std(d) / sqrt(n) (std with n - 1), the start otherwise, unless
+/// the start breaks a constraint the result meets.
+struct HeldOut {
+  bool checked{false};  ///< false: not checked (see tune()), the search's result is kept
+  double mean_change{0.0};
+  double standard_error{0.0};
+  bool kept_start{false};
+  /// What was decided and why, for the report: "better by 0.0021 +- 0.0004 per run".
+  std::string reason;
+};
+/// Two standard errors: a one-sided test at about 95 % for 8 seeds and more.
+inline constexpr double kHeldOutMargin = 2.0;
+
 /// One optimisation of a tuning run.
 struct SubProblemResult {
   Part part{Part::kAll};
   std::vector<FreeParameter> parameters;  ///< the free parameters it searched
   Summary summary;
+  HeldOut held_out;
 };
 
 /// A scenario of a tuning run's lists, with the name its report gives it.
