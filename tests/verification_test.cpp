@@ -17,9 +17,11 @@ namespace decotune::analysis {
 namespace {
 
 const ChannelEstimators kPaper{{1.0, 30.0, 0.1, 1 / 1.2}, {20.0, 4.0, 0.6, 1 / 1.1}};
-// The main job's result: tuned.yaml of `decotune tune --preset paper --scenario
-// gps-large-error` (README), run on the build whose gps-large-error draws its uncertain numbers
-// per seed (docs/presets.md): k2 and eps_o end on their upper bounds.
+// The main job's searched set (`decotune tune --preset paper --scenario gps-large-error`, README,
+// on gps-large-error with its uncertain numbers drawn per seed): the observer of its tuned.yaml,
+// and the corrector its corrector search ends on (k2 on its upper bound), which the held-out
+// check then returns to the paper's as not better beyond the seeds' noise (docs/tuning.md). A
+// set far from the paper's in every parameter, so the models are tested away from it.
 const ChannelEstimators kTuned{
     {0.013335214321633242, 999.9999999999998, 0.08125, 0.8920833333333333},
     {17.051975743758298, 8.277036342061574, 0.7816075046896849, 0.99}};
