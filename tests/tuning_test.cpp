@@ -1171,5 +1171,79 @@ TEST(TuningScenarios, WorseningsAreTheMeansThatGrewByMoreThanTheTolerance) {
   EXPECT_EQ(w[2].after, 1.0);
 }
 
+// ---------------------------------------------------------------------------------------------
+// Held-out acceptance
+
+// The search's own result of sub-problem `sr`: the start with its parameters at summary.x.
+Candidate search_result(const SubProblemResult& sr, const Candidate& start) {
+  Candidate c = start;
+  for (std::size_t j = 0; j < sr.parameters.size(); ++j) {
+    const FreeParameter& p = sr.parameters[j];
+    const double x = sr.summary.x[j];
+    set(c.estimators, c.control, p, std::clamp(p.log_scale ? std::exp(x) : x, p.lower, p.upper));
+  }
+  return c;
+}
+
+TEST(TuningHeldOut, EachSearchIsKeptOnlyWhenItsValidationChangeBeatsTwoStandardErrors) {
+  TuningSpec spec = small_spec(3, 4);
+  spec.max_evaluations = 25;
+  const TuneResult r = tune(short_gps(), paper(), DesignTolerances{}, spec, {.threads = 2});
+  ASSERT_EQ(r.sub_problems.size(), 2u);
+  for (const SubProblemResult& sr : r.sub_problems) {
+    SCOPED_TRACE(std::string(to_string(sr.part)));
+    const HeldOut& h = sr.held_out;
+    ASSERT_TRUE(h.checked);
+    // The paired change, computed here from the search's result and the start.
+    const Candidate result = search_result(sr, r.initial);
+    const Evaluator e(short_gps(), r.initial, DesignTolerances{}, spec, 1);
+    const CostReport before = e.evaluate(r.initial, SeedRole::kValidation, sr.part);
+    const CostReport after = e.evaluate(result, SeedRole::kValidation, sr.part);
+    std::vector<double> d;
+    for (std::size_t i = 0; i < before.seed_costs.size(); ++i) {
+      d.push_back(after.seed_costs[i] - before.seed_costs[i]);
+    }
+    ASSERT_EQ(d.size(), 4u);
+    double mean = 0.0;
+    for (double x : d) mean += x / 4.0;
+    double ss = 0.0;
+    for (double x : d) ss += (x - mean) * (x - mean);
+    const double se = std::sqrt(ss / 3.0) / 2.0;
+    EXPECT_NEAR(h.mean_change, mean, 1e-12 * (std::fabs(mean) + 1e-12));
+    EXPECT_NEAR(h.standard_error, se, 1e-12 * (se + 1e-12));
+    // Kept when better beyond the noise (the start of this preset meets the constraints the
+    // result does, so the exception does not arise), else every parameter back at the start.
+    const bool better = mean < -kHeldOutMargin * se;
+    EXPECT_EQ(h.kept_start, !better) << h.reason;
+    for (const FreeParameter& p : sr.parameters) {
+      const Candidate& expected = h.kept_start ? r.initial : result;
+      EXPECT_EQ(get(r.tuned.estimators, r.tuned.control, p),
+                get(expected.estimators, expected.control, p))
+          << to_string(p.quantity);
+    }
+  }
+  // Both branches on this run: the corrector's search on 3 seeds of 20 s fitted them and is
+  // worse on the held-out four (+0.16 +- 0.06 per run), the observer's is better.
+  EXPECT_TRUE(r.sub_problems[0].held_out.kept_start);
+  EXPECT_FALSE(r.sub_problems[1].held_out.kept_start);
+}
+
+TEST(TuningHeldOut, NotCheckedWithOneValidationSeedOrAnAggregationOtherThanTheMean) {
+  TuningSpec spec = small_spec(2, 1);
+  spec.max_evaluations = 8;
+  spec.parameters = {{Quantity::kK3, std::nullopt, 1.0, 100.0, true}};
+  const TuneResult one = tune(short_gps(), paper(), DesignTolerances{}, spec, {.threads = 1});
+  ASSERT_EQ(one.sub_problems.size(), 1u);
+  EXPECT_FALSE(one.sub_problems[0].held_out.checked);
+  EXPECT_EQ(get(one.tuned.estimators, one.tuned.control, spec.parameters[0]),
+            get(search_result(one.sub_problems[0], one.initial).estimators, one.initial.control,
+                spec.parameters[0]));
+
+  spec.validation_seeds = 3;
+  spec.objective.aggregation = Aggregation::kWorst;
+  const TuneResult worst = tune(short_gps(), paper(), DesignTolerances{}, spec, {.threads = 1});
+  EXPECT_FALSE(worst.sub_problems[0].held_out.checked);
+}
+
 }  // namespace
 }  // namespace decotune::tuning

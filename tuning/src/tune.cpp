@@ -3,8 +3,8 @@
 #include <algorithm>
 #include <array>
 #include <chrono>
-#include <cstdio>
 #include <cmath>
+#include <cstdio>
 #include <functional>
 #include <limits>
 #include <memory>
@@ -818,8 +818,9 @@ namespace {
 // with at least two validation seeds (one has no noise estimate).
 void held_out_check(const TrainingSet& evaluator, const TuningSpec& spec, const Candidate& start,
                     Candidate& tuned, std::vector<SubProblemResult>& subs) {
-  const bool mean = spec.objective.aggregation == Aggregation::kMean &&
-                    (evaluator.size() == 1 || spec.scenario_aggregation == ScenarioAggregation::kMean);
+  const bool mean =
+      spec.objective.aggregation == Aggregation::kMean &&
+      (evaluator.size() == 1 || spec.scenario_aggregation == ScenarioAggregation::kMean);
   if (!mean || spec.validation_seeds < 2) return;
   for (SubProblemResult& sr : subs) {
     Candidate only = start;  // the start with this search's parameters at their result
@@ -841,7 +842,8 @@ void held_out_check(const TrainingSet& evaluator, const TuningSpec& spec, const 
     HeldOut& h = sr.held_out;
     h.checked = true;
     h.mean_change = d;
-    h.standard_error = std::sqrt(ss / static_cast<double>(n - 1)) / std::sqrt(static_cast<double>(n));
+    h.standard_error =
+        std::sqrt(ss / static_cast<double>(n - 1)) / std::sqrt(static_cast<double>(n));
     char change[96];
     std::snprintf(change, sizeof change, "%.3g +- %.2g per run on %zu validation runs", d,
                   h.standard_error, n);
@@ -857,8 +859,9 @@ void held_out_check(const TrainingSet& evaluator, const TuningSpec& spec, const 
                          [](double g) { return g <= 0.0; });
     };
     if (!feasible(start_training) && feasible(tuned_training)) {
-      h.reason = std::string("kept although not better than the start beyond the seeds' noise "
-                             "(cost change ") +
+      h.reason = std::string(
+                     "kept although not better than the start beyond the seeds' noise "
+                     "(cost change ") +
                  change + "): the start breaks a constraint the result meets";
       continue;
     }
