@@ -815,6 +815,7 @@ TEST(TuningTune, CoupledOpenLoopRunsOneProblemAndStartIsClamped) {
   EXPECT_EQ(r.initial.estimators[Channel::kX].corrector.k1, 0.5);  // paper's 1, clamped
   EXPECT_LE(r.final_cost, r.initial_cost);
   EXPECT_TRUE(std::isnan(r.final_validation_cost));  // no validation seeds
+  EXPECT_TRUE(r.scenarios.empty());                   // so nothing to compare on
 
   spec.objective.weights = {0, 0, 0, 0, 0, 1.0, 0, 0};  // k1 has no weight now
   spec.decoupled = true;

@@ -294,7 +294,7 @@ std::string markdown_text(const TuneJob& job, const TuneJobResult& out) {
   md << "## On other scenarios\n\nThe start and the tuned set on the validation seeds of every "
         "scenario of the run (training: the cost was taken over it), mean over the seeds.\n\n";
   if (r.scenarios.empty()) {
-    md << "Not evaluated (the search was abandoned).\n\n";
+    md << "Not evaluated (no validation seeds).\n\n";
   } else {
     md << "| scenario | role | cost before | cost after | position RMS before | after | "
           "tracking RMS before | after | diverged before | after |\n"

@@ -1035,7 +1035,8 @@ TuneResult tune(const Scenario& scenario, const Candidate& start,
   std::vector<CostReport> before =
       evaluator.evaluate_each(current, SeedRole::kValidation, Part::kAll);
   std::vector<CostReport> after = evaluator.evaluate_each(tuned, SeedRole::kValidation, Part::kAll);
-  for (std::size_t i = 0; i < evaluator.size(); ++i) {
+  // Each scenario on the validation seeds (with none, there is nothing to compare).
+  for (std::size_t i = 0; spec.validation_seeds > 0 && i < evaluator.size(); ++i) {
     ScenarioOutcome o;
     o.name = i == 0 ? std::string() : evaluator.name(i);
     o.training = true;

@@ -300,7 +300,8 @@ struct TuneResult {
   std::vector<SensitivityRow> sensitivity;
   double sensitivity_elapsed_s{0.0};
   /// Every scenario of the run on the validation seeds: the training ones (the one tuned on
-  /// first), then TuneOptions::validation_scenarios. Empty when abandoned.
+  /// first), then TuneOptions::validation_scenarios. Empty when abandoned or without validation
+  /// seeds.
   std::vector<ScenarioOutcome> scenarios;
   std::vector<Worsening> worse;  ///< worsenings(scenarios, objective)
 };
