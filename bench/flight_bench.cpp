@@ -1,13 +1,17 @@
 // The section 6 flight end to end: 1000 s of the built-in paper-flight scenario (plant RK4 at
 // 1 kHz, GPS 5 Hz, radar 50 Hz, IMU and gyro 100 Hz, twelve estimators, the controller and the
 // Kalman baseline at 100 Hz), and the pieces of one control period, to see where the time goes.
+// BM_PaperFlightAsTuned is the flight the way `decotune tune --scenario paper-flight` runs it.
 #include <benchmark/benchmark.h>
 
+#include <cstdint>
 #include <variant>
+#include <vector>
 
 #include "decotune/engine/control.hpp"
 #include "decotune/engine/flight.hpp"
 #include "decotune/presets/presets.hpp"
+#include "decotune/tuning/seeds.hpp"
 
 namespace {
 
@@ -34,6 +38,28 @@ void BM_PaperFlight1000s(benchmark::State& state) {
       benchmark::Counter(static_cast<double>(steps), benchmark::Counter::kIsRate);
 }
 BENCHMARK(BM_PaperFlight1000s)->Arg(2)->Arg(0)->Unit(benchmark::kMillisecond);
+
+// One cost evaluation's flight as the tuner makes it (Evaluator::Impl::fly in tuning/src/tune.cpp):
+// the scenario's own 120 s, default options but the seed, which goes round the 8 training seeds
+// of the preset's base seed so that one iteration is one seed's flight. Of the result the tuner
+// reads only the metrics.
+void BM_PaperFlightAsTuned(benchmark::State& state) {
+  const QuadrotorScenario scenario = builtin("paper-flight");
+  const presets::Preset preset = presets::load_preset("paper");
+  const std::vector<std::uint64_t> seeds = tuning::make_seeds(
+      preset.tuning.base_seed, tuning::SeedRole::kTraining, preset.tuning.training_seeds);
+  std::size_t next = 0;
+  for (auto _ : state) {
+    FlightOptions options;
+    options.seed = seeds[next];
+    next = (next + 1) % seeds.size();
+    const FlightResult r = simulate_flight(scenario, preset.estimators, preset.control, options);
+    benchmark::DoNotOptimize(r.metrics.position_error.rms());
+  }
+  state.counters["flights/s"] =
+      benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_PaperFlightAsTuned)->Unit(benchmark::kMillisecond);
 
 // The same flight with the paper-uncertainty Delta (six sines evaluated at every plant step).
 void BM_PaperUncertainty1000s(benchmark::State& state) {
