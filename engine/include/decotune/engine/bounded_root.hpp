@@ -6,7 +6,9 @@
 // steps of both estimators solve their equations with it; firmware/decotune_estimators.c has
 // the same algorithm in float.
 #include <algorithm>
+#include <bit>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 
 namespace decotune {
@@ -69,7 +71,20 @@ int solve_bounded(double lo, double hi, RootPoint& e, Eval&& eval, Aux&& aux) no
   const double stop = 8.0 * kEps * scale;  // the width at which the bracket is the answer
   double radius = stop;
   int n = 0;
-  for (; n < kMaxRootHalvings && radius < hi - lo; ++n) radius *= 2.0;
+  // n is the least count of doublings that takes stop to hi - lo (at most kMaxRootHalvings).
+  // Most of it comes from the exponents at once: doubling one at a time is a chain of up to 50
+  // dependent additions, a fifth of a semi-implicit step. The estimate is never too large and
+  // the loop adds the last one or two. Scaling a normal number by 2^n is exact, as each doubling
+  // is, so radius is the same number either way.
+  const double width = hi - lo;
+  if (radius >= std::numeric_limits<double>::min() && radius < width && width < kInf) {
+    const auto exponent = [](double x) {  // of a normal x > 0
+      return static_cast<int>(std::bit_cast<std::uint64_t>(x) >> 52) - 1023;
+    };
+    n = std::clamp(exponent(width) - exponent(radius) - 1, 0, kMaxRootHalvings);
+    radius *= std::bit_cast<double>(static_cast<std::uint64_t>(1023 + n) << 52);  // 2^n
+  }
+  for (; n < kMaxRootHalvings && radius < width; ++n) radius *= 2.0;
   // radius = (stop / 2) 2^(n + 1): after step k the width is at most radius / 2^k.
   int evaluations = 0;
   for (int k = 0; k <= n; ++k) {
