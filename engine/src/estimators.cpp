@@ -95,6 +95,20 @@ SignalCorrector::SignalCorrector(const CorrectorParams& params) : params_(params
   c2_ = params.k2 / (params.eps_c * params.eps_c * params.eps_c);
 }
 
+SignalCorrector::SignalCorrector(const CorrectorParams& params, double sample_period_s)
+    : SignalCorrector(params) {
+  if (sample_period_s > 0.0) {
+    period_z_star_ = z_star_for(sample_period_s);
+    period_ = sample_period_s;
+  }
+}
+
+double SignalCorrector::z_star_for(double ts) const noexcept {
+  if (period_ > 0.0 && ts == period_) return period_z_star_;
+  const double alpha = params_.alpha_c;
+  return (alpha > 0.0 && alpha < 1.0) ? std::pow(alpha * (ts * c2_), 1.0 / (1.0 - alpha)) : 0.0;
+}
+
 CorrectorState SignalCorrector::derivative(const CorrectorState& s, double y1,
                                            double y2) const noexcept {
   return {s.x2, -c1_ * sig(s.x1 - y1, rho_) - c2_ * sig(s.x2 - y2, params_.alpha_c)};
@@ -141,8 +155,7 @@ void SignalCorrector::step_semi_implicit(CorrectorState& s, double y1, double y2
   const double tc1 = ts * c1_;
   const double tc2 = ts * c2_;
   const double inv_alpha = alpha > 0.0 ? 1.0 / alpha : 0.0;
-  const double z_star =
-      (alpha > 0.0 && alpha < 1.0) ? std::pow(alpha * tc2, 1.0 / (1.0 - alpha)) : 0.0;
+  const double z_star = z_star_for(ts);
   const double t_star = z_star * inv_alpha;
   const double shift = t_star - z_star;  // t - z outside, for z > 0
 

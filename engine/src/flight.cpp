@@ -112,7 +112,7 @@ FlightResult simulate_flight(const QuadrotorScenario& scenario, const EstimatorS
   std::vector<SignalCorrector> correctors;
   std::vector<UncertaintyObserver> observers;
   for (const Channel c : kAllChannels) {
-    correctors.emplace_back(set[c].corrector);
+    correctors.emplace_back(set[c].corrector, ts);
     observers.emplace_back(set[c].observer);
   }
 

@@ -90,6 +90,10 @@ class SignalCorrector {
  public:
   /// Precondition: params.is_valid(); throws std::invalid_argument otherwise.
   explicit SignalCorrector(const CorrectorParams& params);
+  /// The same, for steps of sample_period_s (s) mostly: the semi-implicit step's bound z*, a
+  /// power of Ts, is then computed once here rather than at every step of that length (steps of
+  /// other lengths compute their own). The steps give the same numbers either way.
+  SignalCorrector(const CorrectorParams& params, double sample_period_s);
 
   [[nodiscard]] const CorrectorParams& params() const noexcept { return params_; }
 
@@ -110,10 +114,15 @@ class SignalCorrector {
   [[nodiscard]] double rho() const noexcept { return rho_; }
 
  private:
+  // z* = (alpha_c ts c2)^(1/(1 - alpha_c)) of step_semi_implicit(), 0 without an inner region.
+  [[nodiscard]] double z_star_for(double ts) const noexcept;
+
   CorrectorParams params_;
   double rho_;
   double c1_;
   double c2_;
+  double period_{0.0};         // the step length period_z_star_ is for; 0: none
+  double period_z_star_{0.0};  // z_star_for(period_)
 };
 
 /// Uncertainty observer, eq. (14):
