@@ -21,6 +21,66 @@ std::array<T, 3> thrust_vector(const T& thrust, const T& psi, const T& theta, co
           (s_psi * s_theta * c_phi - c_psi * s_phi) * thrust, c_theta * c_phi * thrust};
 }
 
+/// The sines and cosines of an attitude, for the plant, whose four RK4 stages need them at
+/// angles a small step apart.
+struct AttitudeTrig {
+  double c_psi, s_psi, c_theta, s_theta, c_phi, s_phi;
+};
+
+inline AttitudeTrig attitude_trig(double psi, double theta, double phi) noexcept {
+  return {std::cos(psi), std::sin(psi), std::cos(theta), std::sin(theta), std::cos(phi),
+          std::sin(phi)};
+}
+
+/// thrust_vector() from the sines and cosines: the same expression, so the same number.
+inline std::array<double, 3> thrust_vector(double thrust, const AttitudeTrig& r) noexcept {
+  return {(r.c_psi * r.s_theta * r.c_phi + r.s_psi * r.s_phi) * thrust,
+          (r.s_psi * r.s_theta * r.c_phi - r.c_psi * r.s_phi) * thrust,
+          r.c_theta * r.c_phi * thrust};
+}
+
+/// Steps up to this (rad) are turned by angle_step(): 2^-7, so that the first terms its series
+/// leave out, d^9 / 9! and d^8 / 8!, are below 4e-22, far under the rounding of the angles. A
+/// plant step of 1 ms turns an angle by this at 7.8 rad/s.
+inline constexpr double kSmallAngleStep = 1.0 / 128.0;
+
+/// cos and sin of a + d from c = cos a and s = sin a, for |d| <= kSmallAngleStep: the angle
+/// addition formulas, with sin d and cos d - 1 from their Taylor series (exact to rounding at
+/// that size), arranged as c + (small) and s + (small) so that the result keeps the accuracy of
+/// c and s. The three sincos calls of a plant stage cost more than the rest of it; this is a
+/// dozen multiplications.
+inline void angle_step(double& c, double& s, double d) noexcept {
+  const double d2 = d * d;
+  const double sin_d =
+      d * (1.0 - d2 * (1.0 / 6.0) * (1.0 - d2 * (1.0 / 20.0) * (1.0 - d2 * (1.0 / 42.0))));
+  const double cos_d_1 = -0.5 * d2 * (1.0 - d2 * (1.0 / 12.0) * (1.0 - d2 * (1.0 / 30.0)));
+  const double c0 = c;
+  c += c0 * cos_d_1 - s * sin_d;
+  s += s * cos_d_1 + c0 * sin_d;
+}
+
+/// The sines and cosines at (psi, theta, phi) from those at (psi0, theta0, phi0) = `at0`: each
+/// angle turned by angle_step() from there when it moved by at most kSmallAngleStep, else
+/// evaluated anew.
+inline AttitudeTrig attitude_trig_near(const AttitudeTrig& at0, double psi0, double theta0,
+                                       double phi0, double psi, double theta,
+                                       double phi) noexcept {
+  AttitudeTrig r = at0;
+  const auto turn = [](double& c, double& s, double from, double to) {
+    const double d = to - from;
+    if (std::fabs(d) <= kSmallAngleStep) {
+      angle_step(c, s, d);
+    } else {
+      c = std::cos(to);
+      s = std::sin(to);
+    }
+  };
+  turn(r.c_psi, r.s_psi, psi0, psi);
+  turn(r.c_theta, r.s_theta, theta0, theta);
+  turn(r.c_phi, r.s_phi, phi0, phi);
+  return r;
+}
+
 template <class T>
 struct Setpoint {
   T thrust, theta, phi;

@@ -98,13 +98,13 @@ QuadrotorDelta Quadrotor::uncertainty(const QuadrotorState& s,
           delta.phi - p.l * p.k_phi * s.phi_dot};
 }
 
-std::array<double, 6> Quadrotor::known(const Inputs& in, double psi, double theta,
-                                       double phi) const noexcept {
+std::array<double, 6> Quadrotor::known(const Inputs& in,
+                                       const detail::AttitudeTrig& r) const noexcept {
   const QuadrotorParams& p = params_;
-  const PositionControl u_p = position_control(in.thrust, psi, theta, phi);
-  return {u_p.ux / p.m,
-          u_p.uy / p.m,
-          u_p.uz / p.m - p.g,
+  const std::array<double, 3> u_p = detail::thrust_vector(in.thrust, r);
+  return {u_p[0] / p.m,
+          u_p[1] / p.m,
+          u_p[2] / p.m - p.g,
           in.torques.u_psi / p.j_psi,
           in.torques.u_theta / p.j_theta,
           in.torques.u_phi / p.j_phi};
@@ -112,13 +112,13 @@ std::array<double, 6> Quadrotor::known(const Inputs& in, double psi, double thet
 
 std::array<double, 6> Quadrotor::known_acceleration(const RotorForces& forces, double psi,
                                                     double theta, double phi) const noexcept {
-  return known(inputs(forces), psi, theta, phi);
+  return known(inputs(forces), detail::attitude_trig(psi, theta, phi));
 }
 
-QuadrotorState Quadrotor::rates(const QuadrotorState& s, const Inputs& in,
-                                const QuadrotorDelta& delta) const noexcept {
+QuadrotorState Quadrotor::rates(const QuadrotorState& s, const detail::AttitudeTrig& r,
+                                const Inputs& in, const QuadrotorDelta& delta) const noexcept {
   const QuadrotorParams& p = params_;
-  const std::array<double, 6> h = known(in, s.psi, s.theta, s.phi);
+  const std::array<double, 6> h = known(in, r);
   const QuadrotorDelta u = uncertainty(s, delta);
   QuadrotorState d;
   d.x = s.vx;
@@ -138,7 +138,7 @@ QuadrotorState Quadrotor::rates(const QuadrotorState& s, const Inputs& in,
 
 QuadrotorState Quadrotor::derivative(const QuadrotorState& s, const RotorForces& forces,
                                      const QuadrotorDelta& delta) const noexcept {
-  return rates(s, inputs(forces), delta);
+  return rates(s, detail::attitude_trig(s.psi, s.theta, s.phi), inputs(forces), delta);
 }
 
 namespace {
@@ -184,10 +184,21 @@ QuadrotorState rk4_mean(const QuadrotorState& k1, const QuadrotorState& k2,
 void Quadrotor::step(QuadrotorState& s, const RotorForces& forces, const QuadrotorDelta& delta,
                      double dt) const noexcept {
   const Inputs in = inputs(forces);
-  const QuadrotorState k1 = rates(s, in, delta);
-  const QuadrotorState k2 = rates(add_scaled(s, 0.5 * dt, k1), in, delta);
-  const QuadrotorState k3 = rates(add_scaled(s, 0.5 * dt, k2), in, delta);
-  const QuadrotorState k4 = rates(add_scaled(s, dt, k3), in, delta);
+  // The stages' attitudes are within dt times the rates of the step's start, so their sines and
+  // cosines are turned from the start's (detail::attitude_trig_near) rather than evaluated: the
+  // twelve sincos calls a step were most of its time.
+  const detail::AttitudeTrig r1 = detail::attitude_trig(s.psi, s.theta, s.phi);
+  const auto trig_at = [&](const QuadrotorState& stage) {
+    return detail::attitude_trig_near(r1, s.psi, s.theta, s.phi, stage.psi, stage.theta,
+                                      stage.phi);
+  };
+  const QuadrotorState k1 = rates(s, r1, in, delta);
+  const QuadrotorState s2 = add_scaled(s, 0.5 * dt, k1);
+  const QuadrotorState k2 = rates(s2, trig_at(s2), in, delta);
+  const QuadrotorState s3 = add_scaled(s, 0.5 * dt, k2);
+  const QuadrotorState k3 = rates(s3, trig_at(s3), in, delta);
+  const QuadrotorState s4 = add_scaled(s, dt, k3);
+  const QuadrotorState k4 = rates(s4, trig_at(s4), in, delta);
   s = add_scaled(s, dt, rk4_mean(k1, k2, k3, k4));
 }
 

@@ -16,6 +16,10 @@
 
 namespace decotune {
 
+namespace detail {
+struct AttitudeTrig;
+}  // namespace detail
+
 /// Parameters of the quadrotor. Defaults are Table I; the drag coefficients default to 0 (the
 /// flight experiment of section 6) and the section 6 uncertainty run sets them to
 /// k_x = k_y = k_z = 0.01, k_psi = k_theta = k_phi = 0.012.
@@ -214,10 +218,11 @@ class Quadrotor {
     AttitudeControl torques;
   };
   [[nodiscard]] Inputs inputs(const RotorForces& forces) const noexcept;
-  [[nodiscard]] std::array<double, 6> known(const Inputs& in, double psi, double theta,
-                                            double phi) const noexcept;
-  [[nodiscard]] QuadrotorState rates(const QuadrotorState& s, const Inputs& in,
-                                     const QuadrotorDelta& delta) const noexcept;
+  [[nodiscard]] std::array<double, 6> known(const Inputs& in,
+                                            const detail::AttitudeTrig& r) const noexcept;
+  // The right-hand side at s, whose attitude has the sines and cosines r.
+  [[nodiscard]] QuadrotorState rates(const QuadrotorState& s, const detail::AttitudeTrig& r,
+                                     const Inputs& in, const QuadrotorDelta& delta) const noexcept;
 
   QuadrotorParams params_;
   double k_over_b_;  // k/b (m): yaw torque per unit of the alternating force sum
