@@ -53,6 +53,8 @@ Quadrotor::Quadrotor(const QuadrotorParams& params) : params_(params), k_over_b_
   std::string why;
   if (!params_.is_valid(&why)) throw std::invalid_argument("quadrotor parameters: " + why);
   k_over_b_ = params_.k / params_.b;
+  inv_m_ = 1.0 / params_.m;
+  inv_j_ = {1.0 / params_.j_psi, 1.0 / params_.j_theta, 1.0 / params_.j_phi};
 }
 
 RotorForces Quadrotor::clamp(const RotorForces& forces) const noexcept {
@@ -115,24 +117,25 @@ std::array<double, 6> Quadrotor::known_acceleration(const RotorForces& forces, d
   return known(inputs(forces), detail::attitude_trig(psi, theta, phi));
 }
 
-QuadrotorState Quadrotor::rates(const QuadrotorState& s, const detail::AttitudeTrig& r,
+inline QuadrotorState Quadrotor::rates(const QuadrotorState& s, const detail::AttitudeTrig& r,
                                 const Inputs& in, const QuadrotorDelta& delta) const noexcept {
-  const QuadrotorParams& p = params_;
-  const std::array<double, 6> h = known(in, r);
+  // Each acceleration as (known force + delta) times 1/m or 1/J: the plant takes four of these
+  // a step, and their nine divisions cost more than the rest of the right-hand side.
+  const std::array<double, 3> u_p = detail::thrust_vector(in.thrust, r);
   const QuadrotorDelta u = uncertainty(s, delta);
   QuadrotorState d;
   d.x = s.vx;
   d.y = s.vy;
   d.z = s.vz;
-  d.vx = h[0] + u.x / p.m;
-  d.vy = h[1] + u.y / p.m;
-  d.vz = h[2] + u.z / p.m;
+  d.vx = (u_p[0] + u.x) * inv_m_;
+  d.vy = (u_p[1] + u.y) * inv_m_;
+  d.vz = (u_p[2] + u.z) * inv_m_ - params_.g;
   d.psi = s.psi_dot;
   d.theta = s.theta_dot;
   d.phi = s.phi_dot;
-  d.psi_dot = h[3] + u.psi / p.j_psi;
-  d.theta_dot = h[4] + u.theta / p.j_theta;
-  d.phi_dot = h[5] + u.phi / p.j_phi;
+  d.psi_dot = (in.torques.u_psi + u.psi) * inv_j_[0];
+  d.theta_dot = (in.torques.u_theta + u.theta) * inv_j_[1];
+  d.phi_dot = (in.torques.u_phi + u.phi) * inv_j_[2];
   return d;
 }
 
@@ -144,7 +147,7 @@ QuadrotorState Quadrotor::derivative(const QuadrotorState& s, const RotorForces&
 namespace {
 
 // s + h d, field by field.
-QuadrotorState add_scaled(const QuadrotorState& s, double h, const QuadrotorState& d) noexcept {
+inline QuadrotorState add_scaled(const QuadrotorState& s, double h, const QuadrotorState& d) noexcept {
   return {s.x + h * d.x,
           s.y + h * d.y,
           s.z + h * d.z,
@@ -159,47 +162,52 @@ QuadrotorState add_scaled(const QuadrotorState& s, double h, const QuadrotorStat
           s.phi_dot + h * d.phi_dot};
 }
 
-// (k1 + 2 k2 + 2 k3 + k4) / 6, field by field.
-QuadrotorState rk4_mean(const QuadrotorState& k1, const QuadrotorState& k2,
-                        const QuadrotorState& k3, const QuadrotorState& k4) noexcept {
-  const auto m = [](double a, double b, double c, double d) {
-    return (a + 2.0 * b + 2.0 * c + d) / 6.0;
+// s + h (k1 + 2 k2 + 2 k3 + k4), field by field.
+inline QuadrotorState add_rk4(const QuadrotorState& s, double h, const QuadrotorState& k1,
+                              const QuadrotorState& k2, const QuadrotorState& k3,
+                              const QuadrotorState& k4) noexcept {
+  const auto m = [h](double v, double a, double b, double c, double d) {
+    return v + h * (a + 2.0 * b + 2.0 * c + d);
   };
-  return {m(k1.x, k2.x, k3.x, k4.x),
-          m(k1.y, k2.y, k3.y, k4.y),
-          m(k1.z, k2.z, k3.z, k4.z),
-          m(k1.vx, k2.vx, k3.vx, k4.vx),
-          m(k1.vy, k2.vy, k3.vy, k4.vy),
-          m(k1.vz, k2.vz, k3.vz, k4.vz),
-          m(k1.psi, k2.psi, k3.psi, k4.psi),
-          m(k1.theta, k2.theta, k3.theta, k4.theta),
-          m(k1.phi, k2.phi, k3.phi, k4.phi),
-          m(k1.psi_dot, k2.psi_dot, k3.psi_dot, k4.psi_dot),
-          m(k1.theta_dot, k2.theta_dot, k3.theta_dot, k4.theta_dot),
-          m(k1.phi_dot, k2.phi_dot, k3.phi_dot, k4.phi_dot)};
+  return {m(s.x, k1.x, k2.x, k3.x, k4.x),
+          m(s.y, k1.y, k2.y, k3.y, k4.y),
+          m(s.z, k1.z, k2.z, k3.z, k4.z),
+          m(s.vx, k1.vx, k2.vx, k3.vx, k4.vx),
+          m(s.vy, k1.vy, k2.vy, k3.vy, k4.vy),
+          m(s.vz, k1.vz, k2.vz, k3.vz, k4.vz),
+          m(s.psi, k1.psi, k2.psi, k3.psi, k4.psi),
+          m(s.theta, k1.theta, k2.theta, k3.theta, k4.theta),
+          m(s.phi, k1.phi, k2.phi, k3.phi, k4.phi),
+          m(s.psi_dot, k1.psi_dot, k2.psi_dot, k3.psi_dot, k4.psi_dot),
+          m(s.theta_dot, k1.theta_dot, k2.theta_dot, k3.theta_dot, k4.theta_dot),
+          m(s.phi_dot, k1.phi_dot, k2.phi_dot, k3.phi_dot, k4.phi_dot)};
 }
 
 }  // namespace
 
-void Quadrotor::step(QuadrotorState& s, const RotorForces& forces, const QuadrotorDelta& delta,
-                     double dt) const noexcept {
-  const Inputs in = inputs(forces);
+inline void Quadrotor::rk4(QuadrotorState& s, const detail::AttitudeTrig& r, const Inputs& in,
+                           const QuadrotorDelta& delta, double dt) const noexcept {
   // The stages' attitudes are within dt times the rates of the step's start, so their sines and
   // cosines are turned from the start's (detail::attitude_trig_near) rather than evaluated: the
   // twelve sincos calls a step were most of its time.
-  const detail::AttitudeTrig r1 = detail::attitude_trig(s.psi, s.theta, s.phi);
   const auto trig_at = [&](const QuadrotorState& stage) {
-    return detail::attitude_trig_near(r1, s.psi, s.theta, s.phi, stage.psi, stage.theta,
+    return detail::attitude_trig_near(r, s.psi, s.theta, s.phi, stage.psi, stage.theta,
                                       stage.phi);
   };
-  const QuadrotorState k1 = rates(s, r1, in, delta);
+  const QuadrotorState k1 = rates(s, r, in, delta);
   const QuadrotorState s2 = add_scaled(s, 0.5 * dt, k1);
   const QuadrotorState k2 = rates(s2, trig_at(s2), in, delta);
   const QuadrotorState s3 = add_scaled(s, 0.5 * dt, k2);
   const QuadrotorState k3 = rates(s3, trig_at(s3), in, delta);
   const QuadrotorState s4 = add_scaled(s, dt, k3);
   const QuadrotorState k4 = rates(s4, trig_at(s4), in, delta);
-  s = add_scaled(s, dt, rk4_mean(k1, k2, k3, k4));
+  // dt/6 (k1 + 2 k2 + 2 k3 + k4) with one multiplication a field, no division.
+  s = add_rk4(s, dt / 6.0, k1, k2, k3, k4);
+}
+
+void Quadrotor::step(QuadrotorState& s, const RotorForces& forces, const QuadrotorDelta& delta,
+                     double dt) const noexcept {
+  rk4(s, detail::attitude_trig(s.psi, s.theta, s.phi), inputs(forces), delta, dt);
 }
 
 }  // namespace decotune

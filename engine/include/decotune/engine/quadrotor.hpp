@@ -223,9 +223,14 @@ class Quadrotor {
   // The right-hand side at s, whose attitude has the sines and cosines r.
   [[nodiscard]] QuadrotorState rates(const QuadrotorState& s, const detail::AttitudeTrig& r,
                                      const Inputs& in, const QuadrotorDelta& delta) const noexcept;
+  // step() from s, whose attitude has the sines and cosines r.
+  void rk4(QuadrotorState& s, const detail::AttitudeTrig& r, const Inputs& in,
+           const QuadrotorDelta& delta, double dt) const noexcept;
 
   QuadrotorParams params_;
   double k_over_b_;  // k/b (m): yaw torque per unit of the alternating force sum
+  double inv_m_{0.0};                   // 1/m (1/kg)
+  std::array<double, 3> inv_j_{};       // 1/J_psi, 1/J_theta, 1/J_phi (1/(kg m^2))
 };
 
 }  // namespace decotune
