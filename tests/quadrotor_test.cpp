@@ -279,6 +279,67 @@ TEST(Quadrotor, Rk4ConvergesAtFourthOrder) {
   EXPECT_GT(errors.back(), 1e-9);
 }
 
+// The classical RK4 step written on derivative(), which evaluates every sine and cosine: step()
+// turns the stages' from the step's start, and integrate() carries them from step to step.
+QuadrotorState reference_rk4(const Quadrotor& q, const QuadrotorState& s, const RotorForces& f,
+                             const QuadrotorDelta& delta, double dt) {
+  const auto add = [](const QuadrotorState& a, double h, const QuadrotorState& d) {
+    QuadrotorState r;
+    r.x = a.x + h * d.x;
+    r.y = a.y + h * d.y;
+    r.z = a.z + h * d.z;
+    r.vx = a.vx + h * d.vx;
+    r.vy = a.vy + h * d.vy;
+    r.vz = a.vz + h * d.vz;
+    r.psi = a.psi + h * d.psi;
+    r.theta = a.theta + h * d.theta;
+    r.phi = a.phi + h * d.phi;
+    r.psi_dot = a.psi_dot + h * d.psi_dot;
+    r.theta_dot = a.theta_dot + h * d.theta_dot;
+    r.phi_dot = a.phi_dot + h * d.phi_dot;
+    return r;
+  };
+  const QuadrotorState k1 = q.derivative(s, f, delta);
+  const QuadrotorState k2 = q.derivative(add(s, 0.5 * dt, k1), f, delta);
+  const QuadrotorState k3 = q.derivative(add(s, 0.5 * dt, k2), f, delta);
+  const QuadrotorState k4 = q.derivative(add(s, dt, k3), f, delta);
+  const QuadrotorState sum = add(add(add(k1, 2.0, k2), 2.0, k3), 1.0, k4);
+  return add(s, dt / 6.0, sum);
+}
+
+TEST(Quadrotor, StepAndIntegrateAreRk4ToRounding) {
+  QuadrotorParams p;
+  p.k_x = p.k_y = p.k_z = 0.01;
+  p.k_psi = p.k_theta = p.k_phi = 0.012;
+  const Quadrotor q(p);
+  const RotorForces f{6.0, 4.5, 5.5, 4.0};
+  const QuadrotorDelta delta{0.3, 0.5, 0.2, 0.05, -0.04, 0.03};
+  // Slow rates, whose stage angles are turned, and fast ones (20 rad/s turns an angle by more
+  // than 2^-7 in 1 ms), whose are evaluated.
+  for (const double rate : {0.8, 20.0}) {
+    QuadrotorState start;
+    start.vx = 1.0;
+    start.z = 3.0;
+    start.psi = 0.3;
+    start.theta = 0.2;
+    start.phi = -0.15;
+    start.psi_dot = 0.5 * rate;
+    start.theta_dot = -0.75 * rate;
+    start.phi_dot = rate;
+    constexpr int kSteps = 70;  // over two fresh evaluations of integrate()'s sines and cosines
+    constexpr double kDt = 1e-3;
+    QuadrotorState reference = start, stepped = start, integrated = start;
+    for (int i = 0; i < kSteps; ++i) {
+      reference = reference_rk4(q, reference, f, delta, kDt);
+      q.step(stepped, f, delta, kDt);
+    }
+    const std::vector<QuadrotorDelta> deltas(kSteps, delta);
+    q.integrate(integrated, f, deltas, kDt);
+    EXPECT_LT(max_abs_difference(stepped, reference), kExact) << "rate " << rate;
+    EXPECT_LT(max_abs_difference(integrated, reference), kExact) << "rate " << rate;
+  }
+}
+
 // ---------------------------------------------------------------------------------------------
 // Mixer and set-points
 

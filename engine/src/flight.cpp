@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <span>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -20,6 +21,8 @@ using detail::positive_finite;
 
 constexpr std::size_t kAxes = 3;
 constexpr double kTumbled = 0.5 * 3.14159265358979323846;  // rad
+// Plant steps handed to Quadrotor::integrate() at once (the control period's ten at 100 Hz).
+constexpr std::int64_t kPlantBatch = 32;
 
 // The channel-indexed views of a state: position-like, rate-like.
 std::array<double, 6> positions(const QuadrotorState& s) {
@@ -161,6 +164,7 @@ FlightResult simulate_flight(const QuadrotorScenario& scenario, const EstimatorS
   const double rest = model.hover_force();
   RotorForces forces{rest, rest, rest, rest};
   QuadrotorDelta delta_now{};
+  std::array<QuadrotorDelta, kPlantBatch> deltas{};  // Delta at the plant steps of one batch
 
   auto delta_at = [&](double t) {
     return QuadrotorDelta{delta[0](t), delta[1](t), delta[2](t),
@@ -182,12 +186,17 @@ FlightResult simulate_flight(const QuadrotorScenario& scenario, const EstimatorS
     if (t_next > duration + tol) break;
 
     // Plant: RK4 from t to t_next in equal sub-steps no longer than the plant step, with the
-    // forces held and Delta taken at each sub-step's midpoint.
+    // forces held and Delta taken at each sub-step's midpoint; handed to the model a batch at a
+    // time, which lets it carry the attitude's sines and cosines from step to step.
     if (t_next > t + tol) {
       const auto [n, hs] = detail::substeps(t_next - t, h_max);
-      for (std::int64_t i = 0; i < n; ++i) {
-        const double t0 = t + static_cast<double>(i) * hs;
-        model.step(x, forces, delta_at(t0 + 0.5 * hs), hs);
+      for (std::int64_t i0 = 0; i0 < n; i0 += kPlantBatch) {
+        const std::int64_t count = std::min<std::int64_t>(kPlantBatch, n - i0);
+        for (std::int64_t i = 0; i < count; ++i) {
+          const double t0 = t + static_cast<double>(i0 + i) * hs;
+          deltas[static_cast<std::size_t>(i)] = delta_at(t0 + 0.5 * hs);
+        }
+        model.integrate(x, forces, std::span(deltas.data(), static_cast<std::size_t>(count)), hs);
       }
       t = t_next;
       // Past a right angle of roll or pitch the rotors push the vehicle down: it has tumbled and

@@ -210,4 +210,20 @@ void Quadrotor::step(QuadrotorState& s, const RotorForces& forces, const Quadrot
   rk4(s, detail::attitude_trig(s.psi, s.theta, s.phi), inputs(forces), delta, dt);
 }
 
+void Quadrotor::integrate(QuadrotorState& s, const RotorForces& forces,
+                          std::span<const QuadrotorDelta> deltas, double dt) const noexcept {
+  const Inputs in = inputs(forces);
+  detail::AttitudeTrig r{};
+  QuadrotorState from;  // the state whose angles r was for
+  for (std::size_t i = 0; i < deltas.size(); ++i) {
+    if (i % kFreshTrigSteps == 0) {
+      r = detail::attitude_trig(s.psi, s.theta, s.phi);
+    } else {
+      r = detail::attitude_trig_near(r, from.psi, from.theta, from.phi, s.psi, s.theta, s.phi);
+    }
+    from = s;
+    rk4(s, r, in, deltas[i], dt);
+  }
+}
+
 }  // namespace decotune

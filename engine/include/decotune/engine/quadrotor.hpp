@@ -12,6 +12,8 @@
 // in a QuadrotorState, so one model can run in many threads.
 
 #include <array>
+#include <cstddef>
+#include <span>
 #include <string>
 
 namespace decotune {
@@ -210,6 +212,14 @@ class Quadrotor {
   /// `delta` held over the step (zero-order hold, as a controller's output is).
   void step(QuadrotorState& s, const RotorForces& forces, const QuadrotorDelta& delta,
             double dt) const noexcept;
+
+  /// deltas.size() steps of step() in a row, the i-th with deltas[i], all with `forces`. The
+  /// same to rounding as calling step() for each, and cheaper: the attitude's sines and cosines
+  /// are carried from one step to the next instead of evaluated anew, and evaluated afresh
+  /// every kFreshTrigSteps steps so that their rounding errors cannot build up.
+  void integrate(QuadrotorState& s, const RotorForces& forces,
+                 std::span<const QuadrotorDelta> deltas, double dt) const noexcept;
+  static constexpr std::size_t kFreshTrigSteps = 32;
 
  private:
   // Clamped thrust and torques, computed once per step: they are constant over it.
