@@ -5,7 +5,9 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <utility>
 #include <vector>
@@ -386,6 +388,46 @@ TEST(SemiImplicit, NonFiniteInputsPropagate) {
   ObserverState bad{nan, 0.0};
   o.step_semi_implicit(bad, 1.0, 0.0, 0.01);
   EXPECT_TRUE(std::isnan(bad.x3));
+}
+
+// The steps of several channels at once are each channel's own, to the bit: seven channels
+// (more than one group), parameters of their own, a correctors' period that is not the step's,
+// noisy inputs over many steps and a channel fed a NaN.
+TEST(SemiImplicit, ChannelsSteppedTogetherAreSteppedAlone) {
+  const double ts = 0.01;
+  std::vector<SignalCorrector> correctors;
+  std::vector<UncertaintyObserver> observers;
+  for (int i = 0; i < 7; ++i) {
+    const double alpha_c = 0.05 + 0.13 * i;
+    correctors.emplace_back(CorrectorParams{1.0 + i, 30.0 / (1 + i), alpha_c, 0.8},
+                            i == 3 ? 2.0 * ts : ts);
+    observers.emplace_back(ObserverParams{20.0, 4.0 + i, 0.1 + 0.12 * i, 0.9});
+  }
+  std::vector<CorrectorState> c(7), c_alone(7);
+  std::vector<ObserverState> o(7), o_alone(7);
+  std::vector<double> y1(7), y2(7), h(7);
+  for (int k = 0; k < 500; ++k) {
+    for (std::size_t i = 0; i < 7; ++i) {
+      const double t = ts * k + 0.37 * static_cast<double>(i);
+      y1[i] = std::sin(t) + 0.3 * std::sin(97.0 * t);
+      y2[i] = std::cos(t) + 0.05 * std::sin(131.0 * t);
+      h[i] = 0.2 * std::sin(3.0 * t);
+    }
+    if (k == 250) y1[5] = std::nan("");
+    step_semi_implicit(correctors, observers, c, o, y1, y2, h, ts);
+    for (std::size_t i = 0; i < 7; ++i) {
+      correctors[i].step_semi_implicit(c_alone[i], y1[i], y2[i], ts);
+      observers[i].step_semi_implicit(o_alone[i], y2[i], h[i], ts);
+      // Bit for bit (NaN included: then both are NaN).
+      ASSERT_EQ(std::bit_cast<std::uint64_t>(c[i].x1), std::bit_cast<std::uint64_t>(c_alone[i].x1))
+          << "step " << k << ", channel " << i;
+      ASSERT_EQ(std::bit_cast<std::uint64_t>(c[i].x2), std::bit_cast<std::uint64_t>(c_alone[i].x2));
+      ASSERT_EQ(std::bit_cast<std::uint64_t>(o[i].x3), std::bit_cast<std::uint64_t>(o_alone[i].x3));
+      ASSERT_EQ(std::bit_cast<std::uint64_t>(o[i].x4), std::bit_cast<std::uint64_t>(o_alone[i].x4));
+    }
+  }
+  EXPECT_TRUE(std::isnan(c[5].x1));
+  EXPECT_TRUE(std::isfinite(c[4].x1) && std::isfinite(o[6].x4));
 }
 
 TEST(Params, DerivedGainsMustBeFinite) {

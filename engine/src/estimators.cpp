@@ -1,8 +1,10 @@
 #include "decotune/engine/estimators.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <stdexcept>
 
 #include "decotune/engine/bounded_root.hpp"
@@ -98,12 +100,12 @@ SignalCorrector::SignalCorrector(const CorrectorParams& params) : params_(params
 SignalCorrector::SignalCorrector(const CorrectorParams& params, double sample_period_s)
     : SignalCorrector(params) {
   if (sample_period_s > 0.0) {
-    period_z_star_ = z_star_for(sample_period_s);
+    period_z_star_ = z_star(sample_period_s);
     period_ = sample_period_s;
   }
 }
 
-double SignalCorrector::z_star_for(double ts) const noexcept {
+double SignalCorrector::z_star(double ts) const noexcept {
   if (period_ > 0.0 && ts == period_) return period_z_star_;
   const double alpha = params_.alpha_c;
   return (alpha > 0.0 && alpha < 1.0) ? std::pow(alpha * (ts * c2_), 1.0 / (1.0 - alpha)) : 0.0;
@@ -141,31 +143,52 @@ void SignalCorrector::step_rk4(CorrectorState& s, double y1, double y2, double t
 // linear; outside it is t = z + sign(z) (t* - z*), t* = z* / alpha_c. t, dt/dz and G' are
 // continuous at |z| = z*, and G(t) = F(z(t)) has G' >= 1 everywhere, which solve_bounded()
 // needs (docs/theory.md 4.2 and 4.2.1; the firmware's deco_corrector_semi_implicit is the same).
-void SignalCorrector::step_semi_implicit(CorrectorState& s, double y1, double y2,
-                                         double ts) const noexcept {
-  const double alpha = params_.alpha_c;
-  if (!(std::isfinite(s.x1) && std::isfinite(s.x2) && std::isfinite(y1) && std::isfinite(y2) &&
-        std::isfinite(ts))) {
-    // Nothing finite can come of it: pass the failure on rather than a made-up estimate.
-    s = {std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::quiet_NaN()};
-    return;
+namespace {
+
+// The equation G(t) = 0 of one semi-implicit corrector step (above), with the step's first
+// point and the bracket of the root. The step solves it with solve_bounded();
+// step_semi_implicit() for several channels advances several at once.
+struct CorrectorStep {
+  CorrectorStep(const SignalCorrector& c, const CorrectorState& s, double y1, double y2_held,
+                double ts_step) noexcept
+      : ts(ts_step),
+        y2(y2_held),
+        rho(c.rho()),
+        alpha(c.params().alpha_c),
+        e1_at_y2(s.x1 - y1 + ts * y2),  // e1(0)
+        b(y2 - s.x2),
+        tc1(ts * c.c1()),
+        tc2(ts * c.c2()),
+        inv_alpha(alpha > 0.0 ? 1.0 / alpha : 0.0),
+        z_star(c.z_star(ts)),
+        t_star(z_star * inv_alpha),
+        shift(t_star - z_star) {
+    // Start from xh2+ = xh2 (z = xh2 - y2), the last root.
+    const double z_start = s.x2 - y2;
+    const double a_start = std::fabs(z_start);
+    const double pow_start = abs_pow(a_start, alpha);
+    if (a_start < z_star) {
+      const double q_z = tc2 * std::copysign(pow_start, z_start);  // t = Q(z)
+      const double a_q = std::fabs(q_z);
+      at(q_z, z_start, q_z, a_q == 0.0 ? 0.0 : inv_alpha * a_start / a_q, 1.0, &first);
+    } else {
+      outer(z_start + std::copysign(shift, z_start), z_start, pow_start, &first);
+    }
+    // In t, a point inside (-z*, z*) is replaced by the end of (-t*, t*) on its side.
+    const double z_kink = -e1_at_y2 / ts;  // e1(z_kink) = 0
+    const double t_kink = std::fabs(z_kink) < z_star ? std::copysign(t_star, z_kink)
+                                                     : z_kink + std::copysign(shift, z_kink);
+    lo = std::min({first.t, 0.0, t_kink});
+    hi = std::max({first.t, 0.0, t_kink});
   }
-  const double e1_at_y2 = s.x1 - y1 + ts * y2;  // e1(0)
-  const double b = y2 - s.x2;
-  const double tc1 = ts * c1_;
-  const double tc2 = ts * c2_;
-  const double inv_alpha = alpha > 0.0 ? 1.0 / alpha : 0.0;
-  const double z_star = z_star_for(ts);
-  const double t_star = z_star * inv_alpha;
-  const double shift = t_star - z_star;  // t - z outside, for z > 0
 
   // G at t given z = z(t), Q(z(t)) and the slopes dz/dt and dQ/dt there.
-  auto at = [&](double t, double z, double q_z, double dz_dt, double dq_dt, RootPoint* e) {
+  void at(double t, double z, double q_z, double dz_dt, double dq_dt, RootPoint* e) const {
     const double e1 = e1_at_y2 + ts * z;
     const double a1 = std::fabs(e1);
-    const double pow_rho = abs_pow(a1, rho_);
+    const double pow_rho = abs_pow(a1, rho);
     const double p1 = tc1 * pow_rho;
-    const double dp_dz = ts * sig_slope(tc1, rho_, a1, pow_rho);
+    const double dp_dz = ts * sig_slope(tc1, rho, a1, pow_rho);
     e->t = t;
     e->aux = z;
     e->daux = dz_dt;
@@ -173,16 +196,16 @@ void SignalCorrector::step_semi_implicit(CorrectorState& s, double y1, double y2
     e->slope = dz_dt * (1.0 + dp_dz) + dq_dt;
     if (std::isnan(e->slope)) e->slope = std::numeric_limits<double>::infinity();
     e->noise = std::fabs(z) + std::fabs(b) + p1 + std::fabs(q_z);
-  };
-  auto outer = [&](double t, double z, double pow_a, RootPoint* e) {
+  }
+  void outer(double t, double z, double pow_a, RootPoint* e) const {
     at(t, z, tc2 * std::copysign(pow_a, z), 1.0, sig_slope(tc2, alpha, std::fabs(z), pow_a), e);
-  };
-  auto z_of_t = [&](double t) {
+  }
+  [[nodiscard]] double z_of_t(double t) const {
     const double a_t = std::fabs(t);
     if (!(a_t < t_star)) return t - std::copysign(shift, t);
     return std::copysign(z_star * abs_pow(a_t / t_star, inv_alpha), t);
-  };
-  auto at_t = [&](double t, RootPoint* e) {
+  }
+  void at_t(double t, RootPoint* e) const {
     const double a_t = std::fabs(t);
     const double z = z_of_t(t);
     if (a_t < t_star) {
@@ -190,28 +213,40 @@ void SignalCorrector::step_semi_implicit(CorrectorState& s, double y1, double y2
     } else {
       outer(t, z, abs_pow(std::fabs(z), alpha), e);
     }
-  };
-
-  // Start from xh2+ = xh2 (z = xh2 - y2), the last root.
-  RootPoint e;
-  const double z_start = s.x2 - y2;
-  const double a_start = std::fabs(z_start);
-  const double pow_start = abs_pow(a_start, alpha);
-  if (a_start < z_star) {
-    const double q_z = tc2 * std::copysign(pow_start, z_start);  // t = Q(z)
-    const double a_q = std::fabs(q_z);
-    at(q_z, z_start, q_z, a_q == 0.0 ? 0.0 : inv_alpha * a_start / a_q, 1.0, &e);
-  } else {
-    outer(z_start + std::copysign(shift, z_start), z_start, pow_start, &e);
   }
-  // In t, a point inside (-z*, z*) is replaced by the end of (-t*, t*) on its side.
-  const double z_kink = -e1_at_y2 / ts;  // e1(z_kink) = 0
-  const double t_kink = std::fabs(z_kink) < z_star ? std::copysign(t_star, z_kink)
-                                                   : z_kink + std::copysign(shift, z_kink);
-  solve_bounded(std::min({e.t, 0.0, t_kink}), std::max({e.t, 0.0, t_kink}), e, at_t, z_of_t);
-  const double v = y2 + e.aux;
-  s.x1 += ts * v;
-  s.x2 = v;
+  // The estimates after the step, from the root's z.
+  void finish(CorrectorState& s, double z) const {
+    const double v = y2 + z;
+    s.x1 += ts * v;
+    s.x2 = v;
+  }
+
+  double ts, y2, rho, alpha, e1_at_y2, b, tc1, tc2, inv_alpha, z_star, t_star;
+  double shift;  // t - z outside, for z > 0
+  RootPoint first;
+  double lo, hi;
+};
+
+bool finite_inputs(const CorrectorState& s, double y1, double y2, double ts) {
+  return std::isfinite(s.x1) && std::isfinite(s.x2) && std::isfinite(y1) && std::isfinite(y2) &&
+         std::isfinite(ts);
+}
+
+}  // namespace
+
+void SignalCorrector::step_semi_implicit(CorrectorState& s, double y1, double y2,
+                                         double ts) const noexcept {
+  if (!finite_inputs(s, y1, y2, ts)) {
+    // Nothing finite can come of it: pass the failure on rather than a made-up estimate.
+    s = {std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::quiet_NaN()};
+    return;
+  }
+  const CorrectorStep q(*this, s, y1, y2, ts);
+  RootPoint e = q.first;
+  solve_bounded(
+      q.lo, q.hi, e, [&q](double t, RootPoint* p) { q.at_t(t, p); },
+      [&q](double t) { return q.z_of_t(t); });
+  q.finish(s, e.aux);
 }
 
 void SignalCorrector::step(CorrectorState& s, double y1, double y2, double ts,
@@ -269,19 +304,26 @@ void UncertaintyObserver::step_rk4(ObserverState& s, double y2, double h,
 // the new error e = xh3+ - y2:
 //   e + A sig(e, alpha_o) + B sig(e, p) = r,  A = ts^2 d3, B = ts d4, r = xh3 + ts (xh4 + h) - y2,
 // whose left side is odd and strictly increasing: e has the sign of r and |e| <= |r|.
-void UncertaintyObserver::step_semi_implicit(ObserverState& s, double y2, double h,
-                                             double ts) const noexcept {
-  const double a = params_.alpha_o;
-  const double p = 0.5 * (a + 1.0);
-  const double big_a = ts * ts * d3_;
-  const double big_b = ts * d4_;
-  const double r = s.x3 + ts * (s.x4 + h) - y2;
-  const double abs_r = std::fabs(r);
-  if (!(std::isfinite(r) && std::isfinite(s.x4))) {
-    s = {std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::quiet_NaN()};
-    return;
+namespace {
+
+// The equation of one semi-implicit observer step (above) in u = |e|, with its first point, as
+// CorrectorStep is the corrector's.
+struct ObserverStep {
+  ObserverStep(const UncertaintyObserver& o, const ObserverState& s, double y2_held, double h,
+               double ts_step) noexcept
+      : ts(ts_step),
+        y2(y2_held),
+        a(o.params().alpha_o),
+        p(0.5 * (a + 1.0)),
+        big_a(ts * ts * o.d3()),
+        big_b(ts * o.d4()),
+        r(s.x3 + ts * (s.x4 + h) - y2),
+        abs_r(std::fabs(r)),
+        finite(std::isfinite(r) && std::isfinite(s.x4)) {
+    if (finite) eval(abs_r, &first);
   }
-  auto eval = [&](double u, RootPoint* e) {
+
+  void eval(double u, RootPoint* e) const {
     const double pow_a = abs_pow(u, a);
     const double pow_p = std::sqrt(u * pow_a);
     const double sum = u + big_a * pow_a + big_b * pow_p;
@@ -291,18 +333,38 @@ void UncertaintyObserver::step_semi_implicit(ObserverState& s, double y2, double
     e->g = sum - abs_r;
     e->slope = 1.0 + big_a * e->daux + sig_slope(big_b, p, u, pow_p);
     e->noise = sum + abs_r;
-  };
-  RootPoint e;
-  eval(abs_r, &e);
-  solve_bounded(0.0, abs_r, e, eval, [&](double u) { return abs_pow(u, a); });
-  const double u = e.t;
-  // xh4 from the equation the root satisfies, A |e|^alpha_o = |r| - |e| - B |e|^p, not from
-  // |e|^alpha_o itself: the root carries a rounding error of a few ulp of |r|, which the power
-  // alpha_o < 1 would amplify into xh4 (chatter for small alpha_o, nonsense for huge Ts).
-  const double pow_p = std::sqrt(u * e.aux);
-  const double ts_d3_pow_a = std::max(abs_r - u - big_b * pow_p, 0.0) / ts;  // ts d3 |e|^alpha_o
-  s.x3 = y2 + std::copysign(u, r);
-  s.x4 -= std::copysign(ts_d3_pow_a, r);
+  }
+  [[nodiscard]] double aux(double u) const { return abs_pow(u, a); }
+  // The estimates after the step, from the root u and its aux |e|^alpha_o.
+  void finish(ObserverState& s, double u, double pow_a) const {
+    // xh4 from the equation the root satisfies, A |e|^alpha_o = |r| - |e| - B |e|^p, not from
+    // |e|^alpha_o itself: the root carries a rounding error of a few ulp of |r|, which the power
+    // alpha_o < 1 would amplify into xh4 (chatter for small alpha_o, nonsense for huge Ts).
+    const double pow_p = std::sqrt(u * pow_a);
+    const double ts_d3_pow_a = std::max(abs_r - u - big_b * pow_p, 0.0) / ts;  // ts d3 |e|^alpha_o
+    s.x3 = y2 + std::copysign(u, r);
+    s.x4 -= std::copysign(ts_d3_pow_a, r);
+  }
+
+  double ts, y2, a, p, big_a, big_b, r, abs_r;
+  bool finite;  // whether r and xh4 are: else nothing finite can come of the step
+  RootPoint first;
+};
+
+}  // namespace
+
+void UncertaintyObserver::step_semi_implicit(ObserverState& s, double y2, double h,
+                                             double ts) const noexcept {
+  const ObserverStep q(*this, s, y2, h, ts);
+  if (!q.finite) {
+    s = {std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::quiet_NaN()};
+    return;
+  }
+  RootPoint e = q.first;
+  solve_bounded(
+      0.0, q.abs_r, e, [&q](double u, RootPoint* pt) { q.eval(u, pt); },
+      [&q](double u) { return q.aux(u); });
+  q.finish(s, e.t, e.aux);
 }
 
 void UncertaintyObserver::step(ObserverState& s, double y2, double h, double ts,
@@ -317,6 +379,74 @@ void UncertaintyObserver::step(ObserverState& s, double y2, double h, double ts,
     case Discretisation::kSemiImplicit:
       step_semi_implicit(s, y2, h, ts);
       return;
+  }
+}
+
+// ---------------------------------------------------------------------------------------------
+// Several channels at once
+
+void step_semi_implicit(std::span<const SignalCorrector> correctors,
+                        std::span<const UncertaintyObserver> observers, std::span<CorrectorState> c,
+                        std::span<ObserverState> o, std::span<const double> y1,
+                        std::span<const double> y2, std::span<const double> h, double ts) noexcept {
+  constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+  constexpr std::size_t kGroup = 6;  // channels advanced together
+  for (std::size_t i0 = 0; i0 < correctors.size(); i0 += kGroup) {
+    const std::size_t m = std::min(kGroup, correctors.size() - i0);
+    std::array<std::optional<CorrectorStep>, kGroup> cq;
+    std::array<std::optional<ObserverStep>, kGroup> oq;
+    std::array<std::optional<BoundedRootSearch>, kGroup> cs, os;
+    for (std::size_t i = 0; i < m; ++i) {
+      const std::size_t k = i0 + i;
+      if (finite_inputs(c[k], y1[k], y2[k], ts)) {
+        cq[i].emplace(correctors[k], c[k], y1[k], y2[k], ts);
+        cs[i].emplace(cq[i]->lo, cq[i]->hi, cq[i]->first);
+      } else {
+        c[k] = {kNaN, kNaN};
+      }
+      oq[i].emplace(observers[k], o[k], y2[k], h[k], ts);
+      if (oq[i]->finite) {
+        os[i].emplace(0.0, oq[i]->abs_r, oq[i]->first);
+      } else {
+        o[k] = {kNaN, kNaN};
+      }
+    }
+    // Rounds of one evaluation per unfinished search: first every next point, then every
+    // evaluation, then every update, so that the evaluations of a round follow one another
+    // with nothing between them that waits on their results.
+    std::array<double, kGroup> ct{}, ot{};
+    std::array<bool, kGroup> c_go{}, o_go{};
+    std::array<RootPoint, kGroup> ce, oe;
+    while (true) {
+      bool any = false;
+      for (std::size_t i = 0; i < m; ++i) {
+        c_go[i] = cs[i] && cs[i]->next(ct[i]);
+        o_go[i] = os[i] && os[i]->next(ot[i]);
+        any = any || c_go[i] || o_go[i];
+      }
+      if (!any) break;
+      for (std::size_t i = 0; i < m; ++i) {
+        if (c_go[i]) cq[i]->at_t(ct[i], &ce[i]);
+      }
+      for (std::size_t i = 0; i < m; ++i) {
+        if (o_go[i]) oq[i]->eval(ot[i], &oe[i]);
+      }
+      for (std::size_t i = 0; i < m; ++i) {
+        if (c_go[i]) cs[i]->take(ce[i]);
+        if (o_go[i]) os[i]->take(oe[i]);
+      }
+    }
+    for (std::size_t i = 0; i < m; ++i) {
+      const std::size_t k = i0 + i;
+      if (cs[i]) {
+        const RootPoint& e = cs[i]->root();
+        cq[i]->finish(c[k], cs[i]->aux_missing() ? cq[i]->z_of_t(e.t) : e.aux);
+      }
+      if (os[i]) {
+        const RootPoint& e = os[i]->root();
+        oq[i]->finish(o[k], e.t, os[i]->aux_missing() ? oq[i]->aux(e.t) : e.aux);
+      }
+    }
   }
 }
 

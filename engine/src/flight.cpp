@@ -317,11 +317,18 @@ FlightResult simulate_flight(const QuadrotorScenario& scenario, const EstimatorS
       options.trace(sample);
     }
 
+    if (method == Discretisation::kSemiImplicit) {
+      // The twelve scalar solves advance together, which overlaps their pow calls.
+      step_semi_implicit(correctors, observers, c, o, y1, y2, h, ts);
+    } else {
+      for (std::size_t i = 0; i < 6; ++i) {
+        correctors[i].step(c[i], y1[i], y2[i], ts, method);
+        observers[i].step(o[i], y2[i], h[i], ts, method);
+      }
+    }
     constexpr double kLimit = 1e12;  // NaN fails every comparison
     bool finite = true;
     for (std::size_t i = 0; i < 6; ++i) {
-      correctors[i].step(c[i], y1[i], y2[i], ts, method);
-      observers[i].step(o[i], y2[i], h[i], ts, method);
       finite = finite && std::fabs(c[i].x1) < kLimit && std::fabs(c[i].x2) < kLimit &&
                std::fabs(o[i].x3) < kLimit && std::fabs(o[i].x4) < kLimit &&
                std::fabs(truth[i]) < kLimit && std::fabs(truth_rate[i]) < kLimit;

@@ -30,6 +30,132 @@ inline constexpr int kMaxRootHalvings = 50;
 /// The evaluations solve_bounded() makes at most, the first point's included.
 inline constexpr int kMaxRootEvaluations = kMaxRootHalvings + 2;
 
+/// The search of solve_bounded() one evaluation at a time, for a caller that advances several
+/// independent searches together: evaluations of different searches do not wait on one
+/// another, so the processor overlaps them (each costs a pow or two, whose latency a single
+/// search spends waiting). The points evaluated, and so the root, are those of solve_bounded().
+///
+///   BoundedRootSearch search(lo, hi, e);
+///   for (double t; search.next(t);) search.take(G(t));
+///   root = search.root(); if (search.aux_missing()) root.aux = aux(root.t);
+class BoundedRootSearch {
+ public:
+  /// As solve_bounded(): [lo, hi] holds the root and e is G at a point of it.
+  BoundedRootSearch(double lo, double hi, const RootPoint& e) noexcept : lo_(lo), hi_(hi), e_(e) {
+    if (converged(e_)) {
+      over_ = true;
+      return;
+    }
+    narrow(e_);
+    scale_ = std::max(std::fabs(lo_), std::fabs(hi_));
+    stop_ = 8.0 * kEps * scale_;  // the width at which the bracket is the answer
+    radius_ = stop_;
+    // n_ is the least count of doublings that takes stop to hi - lo (at most
+    // kMaxRootHalvings). Most of it comes from the exponents at once: doubling one at a time is
+    // a chain of up to 50 dependent additions, a fifth of a semi-implicit step. The estimate is
+    // never too large and the loop adds the last one or two. Scaling a normal number by 2^n is
+    // exact, as each doubling is, so radius is the same number either way.
+    const double width = hi_ - lo_;
+    if (radius_ >= std::numeric_limits<double>::min() && radius_ < width && width < kInf) {
+      const auto exponent = [](double x) {  // of a normal x > 0
+        return static_cast<int>(std::bit_cast<std::uint64_t>(x) >> 52) - 1023;
+      };
+      n_ = std::clamp(exponent(width) - exponent(radius_) - 1, 0, kMaxRootHalvings);
+      radius_ *= std::bit_cast<double>(static_cast<std::uint64_t>(1023 + n_) << 52);  // 2^n
+    }
+    for (; n_ < kMaxRootHalvings && radius_ < width; ++n_) radius_ *= 2.0;
+    // radius = (stop / 2) 2^(n + 1): after step k the width is at most radius / 2^k.
+  }
+
+  /// The next point at which to evaluate G, in t; false when the search is over.
+  [[nodiscard]] bool next(double& t) noexcept {
+    if (over_) return false;
+    const double w = hi_ - lo_;
+    const double mid = lo_ + 0.5 * w;
+    if (k_ <= n_ && w > stop_ && w > 4.0 * kEps * std::max(std::fabs(lo_), std::fabs(hi_))) {
+      double x = newton(e_);
+      // A step below half an ulp: try the neighbour on the root's side.
+      if (x == e_.t) {
+        x = e_.t - std::copysign(
+                       std::max(std::fabs(e_.t) * kEps, std::numeric_limits<double>::min()), e_.g);
+      }
+      if (!(x >= lo_ && x <= hi_)) x = mid;
+      const double r = std::max(radius_ - 0.5 * w - kEps * scale_, 0.0);
+      t = std::clamp(x, mid - r, mid + r);
+      radius_ *= 0.5;
+      ++k_;
+      return true;
+    }
+    // The bracket is at the stop width: the answer is Newton's step from the last point where
+    // it stays in the bracket (far closer to the root than the bracket's width), else the
+    // midpoint.
+    e_.t = newton(e_);
+    if (!(e_.t >= lo_ && e_.t <= hi_)) e_.t = mid;
+    aux_missing_ = true;
+    over_ = true;
+    return false;
+  }
+
+  /// G at the point next() gave last.
+  void take(const RootPoint& e) noexcept {
+    e_ = e;
+    ++evaluations_;
+    if (converged(e_)) {
+      over_ = true;
+      return;
+    }
+    narrow(e_);
+  }
+
+  /// Once over: the root's t, and its aux unless aux_missing().
+  [[nodiscard]] const RootPoint& root() const noexcept { return e_; }
+  /// Whether the root is not a point evaluated, so that its aux is still to be computed.
+  [[nodiscard]] bool aux_missing() const noexcept { return aux_missing_; }
+  /// The evaluations taken, the first point's not counted.
+  [[nodiscard]] int evaluations() const noexcept { return evaluations_; }
+
+ private:
+  static constexpr double kEps = std::numeric_limits<double>::epsilon();
+  static constexpr double kInf = std::numeric_limits<double>::infinity();
+
+  // Newton's step; at a kink (slope +inf) the step of slope 1, to the end of the bracket that
+  // G' >= 1 gives, which is the root where the other terms are flat.
+  static double newton(const RootPoint& p) noexcept {
+    return p.t - (p.slope < kInf ? p.g / p.slope : p.g);
+  }
+  // True when the residual is at eps, so that the root is within |G| of t; then one more Newton
+  // step, with aux to first order, takes out the residual's bias (no evaluation).
+  static bool converged(RootPoint& p) noexcept {
+    if (std::fabs(p.g) > kEps * p.noise) return false;
+    if (p.slope < kInf && p.daux < kInf) {
+      const double step = p.g / p.slope;
+      p.t -= step;
+      p.aux -= p.daux * step;
+    }
+    return true;
+  }
+  // G' >= 1: the root lies within |G(t)| of t, on the side G's sign says.
+  void narrow(const RootPoint& p) noexcept {
+    if (p.g > 0.0) {
+      hi_ = std::min(hi_, p.t);
+      lo_ = std::max(lo_, p.t - p.g);
+    } else if (p.g < 0.0) {
+      lo_ = std::max(lo_, p.t);
+      hi_ = std::min(hi_, p.t - p.g);
+    }
+    if (lo_ > hi_) lo_ = hi_ = p.t;  // rounding in t - G(t)
+  }
+
+  double lo_, hi_;
+  RootPoint e_;  // the last point evaluated
+  double scale_{0.0}, stop_{0.0}, radius_{0.0};
+  int n_{0};  // the halvings planned
+  int k_{0};  // the steps made
+  int evaluations_{0};
+  bool over_{false};
+  bool aux_missing_{false};
+};
+
 /// The root of G in [lo, hi], which holds it, where G is increasing with G' >= 1, given the
 /// evaluation `e` at a point of [lo, hi]; `eval(t, &point)` evaluates G at t, `aux(t)` computes
 /// the aux field at a point not evaluated. On return `e` holds the root's t and aux; the result
@@ -38,80 +164,14 @@ inline constexpr int kMaxRootEvaluations = kMaxRootHalvings + 2;
 /// made after the first, at most kMaxRootHalvings + 1.
 template <class Eval, class Aux>
 int solve_bounded(double lo, double hi, RootPoint& e, Eval&& eval, Aux&& aux) noexcept {
-  constexpr double kEps = std::numeric_limits<double>::epsilon();
-  constexpr double kInf = std::numeric_limits<double>::infinity();
-  // Newton's step; at a kink (slope +inf) the step of slope 1, to the end of the bracket that
-  // G' >= 1 gives, which is the root where the other terms are flat.
-  auto newton = [](const RootPoint& p) { return p.t - (p.slope < kInf ? p.g / p.slope : p.g); };
-  // True when the residual is at eps, so that the root is within |G| of t; then one more Newton
-  // step, with aux to first order, takes out the residual's bias (no evaluation).
-  auto converged = [](RootPoint& p) {
-    if (std::fabs(p.g) > kEps * p.noise) return false;
-    if (p.slope < kInf && p.daux < kInf) {
-      const double step = p.g / p.slope;
-      p.t -= step;
-      p.aux -= p.daux * step;
-    }
-    return true;
-  };
-  // G' >= 1: the root lies within |G(t)| of t, on the side G's sign says.
-  auto narrow = [&lo, &hi](const RootPoint& p) {
-    if (p.g > 0.0) {
-      hi = std::min(hi, p.t);
-      lo = std::max(lo, p.t - p.g);
-    } else if (p.g < 0.0) {
-      lo = std::max(lo, p.t);
-      hi = std::min(hi, p.t - p.g);
-    }
-    if (lo > hi) lo = hi = p.t;  // rounding in t - G(t)
-  };
-  if (converged(e)) return 0;
-  narrow(e);
-  const double scale = std::max(std::fabs(lo), std::fabs(hi));
-  const double stop = 8.0 * kEps * scale;  // the width at which the bracket is the answer
-  double radius = stop;
-  int n = 0;
-  // n is the least count of doublings that takes stop to hi - lo (at most kMaxRootHalvings).
-  // Most of it comes from the exponents at once: doubling one at a time is a chain of up to 50
-  // dependent additions, a fifth of a semi-implicit step. The estimate is never too large and
-  // the loop adds the last one or two. Scaling a normal number by 2^n is exact, as each doubling
-  // is, so radius is the same number either way.
-  const double width = hi - lo;
-  if (radius >= std::numeric_limits<double>::min() && radius < width && width < kInf) {
-    const auto exponent = [](double x) {  // of a normal x > 0
-      return static_cast<int>(std::bit_cast<std::uint64_t>(x) >> 52) - 1023;
-    };
-    n = std::clamp(exponent(width) - exponent(radius) - 1, 0, kMaxRootHalvings);
-    radius *= std::bit_cast<double>(static_cast<std::uint64_t>(1023 + n) << 52);  // 2^n
+  BoundedRootSearch search(lo, hi, e);
+  for (double t; search.next(t);) {
+    eval(t, &e);
+    search.take(e);
   }
-  for (; n < kMaxRootHalvings && radius < width; ++n) radius *= 2.0;
-  // radius = (stop / 2) 2^(n + 1): after step k the width is at most radius / 2^k.
-  int evaluations = 0;
-  for (int k = 0; k <= n; ++k) {
-    const double w = hi - lo;
-    const double mid = lo + 0.5 * w;
-    if (!(w > stop) || !(w > 4.0 * kEps * std::max(std::fabs(lo), std::fabs(hi)))) break;
-    double x = newton(e);
-    // A step below half an ulp: try the neighbour on the root's side.
-    if (x == e.t) {
-      x = e.t -
-          std::copysign(std::max(std::fabs(e.t) * kEps, std::numeric_limits<double>::min()), e.g);
-    }
-    if (!(x >= lo && x <= hi)) x = mid;
-    const double r = std::max(radius - 0.5 * w - kEps * scale, 0.0);
-    x = std::clamp(x, mid - r, mid + r);
-    radius *= 0.5;
-    eval(x, &e);
-    ++evaluations;
-    if (converged(e)) return evaluations;
-    narrow(e);
-  }
-  // The bracket is at the stop width: the answer is Newton's step from the last point where it
-  // stays in the bracket (far closer to the root than the bracket's width), else the midpoint.
-  e.t = newton(e);
-  if (!(e.t >= lo && e.t <= hi)) e.t = lo + 0.5 * (hi - lo);
-  e.aux = aux(e.t);
-  return evaluations;
+  e = search.root();
+  if (search.aux_missing()) e.aux = aux(e.t);
+  return search.evaluations();
 }
 
 }  // namespace decotune

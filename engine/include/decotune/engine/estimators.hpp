@@ -6,6 +6,7 @@
 // parameters; the estimates live apart in a state struct, so one model can run in many threads.
 
 #include <optional>
+#include <span>
 #include <string>
 #include <string_view>
 
@@ -112,17 +113,17 @@ class SignalCorrector {
   [[nodiscard]] double c1() const noexcept { return c1_; }
   [[nodiscard]] double c2() const noexcept { return c2_; }
   [[nodiscard]] double rho() const noexcept { return rho_; }
+  /// The semi-implicit step's bound z* = (alpha_c ts c2)^(1/(1 - alpha_c)) for steps of ts (s):
+  /// where the velocity term's slope exceeds 1/ts. 0 when alpha_c is 0 or 1 (no such region).
+  [[nodiscard]] double z_star(double ts) const noexcept;
 
  private:
-  // z* = (alpha_c ts c2)^(1/(1 - alpha_c)) of step_semi_implicit(), 0 without an inner region.
-  [[nodiscard]] double z_star_for(double ts) const noexcept;
-
   CorrectorParams params_;
   double rho_;
   double c1_;
   double c2_;
   double period_{0.0};         // the step length period_z_star_ is for; 0: none
-  double period_z_star_{0.0};  // z_star_for(period_)
+  double period_z_star_{0.0};  // z_star(period_)
 };
 
 /// Uncertainty observer, eq. (14):
@@ -158,5 +159,15 @@ class UncertaintyObserver {
   double d3_;
   double d4_;
 };
+
+/// The semi-implicit steps of n channels' correctors and observers, the i-th of each with
+/// y1[i], y2[i] and h[i] (all spans of n): the same numbers as the correctors[i] and
+/// observers[i] step_semi_implicit() calls one after the other, in less time. Each step's
+/// scalar solve waits on its pow calls; here the 2n solves advance together, one evaluation
+/// each per round, and the processor overlaps their evaluations.
+void step_semi_implicit(std::span<const SignalCorrector> correctors,
+                        std::span<const UncertaintyObserver> observers, std::span<CorrectorState> c,
+                        std::span<ObserverState> o, std::span<const double> y1,
+                        std::span<const double> y2, std::span<const double> h, double ts) noexcept;
 
 }  // namespace decotune
