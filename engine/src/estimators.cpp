@@ -4,7 +4,6 @@
 #include <array>
 #include <cmath>
 #include <limits>
-#include <optional>
 #include <stdexcept>
 
 #include "decotune/engine/bounded_root.hpp"
@@ -149,6 +148,7 @@ namespace {
 // point and the bracket of the root. The step solves it with solve_bounded();
 // step_semi_implicit() for several channels advances several at once.
 struct CorrectorStep {
+  CorrectorStep() = default;  // a placeholder, to be assigned a step before use
   CorrectorStep(const SignalCorrector& c, const CorrectorState& s, double y1, double y2_held,
                 double ts_step) noexcept
       : ts(ts_step),
@@ -309,6 +309,7 @@ namespace {
 // The equation of one semi-implicit observer step (above) in u = |e|, with its first point, as
 // CorrectorStep is the corrector's.
 struct ObserverStep {
+  ObserverStep() = default;  // a placeholder, to be assigned a step before use
   ObserverStep(const UncertaintyObserver& o, const ObserverState& s, double y2_held, double h,
                double ts_step) noexcept
       : ts(ts_step),
@@ -393,20 +394,24 @@ void step_semi_implicit(std::span<const SignalCorrector> correctors,
   constexpr std::size_t kGroup = 6;  // channels advanced together
   for (std::size_t i0 = 0; i0 < correctors.size(); i0 += kGroup) {
     const std::size_t m = std::min(kGroup, correctors.size() - i0);
-    std::array<std::optional<CorrectorStep>, kGroup> cq;
-    std::array<std::optional<ObserverStep>, kGroup> oq;
-    std::array<std::optional<BoundedRootSearch>, kGroup> cs, os;
+    // Plain arrays and flags: arrays of std::optional of these were zeroed whole at every call.
+    std::array<CorrectorStep, kGroup> cq;
+    std::array<ObserverStep, kGroup> oq;
+    std::array<BoundedRootSearch, kGroup> cs, os;
+    std::array<bool, kGroup> c_on{}, o_on{};
     for (std::size_t i = 0; i < m; ++i) {
       const std::size_t k = i0 + i;
-      if (finite_inputs(c[k], y1[k], y2[k], ts)) {
-        cq[i].emplace(correctors[k], c[k], y1[k], y2[k], ts);
-        cs[i].emplace(cq[i]->lo, cq[i]->hi, cq[i]->first);
+      c_on[i] = finite_inputs(c[k], y1[k], y2[k], ts);
+      if (c_on[i]) {
+        cq[i] = CorrectorStep(correctors[k], c[k], y1[k], y2[k], ts);
+        cs[i] = BoundedRootSearch(cq[i].lo, cq[i].hi, cq[i].first);
       } else {
         c[k] = {kNaN, kNaN};
       }
-      oq[i].emplace(observers[k], o[k], y2[k], h[k], ts);
-      if (oq[i]->finite) {
-        os[i].emplace(0.0, oq[i]->abs_r, oq[i]->first);
+      oq[i] = ObserverStep(observers[k], o[k], y2[k], h[k], ts);
+      o_on[i] = oq[i].finite;
+      if (o_on[i]) {
+        os[i] = BoundedRootSearch(0.0, oq[i].abs_r, oq[i].first);
       } else {
         o[k] = {kNaN, kNaN};
       }
@@ -416,35 +421,34 @@ void step_semi_implicit(std::span<const SignalCorrector> correctors,
     // with nothing between them that waits on their results.
     std::array<double, kGroup> ct{}, ot{};
     std::array<bool, kGroup> c_go{}, o_go{};
-    std::array<RootPoint, kGroup> ce, oe;
     while (true) {
       bool any = false;
       for (std::size_t i = 0; i < m; ++i) {
-        c_go[i] = cs[i] && cs[i]->next(ct[i]);
-        o_go[i] = os[i] && os[i]->next(ot[i]);
+        c_go[i] = c_on[i] && cs[i].next(ct[i]);
+        o_go[i] = o_on[i] && os[i].next(ot[i]);
         any = any || c_go[i] || o_go[i];
       }
       if (!any) break;
       for (std::size_t i = 0; i < m; ++i) {
-        if (c_go[i]) cq[i]->at_t(ct[i], &ce[i]);
+        if (c_go[i]) cq[i].at_t(ct[i], &cs[i].point());
       }
       for (std::size_t i = 0; i < m; ++i) {
-        if (o_go[i]) oq[i]->eval(ot[i], &oe[i]);
+        if (o_go[i]) oq[i].eval(ot[i], &os[i].point());
       }
       for (std::size_t i = 0; i < m; ++i) {
-        if (c_go[i]) cs[i]->take(ce[i]);
-        if (o_go[i]) os[i]->take(oe[i]);
+        if (c_go[i]) cs[i].take();
+        if (o_go[i]) os[i].take();
       }
     }
     for (std::size_t i = 0; i < m; ++i) {
       const std::size_t k = i0 + i;
-      if (cs[i]) {
-        const RootPoint& e = cs[i]->root();
-        cq[i]->finish(c[k], cs[i]->aux_missing() ? cq[i]->z_of_t(e.t) : e.aux);
+      if (c_on[i]) {
+        const RootPoint& e = cs[i].root();
+        cq[i].finish(c[k], cs[i].aux_missing() ? cq[i].z_of_t(e.t) : e.aux);
       }
-      if (os[i]) {
-        const RootPoint& e = os[i]->root();
-        oq[i]->finish(o[k], e.t, os[i]->aux_missing() ? oq[i]->aux(e.t) : e.aux);
+      if (o_on[i]) {
+        const RootPoint& e = os[i].root();
+        oq[i].finish(o[k], e.t, os[i].aux_missing() ? oq[i].aux(e.t) : e.aux);
       }
     }
   }

@@ -36,12 +36,28 @@ inline constexpr int kMaxRootEvaluations = kMaxRootHalvings + 2;
 /// search spends waiting). The points evaluated, and so the root, are those of solve_bounded().
 ///
 ///   BoundedRootSearch search(lo, hi, e);
-///   for (double t; search.next(t);) search.take(G(t));
+///   for (double t; search.next(t);) {
+///     search.point() = G(t);
+///     search.take();
+///   }
 ///   root = search.root(); if (search.aux_missing()) root.aux = aux(root.t);
 class BoundedRootSearch {
  public:
+  /// A placeholder, to be assigned a search before use (arrays of searches).
+  BoundedRootSearch() = default;
   /// As solve_bounded(): [lo, hi] holds the root and e is G at a point of it.
-  BoundedRootSearch(double lo, double hi, const RootPoint& e) noexcept : lo_(lo), hi_(hi), e_(e) {
+  BoundedRootSearch(double lo, double hi, const RootPoint& e) noexcept
+      : lo_(lo),
+        hi_(hi),
+        e_(e),
+        scale_(0.0),
+        stop_(0.0),
+        radius_(0.0),
+        n_(0),
+        k_(0),
+        evaluations_(0),
+        over_(false),
+        aux_missing_(false) {
     if (converged(e_)) {
       over_ = true;
       return;
@@ -96,9 +112,10 @@ class BoundedRootSearch {
     return false;
   }
 
-  /// G at the point next() gave last.
-  void take(const RootPoint& e) noexcept {
-    e_ = e;
+  /// Where G at the point next() gave goes, before take().
+  [[nodiscard]] RootPoint& point() noexcept { return e_; }
+  /// Takes G at the point next() gave from point().
+  void take() noexcept {
     ++evaluations_;
     if (converged(e_)) {
       over_ = true;
@@ -146,14 +163,16 @@ class BoundedRootSearch {
     if (lo_ > hi_) lo_ = hi_ = p.t;  // rounding in t - G(t)
   }
 
+  // No default values: arrays of placeholders are made at every step of several channels, and
+  // the constructor sets every member.
   double lo_, hi_;
   RootPoint e_;  // the last point evaluated
-  double scale_{0.0}, stop_{0.0}, radius_{0.0};
-  int n_{0};  // the halvings planned
-  int k_{0};  // the steps made
-  int evaluations_{0};
-  bool over_{false};
-  bool aux_missing_{false};
+  double scale_, stop_, radius_;
+  int n_;  // the halvings planned
+  int k_;  // the steps made
+  int evaluations_;
+  bool over_;
+  bool aux_missing_;
 };
 
 /// The root of G in [lo, hi], which holds it, where G is increasing with G' >= 1, given the
@@ -166,8 +185,8 @@ template <class Eval, class Aux>
 int solve_bounded(double lo, double hi, RootPoint& e, Eval&& eval, Aux&& aux) noexcept {
   BoundedRootSearch search(lo, hi, e);
   for (double t; search.next(t);) {
-    eval(t, &e);
-    search.take(e);
+    eval(t, &search.point());
+    search.take();
   }
   e = search.root();
   if (search.aux_missing()) e.aux = aux(e.t);
