@@ -40,9 +40,9 @@ void BM_PaperFlight1000s(benchmark::State& state) {
 BENCHMARK(BM_PaperFlight1000s)->Arg(2)->Arg(0)->Unit(benchmark::kMillisecond);
 
 // One cost evaluation's flight as the tuner makes it (Evaluator::Impl::fly in tuning/src/tune.cpp):
-// the scenario's own 120 s, default options but the seed, which goes round the 8 training seeds
-// of the preset's base seed so that one iteration is one seed's flight. Of the result the tuner
-// reads only the metrics.
+// the scenario's own 120 s, no Kalman baseline (no cost reads it), and the seed, which goes
+// round the 8 training seeds of the preset's base seed so that one iteration is one seed's
+// flight. Of the result the tuner reads only the metrics.
 void BM_PaperFlightAsTuned(benchmark::State& state) {
   const QuadrotorScenario scenario = builtin("paper-flight");
   const presets::Preset preset = presets::load_preset("paper");
@@ -52,6 +52,7 @@ void BM_PaperFlightAsTuned(benchmark::State& state) {
   for (auto _ : state) {
     FlightOptions options;
     options.seed = seeds[next];
+    options.baseline = false;
     next = (next + 1) % seeds.size();
     const FlightResult r = simulate_flight(scenario, preset.estimators, preset.control, options);
     benchmark::DoNotOptimize(r.metrics.position_error.rms());

@@ -247,6 +247,31 @@ TEST(Flight, DeterministicForASeed) {
   EXPECT_NE(a.position_error.rms(), c.position_error.rms());
 }
 
+// The baseline only watches: without it (as the tuner flies) every other figure is the same to
+// the bit, and its own are empty.
+TEST(Flight, TheBaselineCanBeLeftOut) {
+  FlightOptions with = for_seconds(40, 3), without = with;
+  without.baseline = false;
+  const FlightResult a = simulate_flight(paper_flight(), EstimatorSet{}, ControlGains{}, with);
+  const FlightResult b = simulate_flight(paper_flight(), EstimatorSet{}, ControlGains{}, without);
+  ASSERT_EQ(a.status, SimulationStatus::kCompleted) << a.message;
+  EXPECT_EQ(b.status, a.status);
+  EXPECT_EQ(b.control_steps, a.control_steps);
+  const FlightMetrics &m = a.metrics, &n = b.metrics;
+  for (std::size_t i = 0; i < 6; ++i) {
+    EXPECT_EQ(n.estimate_error[i].rms(), m.estimate_error[i].rms()) << i;
+    EXPECT_EQ(n.rate_error[i].rms(), m.rate_error[i].rms()) << i;
+    EXPECT_EQ(n.uncertainty_error[i].max_abs(), m.uncertainty_error[i].max_abs()) << i;
+  }
+  EXPECT_EQ(n.position_error.rms(), m.position_error.rms());
+  EXPECT_EQ(n.tracking_error.rms(), m.tracking_error.rms());
+  EXPECT_EQ(n.torque.rms(), m.torque.rms());
+  EXPECT_EQ(n.position_settling_time_s, m.position_settling_time_s);
+  EXPECT_GT(m.baseline_position_error.count(), 0);
+  EXPECT_EQ(n.baseline_position_error.count(), 0);
+  EXPECT_TRUE(std::isnan(n.baseline_error[0].rms()));
+}
+
 // Forward Euler at the flight rate chatters (docs/theory.md section 4), and in closed loop the
 // chatter of the six correctors reaches the rotors: the vehicle tumbles and the flight reports
 // it lost, where the semi-implicit scheme flies the circle.

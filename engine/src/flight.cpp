@@ -143,7 +143,7 @@ FlightResult simulate_flight(const QuadrotorScenario& scenario, const EstimatorS
   }
 
   std::optional<KalmanBaseline> baseline;
-  if (scenario.baseline) baseline.emplace(*scenario.baseline);
+  if (scenario.baseline && options.baseline) baseline.emplace(*scenario.baseline);
   std::array<KalmanState, kAxes> kf{};
   bool fresh_gps = false, fresh_radar = false;
 

@@ -458,6 +458,7 @@ RunMetrics Evaluator::Impl::fly(std::uint64_t seed, const Candidate& c) const {
   RunMetrics out;
   FlightOptions options;
   options.seed = seed;
+  options.baseline = false;  // no cost reads the Kalman baseline's figures
   FlightResult r;
   try {
     r = simulate_flight(*flight, c.estimators, c.control, options);

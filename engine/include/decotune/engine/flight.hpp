@@ -112,6 +112,10 @@ struct FlightOptions {
   std::optional<double> duration_s;  ///< overrides the scenario's duration when set
   int trace_decimation{1};           ///< pass every n-th control step to `trace` (n >= 1)
   FlightTraceCallback trace;         ///< optional; streamed, never stored
+  /// Whether the scenario's Kalman baseline (if it has one) flies beside the estimators. Off,
+  /// for a caller that reads only the estimators' figures, its figures stay empty (no samples,
+  /// NaN) and the traced baseline is NaN; nothing else changes.
+  bool baseline{true};
 };
 
 /// The figures of a flight over the control steps with t >= settle_after_s.
