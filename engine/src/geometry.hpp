@@ -52,8 +52,8 @@ inline constexpr double kSmallAngleStep = 1.0 / 128.0;
 inline void angle_step(double& c, double& s, double d) noexcept {
   const double d2 = d * d;
   const double sin_d =
-      d * (1.0 - d2 * (1.0 / 6.0) * (1.0 - d2 * (1.0 / 20.0) * (1.0 - d2 * (1.0 / 42.0))));
-  const double cos_d_1 = -0.5 * d2 * (1.0 - d2 * (1.0 / 12.0) * (1.0 - d2 * (1.0 / 30.0)));
+      d + d * d2 * (-1.0 / 6.0 + d2 * (1.0 / 120.0 + d2 * (-1.0 / 5040.0)));
+  const double cos_d_1 = d2 * (-0.5 + d2 * (1.0 / 24.0 + d2 * (-1.0 / 720.0)));
   const double c0 = c;
   c += c0 * cos_d_1 - s * sin_d;
   s += s * cos_d_1 + c0 * sin_d;
