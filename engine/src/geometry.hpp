@@ -28,8 +28,8 @@ struct AttitudeTrig {
 };
 
 inline AttitudeTrig attitude_trig(double psi, double theta, double phi) noexcept {
-  return {std::cos(psi), std::sin(psi), std::cos(theta), std::sin(theta), std::cos(phi),
-          std::sin(phi)};
+  return {std::cos(psi),   std::sin(psi), std::cos(theta),
+          std::sin(theta), std::cos(phi), std::sin(phi)};
 }
 
 /// thrust_vector() from the sines and cosines: the same expression, so the same number.
@@ -51,8 +51,7 @@ inline constexpr double kSmallAngleStep = 1.0 / 128.0;
 /// dozen multiplications.
 inline void angle_step(double& c, double& s, double d) noexcept {
   const double d2 = d * d;
-  const double sin_d =
-      d + d * d2 * (-1.0 / 6.0 + d2 * (1.0 / 120.0 + d2 * (-1.0 / 5040.0)));
+  const double sin_d = d + d * d2 * (-1.0 / 6.0 + d2 * (1.0 / 120.0 + d2 * (-1.0 / 5040.0)));
   const double cos_d_1 = d2 * (-0.5 + d2 * (1.0 / 24.0 + d2 * (-1.0 / 720.0)));
   const double c0 = c;
   c += c0 * cos_d_1 - s * sin_d;
@@ -63,8 +62,7 @@ inline void angle_step(double& c, double& s, double d) noexcept {
 /// angle turned by angle_step() from there when it moved by at most kSmallAngleStep, else
 /// evaluated anew.
 inline AttitudeTrig attitude_trig_near(const AttitudeTrig& at0, double psi0, double theta0,
-                                       double phi0, double psi, double theta,
-                                       double phi) noexcept {
+                                       double phi0, double psi, double theta, double phi) noexcept {
   AttitudeTrig r = at0;
   const auto turn = [](double& c, double& s, double from, double to) {
     const double d = to - from;

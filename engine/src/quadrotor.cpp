@@ -118,7 +118,8 @@ std::array<double, 6> Quadrotor::known_acceleration(const RotorForces& forces, d
 }
 
 inline QuadrotorState Quadrotor::rates(const QuadrotorState& s, const detail::AttitudeTrig& r,
-                                const Inputs& in, const QuadrotorDelta& delta) const noexcept {
+                                       const Inputs& in,
+                                       const QuadrotorDelta& delta) const noexcept {
   // Each acceleration as (known force + delta) times 1/m or 1/J: the plant takes four of these
   // a step, and their nine divisions cost more than the rest of the right-hand side.
   const std::array<double, 3> u_p = detail::thrust_vector(in.thrust, r);
@@ -147,7 +148,8 @@ QuadrotorState Quadrotor::derivative(const QuadrotorState& s, const RotorForces&
 namespace {
 
 // s + h d, field by field.
-inline QuadrotorState add_scaled(const QuadrotorState& s, double h, const QuadrotorState& d) noexcept {
+inline QuadrotorState add_scaled(const QuadrotorState& s, double h,
+                                 const QuadrotorState& d) noexcept {
   return {s.x + h * d.x,
           s.y + h * d.y,
           s.z + h * d.z,
@@ -191,8 +193,7 @@ inline void Quadrotor::rk4(QuadrotorState& s, const detail::AttitudeTrig& r, con
   // cosines are turned from the start's (detail::attitude_trig_near) rather than evaluated: the
   // twelve sincos calls a step were most of its time.
   const auto trig_at = [&](const QuadrotorState& stage) {
-    return detail::attitude_trig_near(r, s.psi, s.theta, s.phi, stage.psi, stage.theta,
-                                      stage.phi);
+    return detail::attitude_trig_near(r, s.psi, s.theta, s.phi, stage.psi, stage.theta, stage.phi);
   };
   const QuadrotorState k1 = rates(s, r, in, delta);
   const QuadrotorState s2 = add_scaled(s, 0.5 * dt, k1);

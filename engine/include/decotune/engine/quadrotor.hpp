@@ -239,8 +239,8 @@ class Quadrotor {
 
   QuadrotorParams params_;
   double k_over_b_;  // k/b (m): yaw torque per unit of the alternating force sum
-  double inv_m_{0.0};                   // 1/m (1/kg)
-  std::array<double, 3> inv_j_{};       // 1/J_psi, 1/J_theta, 1/J_phi (1/(kg m^2))
+  double inv_m_{0.0};              // 1/m (1/kg)
+  std::array<double, 3> inv_j_{};  // 1/J_psi, 1/J_theta, 1/J_phi (1/(kg m^2))
 };
 
 }  // namespace decotune
