@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <span>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -20,6 +21,8 @@ using detail::positive_finite;
 
 constexpr std::size_t kAxes = 3;
 constexpr double kTumbled = 0.5 * 3.14159265358979323846;  // rad
+// Plant steps handed to Quadrotor::integrate() at once (the control period's ten at 100 Hz).
+constexpr std::int64_t kPlantBatch = 32;
 
 // The channel-indexed views of a state: position-like, rate-like.
 std::array<double, 6> positions(const QuadrotorState& s) {
@@ -112,7 +115,7 @@ FlightResult simulate_flight(const QuadrotorScenario& scenario, const EstimatorS
   std::vector<SignalCorrector> correctors;
   std::vector<UncertaintyObserver> observers;
   for (const Channel c : kAllChannels) {
-    correctors.emplace_back(set[c].corrector);
+    correctors.emplace_back(set[c].corrector, ts);
     observers.emplace_back(set[c].observer);
   }
 
@@ -140,7 +143,7 @@ FlightResult simulate_flight(const QuadrotorScenario& scenario, const EstimatorS
   }
 
   std::optional<KalmanBaseline> baseline;
-  if (scenario.baseline) baseline.emplace(*scenario.baseline);
+  if (scenario.baseline && options.baseline) baseline.emplace(*scenario.baseline);
   std::array<KalmanState, kAxes> kf{};
   bool fresh_gps = false, fresh_radar = false;
 
@@ -161,6 +164,7 @@ FlightResult simulate_flight(const QuadrotorScenario& scenario, const EstimatorS
   const double rest = model.hover_force();
   RotorForces forces{rest, rest, rest, rest};
   QuadrotorDelta delta_now{};
+  std::array<QuadrotorDelta, kPlantBatch> deltas{};  // Delta at the plant steps of one batch
 
   auto delta_at = [&](double t) {
     return QuadrotorDelta{delta[0](t), delta[1](t), delta[2](t),
@@ -182,12 +186,17 @@ FlightResult simulate_flight(const QuadrotorScenario& scenario, const EstimatorS
     if (t_next > duration + tol) break;
 
     // Plant: RK4 from t to t_next in equal sub-steps no longer than the plant step, with the
-    // forces held and Delta taken at each sub-step's midpoint.
+    // forces held and Delta taken at each sub-step's midpoint; handed to the model a batch at a
+    // time, which lets it carry the attitude's sines and cosines from step to step.
     if (t_next > t + tol) {
       const auto [n, hs] = detail::substeps(t_next - t, h_max);
-      for (std::int64_t i = 0; i < n; ++i) {
-        const double t0 = t + static_cast<double>(i) * hs;
-        model.step(x, forces, delta_at(t0 + 0.5 * hs), hs);
+      for (std::int64_t i0 = 0; i0 < n; i0 += kPlantBatch) {
+        const std::int64_t count = std::min<std::int64_t>(kPlantBatch, n - i0);
+        for (std::int64_t i = 0; i < count; ++i) {
+          const double t0 = t + static_cast<double>(i0 + i) * hs;
+          deltas[static_cast<std::size_t>(i)] = delta_at(t0 + 0.5 * hs);
+        }
+        model.integrate(x, forces, std::span(deltas.data(), static_cast<std::size_t>(count)), hs);
       }
       t = t_next;
       // Past a right angle of roll or pitch the rotors push the vehicle down: it has tumbled and
@@ -308,11 +317,18 @@ FlightResult simulate_flight(const QuadrotorScenario& scenario, const EstimatorS
       options.trace(sample);
     }
 
+    if (method == Discretisation::kSemiImplicit) {
+      // The twelve scalar solves advance together, which overlaps their pow calls.
+      step_semi_implicit(correctors, observers, c, o, y1, y2, h, ts);
+    } else {
+      for (std::size_t i = 0; i < 6; ++i) {
+        correctors[i].step(c[i], y1[i], y2[i], ts, method);
+        observers[i].step(o[i], y2[i], h[i], ts, method);
+      }
+    }
     constexpr double kLimit = 1e12;  // NaN fails every comparison
     bool finite = true;
     for (std::size_t i = 0; i < 6; ++i) {
-      correctors[i].step(c[i], y1[i], y2[i], ts, method);
-      observers[i].step(o[i], y2[i], h[i], ts, method);
       finite = finite && std::fabs(c[i].x1) < kLimit && std::fabs(c[i].x2) < kLimit &&
                std::fabs(o[i].x3) < kLimit && std::fabs(o[i].x4) < kLimit &&
                std::fabs(truth[i]) < kLimit && std::fabs(truth_rate[i]) < kLimit;

@@ -53,6 +53,8 @@ Quadrotor::Quadrotor(const QuadrotorParams& params) : params_(params), k_over_b_
   std::string why;
   if (!params_.is_valid(&why)) throw std::invalid_argument("quadrotor parameters: " + why);
   k_over_b_ = params_.k / params_.b;
+  inv_m_ = 1.0 / params_.m;
+  inv_j_ = {1.0 / params_.j_psi, 1.0 / params_.j_theta, 1.0 / params_.j_phi};
 }
 
 RotorForces Quadrotor::clamp(const RotorForces& forces) const noexcept {
@@ -98,13 +100,13 @@ QuadrotorDelta Quadrotor::uncertainty(const QuadrotorState& s,
           delta.phi - p.l * p.k_phi * s.phi_dot};
 }
 
-std::array<double, 6> Quadrotor::known(const Inputs& in, double psi, double theta,
-                                       double phi) const noexcept {
+std::array<double, 6> Quadrotor::known(const Inputs& in,
+                                       const detail::AttitudeTrig& r) const noexcept {
   const QuadrotorParams& p = params_;
-  const PositionControl u_p = position_control(in.thrust, psi, theta, phi);
-  return {u_p.ux / p.m,
-          u_p.uy / p.m,
-          u_p.uz / p.m - p.g,
+  const std::array<double, 3> u_p = detail::thrust_vector(in.thrust, r);
+  return {u_p[0] / p.m,
+          u_p[1] / p.m,
+          u_p[2] / p.m - p.g,
           in.torques.u_psi / p.j_psi,
           in.torques.u_theta / p.j_theta,
           in.torques.u_phi / p.j_phi};
@@ -112,39 +114,42 @@ std::array<double, 6> Quadrotor::known(const Inputs& in, double psi, double thet
 
 std::array<double, 6> Quadrotor::known_acceleration(const RotorForces& forces, double psi,
                                                     double theta, double phi) const noexcept {
-  return known(inputs(forces), psi, theta, phi);
+  return known(inputs(forces), detail::attitude_trig(psi, theta, phi));
 }
 
-QuadrotorState Quadrotor::rates(const QuadrotorState& s, const Inputs& in,
-                                const QuadrotorDelta& delta) const noexcept {
-  const QuadrotorParams& p = params_;
-  const std::array<double, 6> h = known(in, s.psi, s.theta, s.phi);
+inline QuadrotorState Quadrotor::rates(const QuadrotorState& s, const detail::AttitudeTrig& r,
+                                       const Inputs& in,
+                                       const QuadrotorDelta& delta) const noexcept {
+  // Each acceleration as (known force + delta) times 1/m or 1/J: the plant takes four of these
+  // a step, and their nine divisions cost more than the rest of the right-hand side.
+  const std::array<double, 3> u_p = detail::thrust_vector(in.thrust, r);
   const QuadrotorDelta u = uncertainty(s, delta);
   QuadrotorState d;
   d.x = s.vx;
   d.y = s.vy;
   d.z = s.vz;
-  d.vx = h[0] + u.x / p.m;
-  d.vy = h[1] + u.y / p.m;
-  d.vz = h[2] + u.z / p.m;
+  d.vx = (u_p[0] + u.x) * inv_m_;
+  d.vy = (u_p[1] + u.y) * inv_m_;
+  d.vz = (u_p[2] + u.z) * inv_m_ - params_.g;
   d.psi = s.psi_dot;
   d.theta = s.theta_dot;
   d.phi = s.phi_dot;
-  d.psi_dot = h[3] + u.psi / p.j_psi;
-  d.theta_dot = h[4] + u.theta / p.j_theta;
-  d.phi_dot = h[5] + u.phi / p.j_phi;
+  d.psi_dot = (in.torques.u_psi + u.psi) * inv_j_[0];
+  d.theta_dot = (in.torques.u_theta + u.theta) * inv_j_[1];
+  d.phi_dot = (in.torques.u_phi + u.phi) * inv_j_[2];
   return d;
 }
 
 QuadrotorState Quadrotor::derivative(const QuadrotorState& s, const RotorForces& forces,
                                      const QuadrotorDelta& delta) const noexcept {
-  return rates(s, inputs(forces), delta);
+  return rates(s, detail::attitude_trig(s.psi, s.theta, s.phi), inputs(forces), delta);
 }
 
 namespace {
 
 // s + h d, field by field.
-QuadrotorState add_scaled(const QuadrotorState& s, double h, const QuadrotorState& d) noexcept {
+inline QuadrotorState add_scaled(const QuadrotorState& s, double h,
+                                 const QuadrotorState& d) noexcept {
   return {s.x + h * d.x,
           s.y + h * d.y,
           s.z + h * d.z,
@@ -159,36 +164,67 @@ QuadrotorState add_scaled(const QuadrotorState& s, double h, const QuadrotorStat
           s.phi_dot + h * d.phi_dot};
 }
 
-// (k1 + 2 k2 + 2 k3 + k4) / 6, field by field.
-QuadrotorState rk4_mean(const QuadrotorState& k1, const QuadrotorState& k2,
-                        const QuadrotorState& k3, const QuadrotorState& k4) noexcept {
-  const auto m = [](double a, double b, double c, double d) {
-    return (a + 2.0 * b + 2.0 * c + d) / 6.0;
+// s + h (k1 + 2 k2 + 2 k3 + k4), field by field.
+inline QuadrotorState add_rk4(const QuadrotorState& s, double h, const QuadrotorState& k1,
+                              const QuadrotorState& k2, const QuadrotorState& k3,
+                              const QuadrotorState& k4) noexcept {
+  const auto m = [h](double v, double a, double b, double c, double d) {
+    return v + h * (a + 2.0 * b + 2.0 * c + d);
   };
-  return {m(k1.x, k2.x, k3.x, k4.x),
-          m(k1.y, k2.y, k3.y, k4.y),
-          m(k1.z, k2.z, k3.z, k4.z),
-          m(k1.vx, k2.vx, k3.vx, k4.vx),
-          m(k1.vy, k2.vy, k3.vy, k4.vy),
-          m(k1.vz, k2.vz, k3.vz, k4.vz),
-          m(k1.psi, k2.psi, k3.psi, k4.psi),
-          m(k1.theta, k2.theta, k3.theta, k4.theta),
-          m(k1.phi, k2.phi, k3.phi, k4.phi),
-          m(k1.psi_dot, k2.psi_dot, k3.psi_dot, k4.psi_dot),
-          m(k1.theta_dot, k2.theta_dot, k3.theta_dot, k4.theta_dot),
-          m(k1.phi_dot, k2.phi_dot, k3.phi_dot, k4.phi_dot)};
+  return {m(s.x, k1.x, k2.x, k3.x, k4.x),
+          m(s.y, k1.y, k2.y, k3.y, k4.y),
+          m(s.z, k1.z, k2.z, k3.z, k4.z),
+          m(s.vx, k1.vx, k2.vx, k3.vx, k4.vx),
+          m(s.vy, k1.vy, k2.vy, k3.vy, k4.vy),
+          m(s.vz, k1.vz, k2.vz, k3.vz, k4.vz),
+          m(s.psi, k1.psi, k2.psi, k3.psi, k4.psi),
+          m(s.theta, k1.theta, k2.theta, k3.theta, k4.theta),
+          m(s.phi, k1.phi, k2.phi, k3.phi, k4.phi),
+          m(s.psi_dot, k1.psi_dot, k2.psi_dot, k3.psi_dot, k4.psi_dot),
+          m(s.theta_dot, k1.theta_dot, k2.theta_dot, k3.theta_dot, k4.theta_dot),
+          m(s.phi_dot, k1.phi_dot, k2.phi_dot, k3.phi_dot, k4.phi_dot)};
 }
 
 }  // namespace
 
+inline void Quadrotor::rk4(QuadrotorState& s, const detail::AttitudeTrig& r, const Inputs& in,
+                           const QuadrotorDelta& delta, double dt) const noexcept {
+  // The stages' attitudes are within dt times the rates of the step's start, so their sines and
+  // cosines are turned from the start's (detail::attitude_trig_near) rather than evaluated: the
+  // twelve sincos calls a step were most of its time.
+  const auto trig_at = [&](const QuadrotorState& stage) {
+    return detail::attitude_trig_near(r, s.psi, s.theta, s.phi, stage.psi, stage.theta, stage.phi);
+  };
+  const QuadrotorState k1 = rates(s, r, in, delta);
+  const QuadrotorState s2 = add_scaled(s, 0.5 * dt, k1);
+  const QuadrotorState k2 = rates(s2, trig_at(s2), in, delta);
+  const QuadrotorState s3 = add_scaled(s, 0.5 * dt, k2);
+  const QuadrotorState k3 = rates(s3, trig_at(s3), in, delta);
+  const QuadrotorState s4 = add_scaled(s, dt, k3);
+  const QuadrotorState k4 = rates(s4, trig_at(s4), in, delta);
+  // dt/6 (k1 + 2 k2 + 2 k3 + k4) with one multiplication a field, no division.
+  s = add_rk4(s, dt / 6.0, k1, k2, k3, k4);
+}
+
 void Quadrotor::step(QuadrotorState& s, const RotorForces& forces, const QuadrotorDelta& delta,
                      double dt) const noexcept {
+  rk4(s, detail::attitude_trig(s.psi, s.theta, s.phi), inputs(forces), delta, dt);
+}
+
+void Quadrotor::integrate(QuadrotorState& s, const RotorForces& forces,
+                          std::span<const QuadrotorDelta> deltas, double dt) const noexcept {
   const Inputs in = inputs(forces);
-  const QuadrotorState k1 = rates(s, in, delta);
-  const QuadrotorState k2 = rates(add_scaled(s, 0.5 * dt, k1), in, delta);
-  const QuadrotorState k3 = rates(add_scaled(s, 0.5 * dt, k2), in, delta);
-  const QuadrotorState k4 = rates(add_scaled(s, dt, k3), in, delta);
-  s = add_scaled(s, dt, rk4_mean(k1, k2, k3, k4));
+  detail::AttitudeTrig r{};
+  QuadrotorState from;  // the state whose angles r was for
+  for (std::size_t i = 0; i < deltas.size(); ++i) {
+    if (i % kFreshTrigSteps == 0) {
+      r = detail::attitude_trig(s.psi, s.theta, s.phi);
+    } else {
+      r = detail::attitude_trig_near(r, from.psi, from.theta, from.phi, s.psi, s.theta, s.phi);
+    }
+    from = s;
+    rk4(s, r, in, deltas[i], dt);
+  }
 }
 
 }  // namespace decotune

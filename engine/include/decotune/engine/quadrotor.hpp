@@ -12,9 +12,15 @@
 // in a QuadrotorState, so one model can run in many threads.
 
 #include <array>
+#include <cstddef>
+#include <span>
 #include <string>
 
 namespace decotune {
+
+namespace detail {
+struct AttitudeTrig;
+}  // namespace detail
 
 /// Parameters of the quadrotor. Defaults are Table I; the drag coefficients default to 0 (the
 /// flight experiment of section 6) and the section 6 uncertainty run sets them to
@@ -207,6 +213,14 @@ class Quadrotor {
   void step(QuadrotorState& s, const RotorForces& forces, const QuadrotorDelta& delta,
             double dt) const noexcept;
 
+  /// deltas.size() steps of step() in a row, the i-th with deltas[i], all with `forces`. The
+  /// same to rounding as calling step() for each, and cheaper: the attitude's sines and cosines
+  /// are carried from one step to the next instead of evaluated anew, and evaluated afresh
+  /// every kFreshTrigSteps steps so that their rounding errors cannot build up.
+  void integrate(QuadrotorState& s, const RotorForces& forces,
+                 std::span<const QuadrotorDelta> deltas, double dt) const noexcept;
+  static constexpr std::size_t kFreshTrigSteps = 32;
+
  private:
   // Clamped thrust and torques, computed once per step: they are constant over it.
   struct Inputs {
@@ -214,13 +228,19 @@ class Quadrotor {
     AttitudeControl torques;
   };
   [[nodiscard]] Inputs inputs(const RotorForces& forces) const noexcept;
-  [[nodiscard]] std::array<double, 6> known(const Inputs& in, double psi, double theta,
-                                            double phi) const noexcept;
-  [[nodiscard]] QuadrotorState rates(const QuadrotorState& s, const Inputs& in,
-                                     const QuadrotorDelta& delta) const noexcept;
+  [[nodiscard]] std::array<double, 6> known(const Inputs& in,
+                                            const detail::AttitudeTrig& r) const noexcept;
+  // The right-hand side at s, whose attitude has the sines and cosines r.
+  [[nodiscard]] QuadrotorState rates(const QuadrotorState& s, const detail::AttitudeTrig& r,
+                                     const Inputs& in, const QuadrotorDelta& delta) const noexcept;
+  // step() from s, whose attitude has the sines and cosines r.
+  void rk4(QuadrotorState& s, const detail::AttitudeTrig& r, const Inputs& in,
+           const QuadrotorDelta& delta, double dt) const noexcept;
 
   QuadrotorParams params_;
   double k_over_b_;  // k/b (m): yaw torque per unit of the alternating force sum
+  double inv_m_{0.0};              // 1/m (1/kg)
+  std::array<double, 3> inv_j_{};  // 1/J_psi, 1/J_theta, 1/J_phi (1/(kg m^2))
 };
 
 }  // namespace decotune
