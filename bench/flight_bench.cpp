@@ -43,9 +43,19 @@ BENCHMARK(BM_PaperFlight1000s)->Arg(2)->Arg(0)->Unit(benchmark::kMillisecond);
 // the scenario's own 120 s, no Kalman baseline (no cost reads it), and the seed, which goes
 // round the 8 training seeds of the preset's base seed so that one iteration is one seed's
 // flight. Of the result the tuner reads only the metrics.
+// Arg 0: the paper's set, where a tuning run starts. Arg 1: the set `decotune tune --preset
+// paper --scenario paper-flight --seeds 8` converges to (docs/performance.md), where it spends
+// its later evaluations: alpha_c at its lower bound, whose semi-implicit solves take more
+// Newton steps.
 void BM_PaperFlightAsTuned(benchmark::State& state) {
   const QuadrotorScenario scenario = builtin("paper-flight");
-  const presets::Preset preset = presets::load_preset("paper");
+  presets::Preset preset = presets::load_preset("paper");
+  if (state.range(0) == 1) {
+    for (ChannelEstimators& c : preset.estimators.channels) {
+      c.corrector = {0.02256224832784195, 3.2472082709361496, 0.05, 0.8431356193445614};
+      c.observer = {0.01, 1000.0, 0.8600063024575711, 0.99};
+    }
+  }
   const std::vector<std::uint64_t> seeds = tuning::make_seeds(
       preset.tuning.base_seed, tuning::SeedRole::kTraining, preset.tuning.training_seeds);
   std::size_t next = 0;
@@ -60,7 +70,7 @@ void BM_PaperFlightAsTuned(benchmark::State& state) {
   state.counters["flights/s"] =
       benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
 }
-BENCHMARK(BM_PaperFlightAsTuned)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_PaperFlightAsTuned)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 
 // The same flight with the paper-uncertainty Delta (six sines evaluated at every plant step).
 void BM_PaperUncertainty1000s(benchmark::State& state) {
